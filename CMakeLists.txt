@@ -1,0 +1,34 @@
+# vsopt: vehicle suspension optimisation harness (Vehsim2d + LFOPC, Dynamic-Q and library optimisers).
+cmake_minimum_required(VERSION 3.25)
+# C is enabled because CMake's FindHDF5 needs it (LIBRARIES.md).
+project(vsopt VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(VSOPT_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(VSOPT_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(VSOPT_SANITIZED_MODEL_TESTS "Also build the model tests under ASan and UBSan" ON)
+
+set(VSOPT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
+
+include(cmake/Dependencies.cmake)
+
+# The libraries, one per top-level folder; dependencies point one way (ARCHITECTURE.md).
+add_subdirectory(model)
+add_subdirectory(optimisers)
+add_subdirectory(results)
+add_subdirectory(studies)
+
+if(VSOPT_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(VSOPT_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,8 @@
+# The objective and optimiser interfaces, the counting harness, LFOPC, Dynamic-Q, the library
+# adapters and the analytic test problems. Knows nothing of vehicles.
+vsopt_sources(sources ${CMAKE_CURRENT_SOURCE_DIR})
+add_library(vsopt_optimisers STATIC ${sources})
+target_include_directories(vsopt_optimisers PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(vsopt_optimisers PUBLIC Eigen3::Eigen Threads::Threads
+                      PRIVATE NLopt::nlopt_cxx PkgConfig::IPOPT Ceres::ceres)
+target_compile_options(vsopt_optimisers PRIVATE ${VSOPT_WARNINGS})

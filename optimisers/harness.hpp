@@ -1,0 +1,165 @@
+#pragma once
+// The harness around every objective: it counts every evaluation (finite-difference probes
+// included), enforces the budget, keeps the best point, records one history row per evaluation,
+// caches repeated points, applies the failure policy and computes finite-difference gradients.
+// Optimisers talk to the problem only through it, so all of them count the same way
+// (ALGORITHMS.md, "Gradients and counting"; COCO's observer, pagmo's problem wrapper).
+#include <Eigen/Dense>
+#include <chrono>
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <unordered_map>
+#include <vector>
+
+#include "optimisers/objective.hpp"
+#include "optimisers/stopping.hpp"
+
+namespace vsopt::optimisers {
+
+// Why an evaluation was made; a column of the history.
+enum class EvaluationKind { kValue, kGradientProbe, kGradientBase, kLineSearch, kSubproblem };
+std::string_view ToString(EvaluationKind kind);
+
+enum class FailurePolicy {
+  kPenalty,  // a failed evaluation returns failure_penalty (and +failure_penalty constraints)
+  kAbort,    // a failed evaluation throws EvaluationAborted and ends the run
+};
+enum class FiniteDifferenceScheme { kForward, kCentral };
+
+// How the budget is enforced for the optimiser that is running.
+enum class BudgetMode {
+  kStrict,             // an evaluation past the budget throws BudgetExhausted (never exceeded)
+  kIterationBoundary,  // evaluations go on; the optimiser polls ShouldStop() at its iteration
+                       // boundaries and the overshoot is recorded (Ipopt, Ceres)
+};
+
+struct HarnessOptions {
+  StoppingCriteria stopping;
+  FiniteDifferenceScheme fd_scheme = FiniteDifferenceScheme::kForward;
+  FailurePolicy failure_policy = FailurePolicy::kPenalty;
+  double failure_penalty = 1e10;
+  double feasibility_tolerance = 1e-6;  // largest constraint value that counts as feasible
+  int threads = 0;                      // for parallel probes; 0: the hardware's cores
+  bool cache = true;                    // repeated points are not evaluated (nor counted) again
+  bool IsValid(std::string* why) const;
+};
+
+// Thrown by the harness in kStrict mode when the budget (or the time limit) is used up; the
+// Optimiser base class catches it and reports kMaxEvaluations / kMaxTime.
+class BudgetExhausted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+// Thrown under FailurePolicy::kAbort when an evaluation fails.
+class EvaluationAborted : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct HistoryRow {
+  long index = -1;  // 0-based, in the order evaluations were counted
+  std::vector<double> x;
+  double f = 0.0;                     // as returned to the optimiser (the penalty when failed)
+  double constraint_violation = 0.0;  // max(0, max g, max |h|)
+  std::vector<double> criteria;
+  EvaluationKind kind = EvaluationKind::kValue;
+  long iteration = 0;  // the optimiser's iteration when the evaluation was made
+  double time_s = 0.0;  // since the harness was created
+  bool ok = true;
+  std::string failure_reason;
+};
+struct History {
+  std::vector<HistoryRow> rows;
+};
+
+// Values at a point as the optimiser sees them.
+struct PointValues {
+  double f = 0.0;
+  Eigen::VectorXd g;  // inequalities, feasible <= 0
+  Eigen::VectorXd h;  // equalities, feasible == 0
+  bool ok = true;
+  double constraint_violation = 0.0;
+};
+struct PointGradients {
+  Eigen::VectorXd df;  // n
+  Eigen::MatrixXd dg;  // n_inequality x n
+  Eigen::MatrixXd dh;  // n_equality x n
+};
+
+class Harness {
+ public:
+  // Validates the options (std::invalid_argument naming the option) and the objective's
+  // variables (finite initial point inside its bounds, lower <= upper).
+  Harness(const Objective& objective, HarnessOptions options);
+
+  // The problem, as every optimiser sees it.
+  const Objective& objective() const { return objective_; }
+  int dimension() const;
+  const Eigen::VectorXd& lower() const { return lower_; }
+  const Eigen::VectorXd& upper() const { return upper_; }
+  const Eigen::VectorXd& initial() const { return initial_; }
+  int n_inequality() const;
+  int n_equality() const;
+  bool has_exact_gradient() const;
+  const HarnessOptions& options() const { return options_; }
+  const StoppingCriteria& stopping() const { return options_.stopping; }
+  // The finite-difference step of variable i at x (the variable's fd_step or the default).
+  double FiniteDifferenceStep(int i, double x_i) const;
+
+  // One counted evaluation (or a cache hit, not counted). Throws BudgetExhausted in kStrict mode
+  // when the budget is used up, EvaluationAborted under kAbort on a failure.
+  PointValues Evaluate(const Eigen::VectorXd& x, EvaluationKind kind = EvaluationKind::kValue);
+  // Values and first derivatives: the objective's exact gradient when it has one (one gradient
+  // evaluation), otherwise finite differences in the harness, every probe counted and logged.
+  // Probes are one-sided at a bound so that none leaves [lower, upper]; with a thread-safe
+  // objective they run in parallel and the results do not depend on the number of threads.
+  PointValues EvaluateWithGradient(const Eigen::VectorXd& x, PointGradients* gradients);
+
+  // Budget and iteration bookkeeping.
+  void set_budget_mode(BudgetMode mode) { budget_mode_ = mode; }
+  BudgetMode budget_mode() const { return budget_mode_; }
+  long evaluations_left() const;  // LONG_MAX without a budget
+  // True when the budget, the time limit or the f target says stop (for kIterationBoundary).
+  bool ShouldStop() const;
+  void EndIteration(IterationRecord record);  // increments the iteration counter
+  long iteration() const { return iteration_; }
+
+  // Counters and results.
+  long n_evaluations() const { return n_evaluations_; }
+  long n_gradient_evaluations() const { return n_gradient_evaluations_; }
+  long n_failed_evaluations() const { return n_failed_; }
+  long n_cache_hits() const { return n_cache_hits_; }
+  long budget_overshoot() const;
+  double elapsed_s() const;
+  double evaluation_time_s() const { return evaluation_time_s_; }
+  // The best point seen: feasible (violation <= feasibility_tolerance) beats infeasible; among
+  // feasible points the lowest f, among infeasible ones the lowest violation. Failed
+  // evaluations never are the best.
+  bool has_best() const { return best_index_ >= 0; }
+  const HistoryRow& best() const;
+  const History& history() const { return history_; }
+  const std::vector<IterationRecord>& iterations() const { return iterations_; }
+
+ private:
+  // (implementation details: cache, counters, clock)
+  const Objective& objective_;
+  HarnessOptions options_;
+  Eigen::VectorXd lower_, upper_, initial_;
+  std::vector<int> inequality_index_, equality_index_;
+  BudgetMode budget_mode_ = BudgetMode::kStrict;
+  long n_evaluations_ = 0;
+  long n_gradient_evaluations_ = 0;
+  long n_failed_ = 0;
+  long n_cache_hits_ = 0;
+  long iteration_ = 0;
+  long best_index_ = -1;
+  double evaluation_time_s_ = 0.0;
+  std::chrono::steady_clock::time_point start_;
+  History history_;
+  std::vector<IterationRecord> iterations_;
+  std::unordered_map<std::string, Evaluation> cache_;  // key: the bytes of x
+};
+
+}  // namespace vsopt::optimisers

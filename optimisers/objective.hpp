@@ -1,0 +1,93 @@
+#pragma once
+// The common objective interface: what every optimiser minimises, whether it is a vehicle study
+// or an analytic test problem. Independent of the model (ARCHITECTURE.md).
+#include <limits>
+#include <optional>
+#include <span>
+#include <string>
+#include <vector>
+
+namespace vsopt::optimisers {
+
+inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+struct Variable {
+  std::string name;
+  double lower = -kInfinity;
+  double upper = kInfinity;
+  double initial = 0.0;
+  // Absolute finite-difference step for this variable; 0 lets the harness choose
+  // (sqrt(eps) * max(1, |x|) forward, cbrt(eps) * max(1, |x|) central).
+  double fd_step = 0.0;
+};
+
+// Convention of the harness: an inequality is feasible when its value is <= 0, an equality when
+// it is 0. (Hock-Schittkowski's g(x) >= 0 is entered as -g(x) <= 0.)
+enum class ConstraintKind { kInequality, kEquality };
+
+struct ConstraintInfo {
+  std::string name;
+  ConstraintKind kind = ConstraintKind::kInequality;
+};
+
+// How an objective may be called: kConcurrent objectives may be evaluated from several threads
+// at once (finite-difference probes then run in parallel); kSerial ones never are.
+enum class ThreadSafety { kSerial, kConcurrent };
+
+struct Evaluation {
+  bool ok = true;              // false: the evaluation failed (a diverged simulation, ...)
+  std::string failure_reason;  // set when !ok
+  double value = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> constraints;  // in the order of Objective::constraints()
+  std::vector<double> criteria;     // in the order of Objective::criterion_names()
+
+  static Evaluation Failed(std::string reason) {
+    Evaluation e;
+    e.ok = false;
+    e.failure_reason = std::move(reason);
+    return e;
+  }
+};
+
+// Exact first derivatives at a point (analytic problems).
+struct Gradient {
+  std::vector<double> value;                     // df/dx_i
+  std::vector<std::vector<double>> constraints;  // [constraint][i]
+};
+
+struct KnownOptimum {
+  double f = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> x;  // may be empty when only f is published
+  std::string source;     // "Hock and Schittkowski (1981), problem 71"
+};
+
+class Objective {
+ public:
+  virtual ~Objective() = default;
+
+  virtual std::string name() const = 0;
+  virtual const std::vector<Variable>& variables() const = 0;
+  virtual const std::vector<ConstraintInfo>& constraints() const { return kNoConstraints; }
+  virtual const std::vector<std::string>& criterion_names() const { return kNoCriteria; }
+  virtual ThreadSafety thread_safety() const { return ThreadSafety::kSerial; }
+  virtual bool has_gradient() const { return false; }
+  virtual std::optional<KnownOptimum> known_optimum() const { return std::nullopt; }
+
+  std::size_t dimension() const { return variables().size(); }
+
+  // Checks the size of x and of the result (a wrong size is a programming error and throws
+  // std::logic_error), then calls DoEvaluate. Never counts: the Harness does.
+  Evaluation Evaluate(std::span<const double> x) const;
+  // Exact gradient; throws std::logic_error when has_gradient() is false.
+  Gradient EvaluateGradient(std::span<const double> x) const;
+
+ protected:
+  virtual Evaluation DoEvaluate(std::span<const double> x) const = 0;
+  virtual Gradient DoEvaluateGradient(std::span<const double> x) const;
+
+ private:
+  static const std::vector<ConstraintInfo> kNoConstraints;
+  static const std::vector<std::string> kNoCriteria;
+};
+
+}  // namespace vsopt::optimisers

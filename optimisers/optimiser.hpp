@@ -1,0 +1,105 @@
+#pragma once
+// The optimiser interface, shared stopping criteria, one termination enum and the Summary of a
+// run (STYLE.md: Ceres' Solver::Options/Summary, NLopt's stopping struct, Drake's SolverBase).
+#include <cstdint>
+#include <limits>
+#include <map>
+#include <stdexcept>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "optimisers/harness.hpp"
+
+namespace vsopt::optimisers {
+
+struct Capabilities {
+  bool needs_gradient = false;          // uses the harness's (exact or finite-difference) gradients
+  bool inequality_constraints = false;  // takes g(x) <= 0
+  bool equality_constraints = false;    // takes h(x) = 0
+  bool respects_bounds = true;          // never evaluates outside [lower, upper]
+  bool needs_finite_bounds = false;     // global methods: every variable must have both bounds
+  bool stochastic = false;              // results depend on the seed
+};
+std::string Describe(const Capabilities& capabilities);  // "gradient, ineq, eq, bounds, seeded"
+
+// Fields start at sentinels (NaN, -1, kNotRun) so that a half-filled summary is obvious.
+struct Summary {
+  std::string optimiser;
+  std::string problem;
+  std::uint64_t seed = 0;
+  Termination termination = Termination::kNotRun;
+  std::string message;
+
+  std::vector<std::string> variable_names;
+  std::vector<double> lower, upper, x_initial, x_best;
+  double f_initial = std::numeric_limits<double>::quiet_NaN();
+  double f_best = std::numeric_limits<double>::quiet_NaN();
+  double constraint_violation_best = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::string> criterion_names;
+  std::vector<double> criteria_best;
+
+  long n_evaluations = -1;           // every objective evaluation, probes included
+  long n_gradient_evaluations = -1;  // gradients asked for (exact or finite-difference)
+  long n_iterations = -1;
+  long n_failed_evaluations = -1;
+  long n_cache_hits = -1;
+  long budget_overshoot = 0;  // evaluations past the budget, by optimisers stopped at a boundary
+  double wall_time_s = -1.0;
+  double evaluation_time_s = -1.0;  // of which inside the objective
+
+  std::vector<std::pair<std::string, std::string>> options;  // every option as used
+  std::vector<IterationRecord> iterations;
+  History history;  // one row per counted evaluation
+
+  bool succeeded() const { return IsSuccess(termination); }
+  std::string BriefReport() const;  // one line
+  std::string FullReport() const;   // several lines, for people
+};
+
+struct OptionInfo {
+  std::string key;    // without the optimiser prefix: "delta" for --set lfopc.delta=0.5
+  std::string value;  // current value as text
+  std::string help;   // one line with the unit and the valid range
+};
+
+// Thrown for a bad option key or value: names the optimiser, the key and the reason.
+class OptionError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+class Optimiser {
+ public:
+  virtual ~Optimiser() = default;
+
+  virtual std::string name() const = 0;  // "lfopc", "nlopt:LN_BOBYQA", ...
+  virtual std::string description() const = 0;  // one line
+  virtual Capabilities capabilities() const = 0;
+
+  // Options by key (validated when set: OptionError), and every option with its value.
+  virtual void SetOption(std::string_view key, std::string_view value) = 0;
+  virtual std::vector<OptionInfo> Options() const = 0;
+
+  // Why this optimiser cannot take the problem (constraints it does not accept, missing finite
+  // bounds, ...), or nullopt when it can.
+  std::optional<std::string> Refusal(const Harness& problem) const;
+
+  // Refuses (kRefused, no evaluation) or runs DoMinimise; then fills the summary from the
+  // harness: counts, best point, history, times, options. Optimisers never count by themselves.
+  Summary Minimise(Harness& problem, std::uint64_t seed);
+
+ protected:
+  // Extra refusal reasons beyond the capabilities.
+  virtual std::optional<std::string> DoRefusal(const Harness& problem) const;
+  // Runs the method on the harness; returns the termination and a message. A BudgetExhausted
+  // thrown by the harness ends the run (Minimise catches it: kMaxEvaluations).
+  struct Outcome {
+    Termination termination = Termination::kNotRun;
+    std::string message;
+  };
+  virtual Outcome DoMinimise(Harness& problem, std::uint64_t seed) = 0;
+};
+
+}  // namespace vsopt::optimisers

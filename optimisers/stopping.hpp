@@ -1,0 +1,48 @@
+#pragma once
+// One stopping-criteria struct, one termination enum and the per-iteration record, shared by every
+// optimiser (NLopt's stopping struct, Ceres' TerminationType).
+#include <limits>
+#include <string>
+#include <string_view>
+
+namespace vsopt::optimisers {
+
+// One struct of stopping criteria for every optimiser; zero or infinite means "not used".
+struct StoppingCriteria {
+  long max_evaluations = 0;  // the budget, enforced by the harness (0: none)
+  long max_iterations = 0;
+  double max_time_s = 0.0;
+  double f_target = -std::numeric_limits<double>::infinity();  // stop when f <= f_target
+  double f_tolerance_rel = 1e-10;  // relative change of f between iterations
+  double x_tolerance_rel = 1e-8;   // relative change of x between iterations
+  double gradient_tolerance = 1e-6;  // norm of the (projected) gradient, where an optimiser uses it
+  bool IsValid(std::string* why) const;
+};
+
+enum class Termination {
+  kNotRun,             // sentinel: the summary was never filled
+  kConverged,          // the optimiser's own convergence test
+  kFTolerance,
+  kXTolerance,
+  kGradientTolerance,
+  kFTargetReached,
+  kMaxEvaluations,     // the harness's budget
+  kMaxIterations,
+  kMaxTime,
+  kRefused,            // the optimiser cannot take this problem (reason in the message)
+  kEvaluationFailed,   // a failed evaluation under the abort policy
+  kFailure,            // the optimiser itself failed (a library error code, ...)
+};
+std::string_view ToString(Termination termination);
+bool IsSuccess(Termination termination);  // converged, a tolerance or the f target
+
+struct IterationRecord {
+  long iteration = -1;
+  long evaluations = -1;  // harness count at the end of the iteration
+  double f = std::numeric_limits<double>::quiet_NaN();  // the optimiser's current point
+  double constraint_violation = std::numeric_limits<double>::quiet_NaN();
+  double step_norm = std::numeric_limits<double>::quiet_NaN();
+  std::string note;  // e.g. "phase 1", "move limit 0.05", "negative curvature kept"
+};
+
+}  // namespace vsopt::optimisers

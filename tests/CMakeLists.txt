@@ -1,0 +1,45 @@
+# One GoogleTest executable per folder (tests/<folder>/*_test.cpp), each test registered with CTest.
+include(GoogleTest)
+
+function(vsopt_test_executable folder)
+  file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp")
+  if(NOT sources)
+    return()
+  endif()
+  set(target test_${folder})
+  add_executable(${target} ${sources})
+  target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_compile_options(${target} PRIVATE ${VSOPT_WARNINGS})
+  target_compile_definitions(${target} PRIVATE VSOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                             VSOPT_BINARY="$<TARGET_FILE:vsopt>")
+  gtest_discover_tests(${target} TEST_PREFIX "${folder}." DISCOVERY_TIMEOUT 60
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+endfunction()
+
+vsopt_test_executable(model vsopt_model)
+vsopt_test_executable(optimisers vsopt_optimisers)
+vsopt_test_executable(results vsopt_results)
+vsopt_test_executable(studies vsopt_studies)
+vsopt_test_executable(cli vsopt_studies)
+if(TARGET test_cli)
+  add_dependencies(test_cli vsopt)
+endif()
+
+# The model tests once more under AddressSanitizer and UndefinedBehaviorSanitizer, as one CTest
+# entry, built from the same sources (no sanitized copy of anything else is needed).
+if(VSOPT_SANITIZED_MODEL_TESTS)
+  file(GLOB model_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/model/*.cpp")
+  if(model_tests)
+    set(sanitize -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+    add_executable(test_model_sanitized ${VSOPT_MODEL_SOURCES} ${model_tests})
+    target_include_directories(test_model_sanitized PRIVATE ${PROJECT_SOURCE_DIR})
+    target_link_libraries(test_model_sanitized PRIVATE Eigen3::Eigen tomlplusplus::tomlplusplus
+                          GTest::gtest GTest::gmock GTest::gtest_main)
+    target_compile_options(test_model_sanitized PRIVATE ${VSOPT_WARNINGS} ${sanitize} -O1)
+    target_link_options(test_model_sanitized PRIVATE ${sanitize})
+    target_compile_definitions(test_model_sanitized PRIVATE VSOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                               VSOPT_SANITIZED=1)
+    add_test(NAME model_sanitized COMMAND test_model_sanitized --gtest_brief=1
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  endif()
+endif()
