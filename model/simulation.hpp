@@ -1,0 +1,58 @@
+#pragma once
+// The Vehsim2d simulation: static equilibrium on level ground, then fixed-step RK4 at constant
+// forward speed over a road (MODEL.md). Thread-safe: the vehicle and road are read-only, each
+// call owns its workspace, and nothing is allocated inside the time loop.
+#include <optional>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+#include "model/response.hpp"
+#include "model/road_profile.hpp"
+#include "model/vehicle.hpp"
+
+namespace vsopt::model {
+
+struct SimulationOptions {
+  double dt_s = 1e-3;       // RK4 step
+  int output_every = 1;     // one output sample every this many steps
+  // Simulated time; default: until the front axle reaches the end of the road profile.
+  std::optional<double> duration_s;
+};
+
+// What a simulation needs of a road, prepared once and reusable for many simulations (studies
+// generate roads once per study): the profile and, for each disc-tyre radius, its envelope.
+class PreparedRoad {
+ public:
+  // Precomputes the envelope for every distinct disc-tyre radius of the vehicle.
+  PreparedRoad(RoadProfile road, const Vehicle& vehicle);
+  const RoadProfile& profile() const { return road_; }
+  // The road the tyre of the given model and radius sees (the profile itself for kPoint).
+  const RoadProfile& ForTyre(TyreModel model, double radius_m) const;
+
+ private:
+  RoadProfile road_;
+  std::vector<std::pair<double, RoadProfile>> envelopes_;  // by radius
+};
+
+// The enveloped road of a rigid disc of radius_m: the height of the disc's lowest point when it
+// rests on the road, h_e(x) = max over |s - x| <= R of [h(s) + sqrt(R^2 - (s - x)^2)] - R, on the
+// road's own grid.
+RoadProfile DiscEnvelope(const RoadProfile& road, double radius_m);
+
+// Throws std::invalid_argument for an invalid vehicle (model::Problem), a non-positive speed or
+// step, or a failed static equilibrium; a run that diverges (NaN, runaway states) throws
+// SimulationDiverged, which studies turn into a failed evaluation.
+Response Simulate(const Vehicle& vehicle, const PreparedRoad& road, double speed_mps,
+                  const SimulationOptions& options = {});
+Response Simulate(const Vehicle& vehicle, const RoadProfile& road, double speed_mps,
+                  const SimulationOptions& options = {});
+
+class SimulationDiverged : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+inline double KmhToMps(double speed_kmh) { return speed_kmh / 3.6; }
+
+}  // namespace vsopt::model
