@@ -79,6 +79,7 @@ struct PointValues {
   double f = 0.0;
   Eigen::VectorXd g;  // inequalities, feasible <= 0
   Eigen::VectorXd h;  // equalities, feasible == 0
+  Eigen::VectorXd residuals;  // the objective's least-squares residuals (empty when none)
   bool ok = true;
   double constraint_violation = 0.0;
 };
@@ -86,6 +87,7 @@ struct PointGradients {
   Eigen::VectorXd df;  // n
   Eigen::MatrixXd dg;  // n_inequality x n
   Eigen::MatrixXd dh;  // n_equality x n
+  Eigen::MatrixXd dr;  // n_residuals x n, by finite differences (empty when no residuals)
 };
 
 class Harness {

@@ -40,6 +40,9 @@ struct Evaluation {
   double value = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> constraints;  // in the order of Objective::constraints()
   std::vector<double> criteria;     // in the order of Objective::criterion_names()
+  // Optional least-squares form (Ceres): residuals whose squares sum to value; empty when the
+  // objective has none (Objective::n_residuals() == 0).
+  std::vector<double> residuals;
 
   static Evaluation Failed(std::string reason) {
     Evaluation e;
@@ -72,6 +75,8 @@ class Objective {
   virtual ThreadSafety thread_safety() const { return ThreadSafety::kSerial; }
   virtual bool has_gradient() const { return false; }
   virtual std::optional<KnownOptimum> known_optimum() const { return std::nullopt; }
+  // Number of least-squares residuals every successful evaluation returns (0: none).
+  virtual std::size_t n_residuals() const { return 0; }
 
   std::size_t dimension() const { return variables().size(); }
 
