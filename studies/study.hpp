@@ -1,0 +1,103 @@
+#pragma once
+// A study file (INTERFACE §5): a vehicle, road cases, design variables linked to vehicle
+// parameters by target paths, a weighted objective over criteria and optional constraints.
+// LoadStudy reads and checks everything before any simulation: the study file, the vehicle file
+// and every road file (their errors name their own file).
+//
+// Keys beyond INTERFACE §5 (all optional):
+//   top level   description (text), output_every (int >= 1, default 1)
+//   [criteria]  window_start_s, window_end_s: the default criteria window of every case (s of
+//               simulated time; default the whole run), e.g. to exclude a lead-in
+//   [[cases]]   window_start_s, window_end_s (override [criteria]), duration_s (simulated time;
+//               default: until the front axle reaches the end of the road), weight (default 1)
+//   [[variables]] fd_step (absolute finite-difference step, > 0)
+//   [[objective]] case (a case name; default every case, summed by case weight),
+//               normalise (bool, default false: divide by the value at the initial design),
+//               weight (default 1)
+//   [[constraints]] case (default: one constraint per case), name (default below), and at least
+//               one of upper, lower
+//   [gradient]  scheme = "forward" | "central" (default forward), step (absolute step for the
+//               variables without fd_step; default: the harness's sqrt(eps) rule)
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "model/criteria.hpp"
+#include "model/input_error.hpp"
+#include "model/road_profile.hpp"
+#include "model/vehicle.hpp"
+#include "optimisers/harness.hpp"
+#include "optimisers/objective.hpp"
+#include "studies/targets.hpp"
+
+namespace vsopt::studies {
+
+struct StudyCase {
+  std::string name;
+  std::filesystem::path road_file;  // resolved against the study file's folder
+  std::size_t road_index = 0;       // into Study::roads (cases on one road file share it)
+  double speed_kmh = 0.0;
+  double weight = 1.0;
+  model::CriteriaWindow window;
+  std::optional<double> duration_s;
+};
+
+struct StudyVariable {
+  optimisers::Variable variable;  // name, bounds, initial, fd_step (0: the harness's default)
+  Target target;
+};
+
+struct ObjectiveTerm {
+  std::string criterion;
+  double weight = 1.0;
+  std::optional<std::string> case_name;  // nullopt: every case
+  bool normalise = false;
+};
+
+struct StudyConstraint {
+  std::string criterion;
+  std::optional<double> upper;
+  std::optional<double> lower;
+  std::optional<std::string> case_name;  // nullopt: one constraint per case
+};
+
+struct GradientSettings {
+  optimisers::FiniteDifferenceScheme scheme = optimisers::FiniteDifferenceScheme::kForward;
+  double step = 0.0;  // default absolute step; 0: the harness's rule
+};
+
+struct Study {
+  std::filesystem::path file;
+  std::string name;
+  std::string description;
+  std::filesystem::path vehicle_file;
+  model::Vehicle vehicle;                 // the base design, as read
+  std::vector<model::RoadProfile> roads;  // one per distinct road file, as read
+  double dt_s = 1e-3;
+  int output_every = 1;
+  std::vector<StudyCase> cases;
+  std::vector<StudyVariable> variables;
+  std::vector<ObjectiveTerm> objective;
+  std::vector<StudyConstraint> constraints;
+  GradientSettings gradient;
+
+  std::vector<double> initial() const;  // the initial design, in variable order
+};
+
+// Reads and checks a study file and the vehicle and road files it names. Throws InputError
+// (file, key, reason) for: a missing key, a wrong type, an unknown key, an unknown target or one
+// the vehicle cannot take, an unknown criterion (model::CriteriaCatalogue), lower >= upper, an
+// initial value outside its bounds, a non-positive speed, dt or weight sum, no cases, variables
+// or objective terms, duplicate names, a bad criteria window, a case name that does not exist.
+Study LoadStudy(const std::filesystem::path& file);
+// The same from TOML text; `file` is used in messages and relative paths start at base_dir.
+Study ParseStudy(std::string_view toml_text, const std::filesystem::path& file,
+                 const std::filesystem::path& base_dir);
+
+// Harness options carrying the study's finite-difference scheme (the CLI adds the rest).
+optimisers::HarnessOptions HarnessOptionsFor(const Study& study,
+                                             optimisers::HarnessOptions base = {});
+
+}  // namespace vsopt::studies

@@ -1,0 +1,232 @@
+#include "studies/study_objective.hpp"
+
+#include <fmt/format.h>
+#include <cmath>
+#include <limits>
+
+namespace vsopt::studies {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+bool Applies(const ObjectiveTerm& term, const StudyCase& c) {
+  return !term.case_name || *term.case_name == c.name;
+}
+
+}  // namespace
+
+struct StudyObjective::Outcome {
+  bool ok = false;
+  std::string failure_reason;
+  std::vector<model::Criteria> criteria;  // per case
+};
+
+StudyObjective::StudyObjective(Study study) : study_(std::move(study)) {
+  const std::string file = study_.file.string();
+  for (const auto& v : study_.variables) {
+    targets_.push_back(v.target);
+    variables_.push_back(v.variable);
+  }
+  // Roads: prepared once here for every evaluation (the envelope of a disc tyre is the costly
+  // part); cases on the same road file share one.
+  for (const auto& road : study_.roads) {
+    prepared_.push_back(std::make_unique<model::PreparedRoad>(road, study_.vehicle));
+  }
+  const auto catalogue = model::CriteriaCatalogue(static_cast<int>(study_.vehicle.axles.size()));
+  for (const auto& c : study_.cases) {
+    for (const auto& info : catalogue) criterion_names_.push_back(c.name + "/" + info.name);
+  }
+  for (std::size_t k = 0; k < study_.constraints.size(); ++k) {
+    const StudyConstraint& sc = study_.constraints[k];
+    for (std::size_t i = 0; i < study_.cases.size(); ++i) {
+      const std::string& case_name = study_.cases[i].name;
+      if (sc.case_name && *sc.case_name != case_name) continue;
+      if (sc.upper) {
+        constraint_terms_.push_back({k, i, true, *sc.upper});
+        constraint_info_.push_back({fmt::format("{}/{}<={}", case_name, sc.criterion, *sc.upper),
+                                    optimisers::ConstraintKind::kInequality});
+      }
+      if (sc.lower) {
+        constraint_terms_.push_back({k, i, false, *sc.lower});
+        constraint_info_.push_back({fmt::format("{}/{}>={}", case_name, sc.criterion, *sc.lower),
+                                    optimisers::ConstraintKind::kInequality});
+      }
+    }
+  }
+  // Residuals: one per (case, term that applies) when every product of weights is >= 0, so that
+  // their squares are the terms of the objective.
+  bool all_nonnegative = true;
+  std::size_t pairs = 0;
+  for (const auto& c : study_.cases) {
+    for (const auto& t : study_.objective) {
+      if (!Applies(t, c)) continue;
+      ++pairs;
+      if (c.weight < 0.0 || t.weight < 0.0) all_nonnegative = false;
+    }
+  }
+  n_residuals_ = all_nonnegative ? pairs : 0;
+
+  // Normalisers: one evaluation of the initial design when any term asks for them.
+  normalisers_.assign(study_.cases.size(), std::vector<double>(study_.objective.size(), kNaN));
+  bool any_normalised = false;
+  for (std::size_t i = 0; i < study_.cases.size(); ++i) {
+    for (std::size_t t = 0; t < study_.objective.size(); ++t) {
+      if (!Applies(study_.objective[t], study_.cases[i])) continue;
+      normalisers_[i][t] = 1.0;
+      any_normalised = any_normalised || study_.objective[t].normalise;
+    }
+  }
+  if (any_normalised) {
+    const std::vector<double> x0 = study_.initial();
+    const Outcome initial = Run(x0);
+    if (!initial.ok) {
+      throw InputError(
+          file, "objective",
+          "normalise needs the initial design, which failed: " + initial.failure_reason);
+    }
+    for (std::size_t i = 0; i < study_.cases.size(); ++i) {
+      for (std::size_t t = 0; t < study_.objective.size(); ++t) {
+        const ObjectiveTerm& term = study_.objective[t];
+        if (!term.normalise || !Applies(term, study_.cases[i])) continue;
+        const double n = initial.criteria[i].Get(term.criterion);
+        if (!(std::isfinite(n) && n > 0.0)) {
+          throw InputError(file, "objective[" + std::to_string(t + 1) + "].normalise",
+                           term.criterion + " is " + fmt::format("{}", n) + " in case \"" +
+                               study_.cases[i].name +
+                               "\" at the initial design; cannot normalise by it");
+        }
+        normalisers_[i][t] = n;
+      }
+    }
+  }
+}
+
+const model::PreparedRoad& StudyObjective::prepared_road(std::size_t case_index) const {
+  return *prepared_.at(study_.cases.at(case_index).road_index);
+}
+
+double StudyObjective::normaliser(std::size_t case_index, std::size_t term_index) const {
+  return normalisers_.at(case_index).at(term_index);
+}
+
+model::Vehicle StudyObjective::VehicleAt(std::span<const double> x) const {
+  return ApplyTargets(study_.vehicle, targets_, x);
+}
+
+StudyObjective::Outcome StudyObjective::Run(std::span<const double> x) const {
+  Outcome out;
+  model::Vehicle vehicle;
+  try {
+    vehicle = VehicleAt(x);
+  } catch (const InvalidDesign& e) {
+    out.failure_reason = std::string("invalid design: ") + e.what();
+    return out;
+  }
+  if (auto why = DesignProblem(vehicle)) {
+    out.failure_reason = "invalid design: " + *why;
+    return out;
+  }
+  out.criteria.reserve(study_.cases.size());
+  for (std::size_t i = 0; i < study_.cases.size(); ++i) {
+    const StudyCase& c = study_.cases[i];
+    model::SimulationOptions options;
+    options.dt_s = study_.dt_s;
+    options.output_every = study_.output_every;
+    options.duration_s = c.duration_s;
+    try {
+      const model::Response response =
+          model::Simulate(vehicle, prepared_road(i), model::KmhToMps(c.speed_kmh), options);
+      out.criteria.push_back(model::ComputeCriteria(response, c.window));
+    } catch (const model::SimulationDiverged& e) {
+      out.failure_reason = "case \"" + c.name + "\": simulation diverged: " + e.what();
+      return out;
+    } catch (const std::invalid_argument& e) {
+      // The study's own settings were checked when it was read, so what is left is the design:
+      // a vehicle without a static equilibrium.
+      out.failure_reason = "case \"" + c.name + "\": " + e.what();
+      return out;
+    }
+    const model::Criteria& criteria = out.criteria.back();
+    for (std::size_t k = 0; k < criteria.values.size(); ++k) {
+      if (!std::isfinite(criteria.values[k])) {
+        out.failure_reason = "case \"" + c.name + "\": " + criteria.names[k] + " is not finite";
+        return out;
+      }
+    }
+  }
+  out.ok = true;
+  return out;
+}
+
+StudyEvaluation StudyObjective::EvaluateStudy(std::span<const double> x) const {
+  if (x.size() != dimension()) {
+    throw std::logic_error(name() + ": EvaluateStudy got " + std::to_string(x.size()) +
+                           " variables, expected " + std::to_string(dimension()));
+  }
+  const optimisers::Evaluation e = Evaluate(x);
+  StudyEvaluation out;
+  out.ok = e.ok;
+  out.failure_reason = e.failure_reason;
+  for (const auto& info : constraint_info_) out.constraint_names.push_back(info.name);
+  if (!e.ok) return out;
+  out.objective = e.value;
+  out.constraints = e.constraints;
+  const std::size_t per_case = criterion_names_.size() / study_.cases.size();
+  for (std::size_t i = 0; i < study_.cases.size(); ++i) {
+    StudyEvaluation::Case c;
+    c.name = study_.cases[i].name;
+    for (std::size_t k = 0; k < per_case; ++k) {
+      const std::string& full = criterion_names_[i * per_case + k];
+      c.criteria.names.push_back(full.substr(c.name.size() + 1));
+      c.criteria.values.push_back(e.criteria[i * per_case + k]);
+    }
+    out.cases.push_back(std::move(c));
+  }
+  return out;
+}
+
+optimisers::Evaluation StudyObjective::DoEvaluate(std::span<const double> x) const {
+  Outcome run = Run(x);
+  if (!run.ok) return optimisers::Evaluation::Failed(std::move(run.failure_reason));
+  optimisers::Evaluation e;
+  e.value = 0.0;
+  if (n_residuals_ > 0) e.residuals.reserve(n_residuals_);
+  for (std::size_t i = 0; i < study_.cases.size(); ++i) {
+    const StudyCase& c = study_.cases[i];
+    for (std::size_t t = 0; t < study_.objective.size(); ++t) {
+      const ObjectiveTerm& term = study_.objective[t];
+      if (!Applies(term, c)) continue;
+      const double scaled = run.criteria[i].Get(term.criterion) / normalisers_[i][t];
+      const double contribution = c.weight * term.weight * scaled;
+      e.value += contribution;
+      if (n_residuals_ > 0) e.residuals.push_back(std::sqrt(std::max(0.0, contribution)));
+    }
+  }
+  e.constraints.reserve(constraint_terms_.size());
+  for (const ConstraintTerm& ct : constraint_terms_) {
+    const double v =
+        run.criteria[ct.case_index].Get(study_.constraints[ct.constraint_index].criterion);
+    const double excess = ct.upper ? v - ct.bound : ct.bound - v;
+    e.constraints.push_back(ct.bound != 0.0 ? excess / std::abs(ct.bound) : excess);
+  }
+  e.criteria.reserve(criterion_names_.size());
+  const auto catalogue = criterion_names_.size() / study_.cases.size();
+  for (std::size_t i = 0; i < study_.cases.size(); ++i) {
+    const std::string& case_name = study_.cases[i].name;
+    for (std::size_t k = 0; k < catalogue; ++k) {
+      const std::string& full = criterion_names_[i * catalogue + k];
+      const std::string_view bare = std::string_view(full).substr(case_name.size() + 1);
+      // ComputeCriteria returns catalogue order; look up by name only if it does not.
+      const model::Criteria& cr = run.criteria[i];
+      e.criteria.push_back(k < cr.names.size() && cr.names[k] == bare ? cr.values[k]
+                                                                      : cr.Get(bare));
+    }
+  }
+  return e;
+}
+
+StudyEvaluation EvaluateStudy(const Study& study, std::span<const double> x) {
+  return StudyObjective(study).EvaluateStudy(x);
+}
+
+}  // namespace vsopt::studies

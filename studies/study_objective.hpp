@@ -1,0 +1,103 @@
+#pragma once
+// A study as an optimisers::Objective over the Vehsim2d model.
+//
+// evaluate(x): apply the targets to a copy of the base vehicle; for each case simulate on the
+// case's road (prepared once, at construction) and compute every criterion over the case's
+// window; then
+//   objective   = sum over cases c of w_c * sum over terms t (that apply to c) of w_t * C_ct / N_ct
+//   constraints = per (constraint, case), in the harness convention (feasible <= 0) and
+//                 dimensionless: (C - upper) / |upper| and (lower - C) / |lower| (without the
+//                 division when the bound is 0), named "<case>/<criterion><=<upper>" and
+//                 "<case>/<criterion>>=<lower>"
+//   criteria    = every criterion of every case, named "<case>/<criterion>"
+//   residuals   = sqrt(w_c * w_t * C_ct / N_ct) per (case, term), when every weight is >= 0
+// where N_ct = 1, or for a term with normalise = true the criterion's value at the initial
+// design, computed once at construction by one evaluation of the initial design.
+// An invalid design (DesignProblem), a failed static equilibrium or a diverged simulation is a
+// failed Evaluation with the reason, never an exception.
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "model/criteria.hpp"
+#include "model/simulation.hpp"
+#include "optimisers/objective.hpp"
+#include "studies/study.hpp"
+
+namespace vsopt::studies {
+
+// Everything `vsopt evaluate` prints about one design.
+struct StudyEvaluation {
+  bool ok = false;
+  std::string failure_reason;
+  double objective = std::numeric_limits<double>::quiet_NaN();
+  std::vector<std::string> constraint_names;
+  std::vector<double> constraints;  // feasible <= 0, in constraint_names order
+  struct Case {
+    std::string name;
+    model::Criteria criteria;  // every criterion of the case
+  };
+  std::vector<Case> cases;  // in study order (empty when the design failed before simulating)
+};
+
+class StudyObjective final : public optimisers::Objective {
+ public:
+  // Prepares every road once and, when a term is normalised, evaluates the initial design (an
+  // initial design that fails, or a normalised criterion that is zero there, throws InputError
+  // naming the study file).
+  explicit StudyObjective(Study study);
+
+  std::string name() const override { return study_.name; }
+  const std::vector<optimisers::Variable>& variables() const override { return variables_; }
+  const std::vector<optimisers::ConstraintInfo>& constraints() const override {
+    return constraint_info_;
+  }
+  const std::vector<std::string>& criterion_names() const override { return criterion_names_; }
+  optimisers::ThreadSafety thread_safety() const override {
+    return optimisers::ThreadSafety::kConcurrent;  // Simulate is thread-safe; *this is read-only
+  }
+  std::size_t n_residuals() const override { return n_residuals_; }
+
+  const Study& study() const { return study_; }
+  const std::vector<StudyCase>& cases() const { return study_.cases; }
+  std::vector<double> initial() const { return study_.initial(); }
+  // The road of case i as the simulations see it (shared by cases on the same road file).
+  const model::PreparedRoad& prepared_road(std::size_t case_index) const;
+  std::size_t n_prepared_roads() const { return prepared_.size(); }
+  // N_ct of term t for case c (1 when the term is not normalised; NaN when t does not apply to c).
+  double normaliser(std::size_t case_index, std::size_t term_index) const;
+
+  // The modified vehicle at x (throws InvalidDesign when a characteristic cannot be built).
+  model::Vehicle VehicleAt(std::span<const double> x) const;
+  // The full account of one design; never throws for a failed design.
+  StudyEvaluation EvaluateStudy(std::span<const double> x) const;
+
+ protected:
+  optimisers::Evaluation DoEvaluate(std::span<const double> x) const override;
+
+ private:
+  struct Outcome;
+  Outcome Run(std::span<const double> x) const;
+
+  Study study_;
+  std::vector<Target> targets_;
+  std::vector<optimisers::Variable> variables_;
+  std::vector<optimisers::ConstraintInfo> constraint_info_;
+  struct ConstraintTerm {
+    std::size_t constraint_index;  // into study_.constraints
+    std::size_t case_index;
+    bool upper;  // true: C <= bound, false: C >= bound
+    double bound;
+  };
+  std::vector<ConstraintTerm> constraint_terms_;
+  std::vector<std::string> criterion_names_;
+  std::vector<std::unique_ptr<model::PreparedRoad>> prepared_;  // by study_.roads index
+  std::vector<std::vector<double>> normalisers_;                // [case][term]
+  std::size_t n_residuals_ = 0;
+};
+
+// One evaluation of a study at x (default: its initial design) for the command line.
+StudyEvaluation EvaluateStudy(const Study& study, std::span<const double> x);
+
+}  // namespace vsopt::studies
