@@ -1,0 +1,122 @@
+// Cost of a study evaluation against the simulations it is made of, and of a finite-difference
+// gradient through the harness (threads 1 and 2) against one simulation. Each benchmark checks
+// its result after the timed loop (STYLE.md 9).
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+#include <filesystem>
+#include <stdexcept>
+
+#include "model/criteria.hpp"
+#include "model/simulation.hpp"
+#include "optimisers/harness.hpp"
+#include "studies/study.hpp"
+#include "studies/study_objective.hpp"
+
+namespace vsopt::studies {
+namespace {
+
+const std::filesystem::path kThesis = std::filesystem::path(VSOPT_SOURCE_DIR) / "studies/thesis";
+const std::vector<double> kDesign = {1.2, 0.8};  // damper_bump, damper_rebound
+
+const StudyObjective& AllRoads() {
+  static const StudyObjective objective(LoadStudy(kThesis / "damper_all_roads.toml"));
+  return objective;
+}
+const StudyObjective& Ditch() {
+  static const StudyObjective objective(LoadStudy(kThesis / "damper_ditch_bump.toml"));
+  return objective;
+}
+
+void Check(bool ok, const char* what) {
+  if (!ok) throw std::runtime_error(what);
+}
+
+// Study evaluation of damper_all_roads at one design: targets, three simulations, criteria,
+// objective bookkeeping.
+void BM_AllRoadsStudyEvaluation(benchmark::State& state) {
+  const StudyObjective& objective = AllRoads();
+  optimisers::Evaluation e;
+  for (auto _ : state) {
+    e = objective.Evaluate(kDesign);
+    benchmark::DoNotOptimize(e.value);
+  }
+  Check(e.ok && std::isfinite(e.value) && e.value > 0.0, "all-roads evaluation failed");
+}
+BENCHMARK(BM_AllRoadsStudyEvaluation)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The same three simulations and criteria called directly on the modified vehicle (made once).
+void BM_AllRoadsThreeSimulations(benchmark::State& state) {
+  const StudyObjective& objective = AllRoads();
+  const model::Vehicle vehicle = objective.VehicleAt(kDesign);
+  double wk_sum = 0.0;
+  for (auto _ : state) {
+    wk_sum = 0.0;
+    for (std::size_t i = 0; i < objective.cases().size(); ++i) {
+      const StudyCase& c = objective.cases()[i];
+      model::SimulationOptions options;
+      options.dt_s = objective.study().dt_s;
+      options.output_every = objective.study().output_every;
+      options.duration_s = c.duration_s;
+      const model::Criteria criteria =
+          model::ComputeCriteria(model::Simulate(vehicle, objective.prepared_road(i),
+                                                 model::KmhToMps(c.speed_kmh), options),
+                                 c.window);
+      wk_sum += criteria.Get("wk_rms_driver_acceleration") / objective.normaliser(i, 0);
+    }
+    benchmark::DoNotOptimize(wk_sum);
+  }
+  const optimisers::Evaluation e = objective.Evaluate(kDesign);
+  Check(e.ok && std::abs(e.value - wk_sum) <= 1e-12 * e.value, "direct sum differs from study");
+}
+BENCHMARK(BM_AllRoadsThreeSimulations)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// One simulation of the 2-variable ditch-bump study (its only case).
+void BM_DitchOneSimulation(benchmark::State& state) {
+  const StudyObjective& objective = Ditch();
+  const model::Vehicle vehicle = objective.VehicleAt(kDesign);
+  const StudyCase& c = objective.cases()[0];
+  model::SimulationOptions options;
+  options.dt_s = objective.study().dt_s;
+  std::size_t samples = 0;
+  for (auto _ : state) {
+    const model::Response r =
+        model::Simulate(vehicle, objective.prepared_road(0), model::KmhToMps(c.speed_kmh), options);
+    samples = r.samples();
+    benchmark::DoNotOptimize(samples);
+  }
+  Check(samples > 0, "no samples");
+}
+BENCHMARK(BM_DitchOneSimulation)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// A forward-difference gradient of the ditch-bump study through the harness: the base point and
+// one probe per variable (3 evaluations), probes in parallel with threads = 2. The cache is off,
+// so every iteration simulates.
+void BM_DitchForwardGradientThroughHarness(benchmark::State& state) {
+  const StudyObjective& objective = Ditch();
+  optimisers::HarnessOptions options = HarnessOptionsFor(objective.study());
+  options.fd_scheme = optimisers::FiniteDifferenceScheme::kForward;
+  options.threads = static_cast<int>(state.range(0));
+  options.cache = false;
+  Eigen::VectorXd x(2);
+  x << kDesign[0], kDesign[1];
+  optimisers::PointGradients g;
+  long evaluations = 0;
+  for (auto _ : state) {
+    optimisers::Harness harness(objective, options);
+    const optimisers::PointValues p = harness.EvaluateWithGradient(x, &g);
+    benchmark::DoNotOptimize(p.f);
+    evaluations = harness.n_evaluations();
+  }
+  Check(evaluations == 3 && g.df.size() == 2 && std::isfinite(g.df[0]) && std::isfinite(g.df[1]),
+        "gradient");
+  state.counters["evaluations"] = static_cast<double>(evaluations);
+}
+BENCHMARK(BM_DitchForwardGradientThroughHarness)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+}  // namespace vsopt::studies

@@ -1,0 +1,307 @@
+// StudyObjective against direct simulations of vehicles modified by hand.
+#include "studies/study_objective.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <string>
+
+#include "model/road_file.hpp"
+#include "model/vehicle_file.hpp"
+#include "optimisers/harness.hpp"
+
+namespace vsopt::studies {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::filesystem::path kSource(VSOPT_SOURCE_DIR);
+const std::filesystem::path kThesis = kSource / "studies/thesis";
+// The ditch is 20 m in: the front axle reaches it after 3.6 s at 20 km/h and 4.8 s at 15 km/h,
+// the rear axle 4.2 m later; the runs stop soon after (5 s and 7 s).
+constexpr double kDt = 0.002;  // s; coarser than the thesis studies to keep tests fast
+
+// Two cases on the ditch bump (short runs), the damper branches as variables, and whatever
+// objective and constraint tables the test adds.
+std::string StudyText(const std::string& extra, const std::string& case_extra = "") {
+  return R"(
+name = "t"
+vehicle = "../../model/vehicles/apc6x6.toml"
+dt = 0.002
+[[cases]]
+name = "ditch-20"
+road = "../../model/roads/ditch_bump.toml"
+speed_kmh = 20.0
+weight = 1.0
+duration_s = 5.0
+)" + case_extra +
+         R"(
+[[cases]]
+name = "ditch-15"
+road = "../../model/roads/ditch_bump.toml"
+speed_kmh = 15.0
+weight = 0.5
+duration_s = 7.0
+)" + case_extra +
+         R"(
+[[variables]]
+name = "damper_bump"
+target = "axles[*].damper.bump_scale"
+lower = 0.1
+upper = 3.0
+initial = 1.0
+[[variables]]
+name = "damper_rebound"
+target = "axles[*].damper.rebound_scale"
+lower = 0.1
+upper = 3.0
+initial = 1.0
+)" + extra;
+}
+
+const std::string kWk = R"(
+[[objective]]
+criterion = "wk_rms_driver_acceleration"
+weight = 2.0
+)";
+
+Study Parse(const std::string& text) { return ParseStudy(text, "t.toml", kThesis); }
+
+// The apc6x6 with its damper branches scaled by hand (its damper has a point at 0 velocity).
+model::Vehicle HandModified(double bump, double rebound) {
+  model::Vehicle v = model::LoadVehicle(kSource / "model/vehicles/apc6x6.toml");
+  for (auto& a : v.axles) {
+    std::vector<double> y = a.damper.y();
+    for (std::size_t i = 0; i < y.size(); ++i) {
+      if (a.damper.x()[i] > 0) y[i] *= bump;
+      if (a.damper.x()[i] < 0) y[i] *= rebound;
+    }
+    a.damper = model::Characteristic(a.damper.x(), y);
+  }
+  return v;
+}
+
+model::Criteria Direct(double bump, double rebound, double speed_kmh, double duration_s,
+                       model::CriteriaWindow window = {}) {
+  const model::Vehicle v = HandModified(bump, rebound);
+  const model::RoadProfile road = model::LoadRoad(kSource / "model/roads/ditch_bump.toml");
+  model::SimulationOptions options;
+  options.dt_s = kDt;
+  options.duration_s = duration_s;
+  return model::ComputeCriteria(model::Simulate(v, road, model::KmhToMps(speed_kmh), options),
+                                window);
+}
+
+TEST(StudyObjective, EqualsTheCriteriaOfADirectSimulation) {
+  const StudyObjective objective(Parse(StudyText(kWk)));
+  const std::vector<double> x = {1.4, 0.7};
+  const optimisers::Evaluation e = objective.Evaluate(x);
+  ASSERT_TRUE(e.ok) << e.failure_reason;
+  const model::Criteria fast = Direct(1.4, 0.7, 20.0, 5.0);
+  const model::Criteria slow = Direct(1.4, 0.7, 15.0, 7.0);
+  const double wk20 = fast.Get("wk_rms_driver_acceleration");
+  const double wk15 = slow.Get("wk_rms_driver_acceleration");
+  // Case weights 1 and 0.5, term weight 2.
+  EXPECT_NEAR(e.value, 2.0 * wk20 + 0.5 * 2.0 * wk15, 1e-12 * e.value);
+  // Every criterion of every case, named "<case>/<criterion>".
+  ASSERT_EQ(objective.criterion_names().size(), fast.names.size() * 2);
+  for (std::size_t k = 0; k < fast.names.size(); ++k) {
+    EXPECT_EQ(objective.criterion_names()[k], "ditch-20/" + fast.names[k]);
+    EXPECT_EQ(objective.criterion_names()[fast.names.size() + k], "ditch-15/" + slow.names[k]);
+    EXPECT_NEAR(e.criteria[k], fast.values[k], 1e-12 * std::abs(fast.values[k]) + 1e-300);
+    EXPECT_NEAR(e.criteria[fast.names.size() + k], slow.values[k],
+                1e-12 * std::abs(slow.values[k]) + 1e-300);
+  }
+  // The design matters: the initial design gives another value.
+  const optimisers::Evaluation e0 = objective.Evaluate(objective.initial());
+  ASSERT_TRUE(e0.ok);
+  EXPECT_GT(std::abs(e0.value - e.value), 1e-6 * e.value);
+  EXPECT_EQ(objective.thread_safety(), optimisers::ThreadSafety::kConcurrent);
+  EXPECT_EQ(objective.name(), "t");
+  EXPECT_EQ(objective.dimension(), 2u);
+  EXPECT_EQ(objective.variables()[1].name, "damper_rebound");
+}
+
+TEST(StudyObjective, PreparesEachRoadOnceAndSharesIt) {
+  const StudyObjective objective(Parse(StudyText(kWk)));
+  // Two cases on one road file: one prepared road, the same object for both, across evaluations.
+  EXPECT_EQ(objective.n_prepared_roads(), 1u);
+  const model::PreparedRoad* road = &objective.prepared_road(0);
+  EXPECT_EQ(&objective.prepared_road(1), road);
+  ASSERT_TRUE(objective.Evaluate(std::vector<double>{1.0, 1.0}).ok);
+  EXPECT_EQ(&objective.prepared_road(0), road);
+  EXPECT_EQ(objective.n_prepared_roads(), 1u);
+}
+
+TEST(StudyObjective, NormalisesByTheInitialDesign) {
+  const StudyObjective objective(Parse(StudyText(R"(
+[[objective]]
+criterion = "wk_rms_driver_acceleration"
+normalise = true
+[[objective]]
+criterion = "max_tyre_force"
+weight = 1e-6
+case = "ditch-15"
+)")));
+  const double wk20 = Direct(1.0, 1.0, 20.0, 5.0).Get("wk_rms_driver_acceleration");
+  const model::Criteria slow0 = Direct(1.0, 1.0, 15.0, 7.0);
+  EXPECT_NEAR(objective.normaliser(0, 0), wk20, 1e-12 * wk20);
+  EXPECT_NEAR(objective.normaliser(1, 0), slow0.Get("wk_rms_driver_acceleration"), 1e-12);
+  EXPECT_EQ(objective.normaliser(1, 1), 1.0);           // not normalised
+  EXPECT_TRUE(std::isnan(objective.normaliser(0, 1)));  // the term is for ditch-15 only
+  const double tyre0 = slow0.Get("max_tyre_force");
+  // At the initial design each normalised term is exactly 1.
+  const optimisers::Evaluation e0 = objective.Evaluate(objective.initial());
+  ASSERT_TRUE(e0.ok);
+  EXPECT_NEAR(e0.value, 1.0 + 0.5 * 1.0 + 0.5 * 1e-6 * tyre0, 1e-12 * e0.value);
+  // Elsewhere, the ratio to the initial value.
+  const model::Criteria fast = Direct(0.5, 2.0, 20.0, 5.0);
+  const model::Criteria slow = Direct(0.5, 2.0, 15.0, 7.0);
+  const optimisers::Evaluation e = objective.Evaluate(std::vector<double>{0.5, 2.0});
+  ASSERT_TRUE(e.ok);
+  const double expected =
+      fast.Get("wk_rms_driver_acceleration") / wk20 +
+      0.5 * (slow.Get("wk_rms_driver_acceleration") / slow0.Get("wk_rms_driver_acceleration") +
+             1e-6 * slow.Get("max_tyre_force"));
+  EXPECT_NEAR(e.value, expected, 1e-12 * expected);
+  // Residuals: one per (case, term that applies), squares summing to the objective.
+  ASSERT_EQ(objective.n_residuals(), 3u);
+  ASSERT_EQ(e.residuals.size(), 3u);
+  double sum = 0.0;
+  for (double r : e.residuals) sum += r * r;
+  EXPECT_NEAR(sum, e.value, 1e-12 * e.value);
+}
+
+TEST(StudyObjective, NegativeWeightsHaveNoResiduals) {
+  const StudyObjective objective(Parse(StudyText(kWk + R"(
+[[objective]]
+criterion = "max_tyre_force"
+weight = -1e-6
+)")));
+  EXPECT_EQ(objective.n_residuals(), 0u);
+  EXPECT_TRUE(objective.Evaluate(objective.initial()).residuals.empty());
+}
+
+TEST(StudyObjective, NormalisingAZeroCriterionIsRefused) {
+  // On level road before the ditch (the first 3 s) nothing lifts off: the fraction is 0.
+  try {
+    StudyObjective objective(Parse(StudyText(R"(
+[[objective]]
+criterion = "tyre_lift_off_fraction"
+normalise = true
+)",
+                                             "window_end_s = 3.0\n")));
+    ADD_FAILURE() << "normalised by zero";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "t.toml");
+    EXPECT_EQ(e.key(), "objective[1].normalise");
+  }
+}
+
+TEST(StudyObjective, ConstraintValuesAndNames) {
+  const StudyObjective objective(Parse(StudyText(kWk + R"(
+[[constraints]]
+criterion = "max_tyre_force"
+upper = 1.5e5
+[[constraints]]
+criterion = "max_suspension_compression"
+lower = 0.01
+upper = 0.2
+case = "ditch-15"
+)")));
+  std::vector<std::string> names;
+  for (const auto& c : objective.constraints()) {
+    names.push_back(c.name);
+    EXPECT_EQ(c.kind, optimisers::ConstraintKind::kInequality);
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"ditch-20/max_tyre_force<=150000",
+                                             "ditch-15/max_tyre_force<=150000",
+                                             "ditch-15/max_suspension_compression<=0.2",
+                                             "ditch-15/max_suspension_compression>=0.01"}));
+  const optimisers::Evaluation e = objective.Evaluate(std::vector<double>{0.8, 1.2});
+  ASSERT_TRUE(e.ok);
+  const model::Criteria fast = Direct(0.8, 1.2, 20.0, 5.0);
+  const model::Criteria slow = Direct(0.8, 1.2, 15.0, 7.0);
+  ASSERT_EQ(e.constraints.size(), 4u);
+  EXPECT_NEAR(e.constraints[0], fast.Get("max_tyre_force") / 1.5e5 - 1.0, 1e-12);
+  EXPECT_NEAR(e.constraints[1], slow.Get("max_tyre_force") / 1.5e5 - 1.0, 1e-12);
+  const double c = slow.Get("max_suspension_compression");
+  EXPECT_NEAR(e.constraints[2], c / 0.2 - 1.0, 1e-12);
+  EXPECT_NEAR(e.constraints[3], (0.01 - c) / 0.01, 1e-10);
+  // The command-line view carries the same numbers by name.
+  const StudyEvaluation s = objective.EvaluateStudy(std::vector<double>{0.8, 1.2});
+  ASSERT_TRUE(s.ok);
+  EXPECT_EQ(s.constraint_names, names);
+  EXPECT_EQ(s.constraints, e.constraints);
+  EXPECT_EQ(s.objective, e.value);
+  ASSERT_EQ(s.cases.size(), 2u);
+  EXPECT_EQ(s.cases[1].name, "ditch-15");
+  EXPECT_EQ(s.cases[1].criteria.names, slow.names);
+  EXPECT_NEAR(s.cases[1].criteria.Get("max_suspension_compression"), c, 1e-15);
+}
+
+TEST(StudyObjective, CriteriaOverTheStudyWindow) {
+  const StudyObjective windowed(
+      Parse(StudyText(kWk, "window_start_s = 3.0\nwindow_end_s = 4.5\n")));
+  const optimisers::Evaluation e = windowed.Evaluate(windowed.initial());
+  ASSERT_TRUE(e.ok);
+  const double wk20 = Direct(1.0, 1.0, 20.0, 5.0, {3.0, 4.5}).Get("wk_rms_driver_acceleration");
+  const double wk15 = Direct(1.0, 1.0, 15.0, 7.0, {3.0, 4.5}).Get("wk_rms_driver_acceleration");
+  EXPECT_NEAR(e.value, 2.0 * wk20 + 0.5 * 2.0 * wk15, 1e-12 * e.value);
+  // The whole run differs (the level lead-in dilutes the r.m.s.).
+  const double whole = Direct(1.0, 1.0, 20.0, 5.0).Get("wk_rms_driver_acceleration");
+  EXPECT_GT(wk20, 1.1 * whole);
+}
+
+TEST(StudyObjective, InvalidDesignIsAFailedEvaluationAndThePenaltyRunGoesOn) {
+  // A damper breakpoint as the variable: below 0 N (pushes with the motion in bump) or above the
+  // next point's 5.4 kN (a falling force) the design is invalid.
+  std::string text = StudyText(kWk);
+  text.replace(text.find("axles[*].damper.bump_scale"), 26, "axles[*].damper.force[5]");
+  text.replace(text.find("lower = 0.1"), 11, "lower = -5000");
+  text.replace(text.find("upper = 3.0"), 11, "upper = 8000");
+  text.replace(text.find("initial = 1.0"), 13, "initial = 2400");
+  const StudyObjective objective(Parse(text));
+  const optimisers::Evaluation bad = objective.Evaluate(std::vector<double>{-100.0, 1.0});
+  EXPECT_FALSE(bad.ok);
+  EXPECT_THAT(bad.failure_reason, HasSubstr("invalid design"));
+  EXPECT_THAT(bad.failure_reason, HasSubstr("axles[1].damper.force"));
+  const StudyEvaluation s = objective.EvaluateStudy(std::vector<double>{6000.0, 1.0});
+  EXPECT_FALSE(s.ok);
+  EXPECT_THAT(s.failure_reason, HasSubstr("decreases"));
+  EXPECT_TRUE(s.cases.empty());
+
+  optimisers::HarnessOptions options;
+  options.failure_policy = optimisers::FailurePolicy::kPenalty;
+  options.failure_penalty = 1e10;
+  options.threads = 1;
+  optimisers::Harness harness(objective, options);
+  Eigen::VectorXd x(2);
+  x << -100.0, 1.0;
+  const optimisers::PointValues p_bad = harness.Evaluate(x);
+  EXPECT_FALSE(p_bad.ok);
+  EXPECT_EQ(p_bad.f, 1e10);
+  x << 2400.0, 1.0;
+  const optimisers::PointValues p_good = harness.Evaluate(x);
+  EXPECT_TRUE(p_good.ok);
+  EXPECT_LT(p_good.f, 100.0);
+  EXPECT_EQ(harness.n_evaluations(), 2);
+  EXPECT_EQ(harness.n_failed_evaluations(), 1);
+  ASSERT_EQ(harness.history().rows.size(), 2u);
+  EXPECT_THAT(harness.history().rows[0].failure_reason, HasSubstr("axles[1].damper.force"));
+  ASSERT_TRUE(harness.has_best());
+  EXPECT_EQ(harness.best().index, 1);
+}
+
+TEST(StudyObjective, EvaluateStudyFreeFunctionAtTheInitialDesign) {
+  const Study study = Parse(StudyText(kWk));
+  const StudyEvaluation s = EvaluateStudy(study, study.initial());
+  ASSERT_TRUE(s.ok) << s.failure_reason;
+  const double wk20 = Direct(1.0, 1.0, 20.0, 5.0).Get("wk_rms_driver_acceleration");
+  EXPECT_NEAR(s.cases[0].criteria.Get("wk_rms_driver_acceleration"), wk20, 1e-12 * wk20);
+}
+
+}  // namespace
+}  // namespace vsopt::studies

@@ -1,0 +1,355 @@
+// The study-file reader: what it accepts, and one test per kind of bad input, each asserting the
+// file and the key the error names.
+#include "studies/study.hpp"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+namespace vsopt::studies {
+namespace {
+
+using ::testing::HasSubstr;
+
+const std::filesystem::path kThesis = std::filesystem::path(VSOPT_SOURCE_DIR) / "studies/thesis";
+constexpr const char* kFile = "test_study.toml";
+
+// A small valid study; the tests below edit one thing each.
+const std::string kHeader = R"(
+name = "test"
+vehicle = "../../model/vehicles/apc6x6.toml"
+dt = 0.001
+)";
+const std::string kCase = R"(
+[[cases]]
+name = "ditch-20"
+road = "../../model/roads/ditch_bump.toml"
+speed_kmh = 20.0
+weight = 1.0
+)";
+const std::string kVariable = R"(
+[[variables]]
+name = "damper_bump"
+target = "axles[*].damper.bump_scale"
+lower = 0.1
+upper = 3.0
+initial = 1.0
+)";
+const std::string kObjective = R"(
+[[objective]]
+criterion = "wk_rms_driver_acceleration"
+weight = 1.0
+)";
+
+Study Parse(const std::string& text) { return ParseStudy(text, kFile, kThesis); }
+
+// Parsing `text` throws an InputError naming `file` and `key`; returns its reason.
+std::string ErrorOf(const std::string& text, const std::string& key,
+                    const std::string& file = kFile) {
+  try {
+    Parse(text);
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), file) << e.what();
+    EXPECT_EQ(e.key(), key) << e.what();
+    return e.reason();
+  }
+  ADD_FAILURE() << "accepted:\n" << text;
+  return "";
+}
+
+TEST(StudyFile, ReadsTheInterfaceExampleAndOptionalKeys) {
+  const Study s = Parse(kHeader + R"(
+description = "a test"
+[criteria]
+window_start_s = 0.5
+[gradient]
+scheme = "central"
+step = 0.02
+)" + kCase + R"(
+[[cases]]
+name = "ditch-10"
+road = "../../model/roads/ditch_bump.toml"
+speed_kmh = 10
+window_end_s = 4.0
+duration_s = 5.0
+)" + kVariable + R"(
+[[variables]]
+name = "spring"
+target = "axles[2].spring.scale"
+lower = 0.5
+upper = 2.0
+initial = 1.0
+fd_step = 0.005
+)" + kObjective + R"(
+[[objective]]
+criterion = "vdv_driver"
+weight = 0.5
+case = "ditch-10"
+normalise = true
+[[constraints]]
+criterion = "max_tyre_force"
+upper = 1.5e5
+[[constraints]]
+criterion = "tyre_lift_off_fraction"
+upper = 0.1
+lower = 0.0
+case = "ditch-20"
+)");
+  EXPECT_EQ(s.name, "test");
+  EXPECT_EQ(s.description, "a test");
+  EXPECT_EQ(s.file, kFile);
+  EXPECT_EQ(s.vehicle.axles.size(), 3u);
+  EXPECT_DOUBLE_EQ(s.dt_s, 0.001);
+  ASSERT_EQ(s.cases.size(), 2u);
+  EXPECT_EQ(s.cases[0].name, "ditch-20");
+  EXPECT_DOUBLE_EQ(s.cases[0].window.start_s, 0.5);  // from [criteria]
+  EXPECT_TRUE(std::isinf(s.cases[0].window.end_s));
+  EXPECT_DOUBLE_EQ(s.cases[1].speed_kmh, 10.0);  // an integer is accepted as a number
+  EXPECT_DOUBLE_EQ(s.cases[1].weight, 1.0);      // default
+  EXPECT_DOUBLE_EQ(s.cases[1].window.start_s, 0.5);
+  EXPECT_DOUBLE_EQ(s.cases[1].window.end_s, 4.0);
+  EXPECT_EQ(s.cases[1].duration_s, 5.0);
+  // One road file, read once, shared by both cases.
+  EXPECT_EQ(s.roads.size(), 1u);
+  EXPECT_EQ(s.cases[0].road_index, 0u);
+  EXPECT_EQ(s.cases[1].road_index, 0u);
+  ASSERT_EQ(s.variables.size(), 2u);
+  EXPECT_EQ(s.variables[0].target.parameter, TargetParameter::kDamperBumpScale);
+  EXPECT_DOUBLE_EQ(s.variables[0].variable.fd_step, 0.02);  // [gradient] step
+  EXPECT_DOUBLE_EQ(s.variables[1].variable.fd_step, 0.005);
+  EXPECT_EQ(s.variables[1].target.axle, 2);
+  EXPECT_EQ(s.gradient.scheme, optimisers::FiniteDifferenceScheme::kCentral);
+  EXPECT_EQ(HarnessOptionsFor(s).fd_scheme, optimisers::FiniteDifferenceScheme::kCentral);
+  ASSERT_EQ(s.objective.size(), 2u);
+  EXPECT_FALSE(s.objective[0].case_name.has_value());
+  EXPECT_FALSE(s.objective[0].normalise);
+  EXPECT_EQ(s.objective[1].case_name, "ditch-10");
+  EXPECT_TRUE(s.objective[1].normalise);
+  ASSERT_EQ(s.constraints.size(), 2u);
+  EXPECT_EQ(s.constraints[0].upper, 1.5e5);
+  EXPECT_FALSE(s.constraints[0].lower.has_value());
+  EXPECT_EQ(s.constraints[1].lower, 0.0);
+  EXPECT_EQ(s.initial(), (std::vector<double>{1.0, 1.0}));
+}
+
+TEST(StudyFile, ShippedThesisStudiesLoad) {
+  for (const char* name :
+       {"damper_dirt_road", "damper_belgian_paving", "damper_ditch_bump", "damper_all_roads"}) {
+    const Study s = LoadStudy(kThesis / (std::string(name) + ".toml"));
+    ASSERT_EQ(s.variables.size(), 2u) << name;
+    EXPECT_EQ(s.variables[0].target.parameter, TargetParameter::kDamperBumpScale);
+    EXPECT_EQ(s.variables[1].target.parameter, TargetParameter::kDamperReboundScale);
+    EXPECT_EQ(s.objective.at(0).criterion, "wk_rms_driver_acceleration");
+  }
+  const Study all = LoadStudy(kThesis / "damper_all_roads.toml");
+  ASSERT_EQ(all.cases.size(), 3u);
+  EXPECT_DOUBLE_EQ(all.cases[0].speed_kmh, 40.0);
+  EXPECT_DOUBLE_EQ(all.cases[1].speed_kmh, 30.0);
+  EXPECT_DOUBLE_EQ(all.cases[2].speed_kmh, 20.0);
+  EXPECT_EQ(all.roads.size(), 3u);
+}
+
+TEST(StudyFileError, MissingKey) {
+  EXPECT_EQ(
+      ErrorOf(R"(vehicle = "../../model/vehicles/apc6x6.toml")" + kCase + kVariable + kObjective,
+              "name"),
+      "missing");
+  std::string no_speed = kCase;
+  no_speed.replace(no_speed.find("speed_kmh = 20.0"), 16, "");
+  EXPECT_EQ(ErrorOf(kHeader + no_speed + kVariable + kObjective, "cases[1].speed_kmh"), "missing");
+  std::string no_upper = kVariable;
+  no_upper.replace(no_upper.find("upper = 3.0"), 11, "");
+  EXPECT_EQ(ErrorOf(kHeader + kCase + no_upper + kObjective, "variables[1].upper"), "missing");
+}
+
+TEST(StudyFileError, WrongType) {
+  std::string c = kCase;
+  c.replace(c.find("20.0"), 4, "\"fast\"");
+  EXPECT_THAT(ErrorOf(kHeader + c + kVariable + kObjective, "cases[1].speed_kmh"),
+              HasSubstr("must be a number, got a string"));
+  EXPECT_THAT(ErrorOf(kHeader + "[cases]\nname = \"x\"\n" + kVariable + kObjective, "cases"),
+              HasSubstr("array of tables"));
+  EXPECT_THAT(ErrorOf(kHeader + kCase + kVariable + kObjective + "normalise = 1\n",
+                      "objective[1].normalise"),
+              HasSubstr("true or false"));
+}
+
+TEST(StudyFileError, UnknownKey) {
+  EXPECT_EQ(ErrorOf("nmae = \"x\"\n" + kHeader + kCase + kVariable + kObjective, "nmae"),
+            "unknown key");
+  EXPECT_EQ(ErrorOf(kHeader + kCase + kVariable + "fd_stepp = 0.1\n" + kObjective,
+                    "variables[1].fd_stepp"),
+            "unknown key");
+  EXPECT_EQ(ErrorOf(kHeader + "[gradient]\nshceme = \"central\"\n" + kCase + kVariable + kObjective,
+                    "gradient.shceme"),
+            "unknown key");
+}
+
+TEST(StudyFileError, UnknownTarget) {
+  std::string v = kVariable;
+  v.replace(v.find("damper.bump_scale"), 17, "damper.squish");
+  EXPECT_THAT(ErrorOf(kHeader + kCase + v + kObjective, "variables[1].target"),
+              HasSubstr("unknown target \"axles[*].damper.squish\""));
+  // A target the vehicle cannot take (three axles).
+  v = kVariable;
+  v.replace(v.find("axles[*]"), 8, "axles[4]");
+  EXPECT_THAT(ErrorOf(kHeader + kCase + v + kObjective, "variables[1].target"),
+              HasSubstr("has 3 axles"));
+}
+
+TEST(StudyFileError, UnknownCriterion) {
+  std::string o = kObjective;
+  o.replace(o.find("wk_rms"), 6, "xx_rms");
+  EXPECT_THAT(ErrorOf(kHeader + kCase + kVariable + o, "objective[1].criterion"),
+              HasSubstr("unknown criterion \"xx_rms_driver_acceleration\""));
+  EXPECT_THAT(ErrorOf(kHeader + kCase + kVariable + kObjective +
+                          "[[constraints]]\ncriterion = \"max_tire_force\"\nupper = 1.0\n",
+                      "constraints[1].criterion"),
+              HasSubstr("unknown criterion"));
+}
+
+TEST(StudyFileError, BoundsOutOfOrder) {
+  std::string v = kVariable;
+  v.replace(v.find("lower = 0.1"), 11, "lower = 3.0");
+  EXPECT_THAT(ErrorOf(kHeader + kCase + v + kObjective, "variables[1].upper"),
+              HasSubstr("greater than lower"));
+  EXPECT_THAT(ErrorOf(kHeader + kCase + kVariable + kObjective +
+                          "[[constraints]]\ncriterion = \"max_tyre_force\"\nupper = 1.0\n"
+                          "lower = 2.0\n",
+                      "constraints[1].upper"),
+              HasSubstr("greater than lower"));
+  EXPECT_THAT(ErrorOf(kHeader + kCase + kVariable + kObjective +
+                          "[[constraints]]\ncriterion = \"max_tyre_force\"\n",
+                      "constraints[1].upper"),
+              HasSubstr("upper and/or lower"));
+}
+
+TEST(StudyFileError, InitialOutsideBounds) {
+  std::string v = kVariable;
+  v.replace(v.find("initial = 1.0"), 13, "initial = 3.5");
+  EXPECT_THAT(ErrorOf(kHeader + kCase + v + kObjective, "variables[1].initial"),
+              HasSubstr("outside [lower, upper]"));
+}
+
+TEST(StudyFileError, InvalidInitialDesign) {
+  std::string v = kVariable;
+  v.replace(v.find("damper.bump_scale"), 17, "damper.force[5]");
+  v.replace(v.find("lower = 0.1"), 11, "lower = -5000");
+  v.replace(v.find("upper = 3.0"), 11, "upper = 5000");
+  v.replace(v.find("initial = 1.0"), 13, "initial = -100");
+  EXPECT_THAT(ErrorOf(kHeader + kCase + v + kObjective, "variables"),
+              HasSubstr("axles[1].damper.force"));
+}
+
+TEST(StudyFileError, NonPositiveNumbers) {
+  std::string c = kCase;
+  c.replace(c.find("20.0"), 4, "0.0");
+  EXPECT_THAT(ErrorOf(kHeader + c + kVariable + kObjective, "cases[1].speed_kmh"),
+              HasSubstr("positive"));
+  c = kCase;
+  c.replace(c.find("20.0"), 4, "-20");
+  EXPECT_THAT(ErrorOf(kHeader + c + kVariable + kObjective, "cases[1].speed_kmh"),
+              HasSubstr("positive"));
+  std::string h = kHeader;
+  h.replace(h.find("0.001"), 5, "0");
+  EXPECT_THAT(ErrorOf(h + kCase + kVariable + kObjective, "dt"), HasSubstr("positive"));
+  EXPECT_THAT(
+      ErrorOf(kHeader + kCase + kVariable + "fd_step = 0\n" + kObjective, "variables[1].fd_step"),
+      HasSubstr("positive"));
+  c = kCase;
+  c.replace(c.find("weight = 1.0"), 12, "weight = 0.0");
+  EXPECT_THAT(ErrorOf(kHeader + c + kVariable + kObjective, "cases"), HasSubstr("sum to zero"));
+}
+
+TEST(StudyFileError, NothingToDo) {
+  EXPECT_THAT(ErrorOf(kHeader + kVariable + kObjective, "cases"), HasSubstr("at least one"));
+  EXPECT_THAT(ErrorOf(kHeader + kCase + kObjective, "variables"), HasSubstr("at least one"));
+  EXPECT_THAT(ErrorOf(kHeader + kCase + kVariable, "objective"), HasSubstr("at least one"));
+}
+
+TEST(StudyFileError, DuplicateNames) {
+  EXPECT_THAT(ErrorOf(kHeader + kCase + kCase + kVariable + kObjective, "cases[2].name"),
+              HasSubstr("duplicate case name \"ditch-20\""));
+  std::string v2 = kVariable;
+  v2.replace(v2.find("damper.bump_scale"), 17, "damper.rebound_scale");
+  EXPECT_THAT(ErrorOf(kHeader + kCase + kVariable + v2 + kObjective, "variables[2].name"),
+              HasSubstr("duplicate variable name"));
+  // Two variables on one parameter.
+  std::string v3 = kVariable;
+  v3.replace(v3.find("damper_bump"), 11, "other");
+  v3.replace(v3.find("axles[*]"), 8, "axles[2]");
+  EXPECT_THAT(ErrorOf(kHeader + kCase + kVariable + v3 + kObjective, "variables[2].target"),
+              HasSubstr("same parameter"));
+}
+
+TEST(StudyFileError, BadWindow) {
+  EXPECT_THAT(ErrorOf(kHeader + kCase + "window_start_s = 3.0\nwindow_end_s = 2.0\n" + kVariable +
+                          kObjective,
+                      "cases[1].window_end_s"),
+              HasSubstr("must end after it starts"));
+  EXPECT_THAT(
+      ErrorOf(kHeader + "[criteria]\nwindow_start_s = -1.0\n" + kCase + kVariable + kObjective,
+              "criteria.window_start_s"),
+      HasSubstr(">= 0"));
+}
+
+TEST(StudyFileError, BadChoices) {
+  EXPECT_THAT(
+      ErrorOf(kHeader + "[gradient]\nscheme = \"backward\"\n" + kCase + kVariable + kObjective,
+              "gradient.scheme"),
+      HasSubstr("\"forward\" or \"central\""));
+  EXPECT_THAT(ErrorOf(kHeader + kCase + kVariable + kObjective + "case = \"dirt-40\"\n",
+                      "objective[1].case"),
+              HasSubstr("no case named \"dirt-40\""));
+}
+
+TEST(StudyFileError, TomlSyntax) {
+  const std::string reason = ErrorOf(kHeader + "[[cases]\n", "line 5");
+  EXPECT_FALSE(reason.empty());
+}
+
+TEST(StudyFileError, VehicleAndRoadErrorsNameTheirOwnFile) {
+  std::string h = kHeader;
+  h.replace(h.find("apc6x6.toml"), 11, "no_such_vehicle.toml");
+  try {
+    Parse(h + kCase + kVariable + kObjective);
+    ADD_FAILURE() << "accepted a missing vehicle file";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.file(), HasSubstr("no_such_vehicle.toml"));
+  }
+  std::string c = kCase;
+  c.replace(c.find("ditch_bump.toml"), 15, "no_such_road.toml");
+  try {
+    Parse(kHeader + c + kVariable + kObjective);
+    ADD_FAILURE() << "accepted a missing road file";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.file(), HasSubstr("no_such_road.toml"));
+  }
+  // A bad road file (a key of the wrong type) is refused naming that file.
+  const auto dir = std::filesystem::temp_directory_path() / "vsopt_study_test";
+  std::filesystem::create_directories(dir);
+  { std::ofstream(dir / "bad_road.toml") << "type = 5\n"; }
+  c = kCase;
+  c.replace(c.find("../../model/roads/ditch_bump.toml"), 33, (dir / "bad_road.toml").string());
+  try {
+    Parse(kHeader + c + kVariable + kObjective);
+    ADD_FAILURE() << "accepted a bad road file";
+  } catch (const InputError& e) {
+    EXPECT_THAT(e.file(), HasSubstr("bad_road.toml"));
+  }
+}
+
+TEST(StudyFileError, MissingStudyFile) {
+  try {
+    LoadStudy("/nonexistent/study.toml");
+    ADD_FAILURE();
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "/nonexistent/study.toml");
+  }
+}
+
+}  // namespace
+}  // namespace vsopt::studies
