@@ -12,6 +12,8 @@
 namespace vsopt::studies {
 namespace {
 
+constexpr double kMaxOutputStep_s = 1e-3;
+
 // Reads the keys of one TOML table, remembers which were read and refuses the others, so that a
 // misspelt optional key is an error rather than silently ignored.
 class TableReader {
@@ -188,6 +190,14 @@ Study ParseStudy(std::string_view toml_text, const std::filesystem::path& file,
   if (auto every = top.OptionalInteger("output_every")) {
     if (*every < 1) top.Fail("output_every", "must be >= 1");
     study.output_every = static_cast<int>(*every);
+  }
+  // The comfort weightings need output samples at 1 kHz or more (ISO 2631-1 Wk and BS 6841 Wb
+  // are band-limited at 100 Hz; model/criteria refuses slower sampling).
+  if (study.dt_s * study.output_every > kMaxOutputStep_s * (1.0 + 1e-12)) {
+    top.Fail(
+        top.Has("output_every") ? "output_every" : "dt",
+        "the output step dt * output_every = " + std::to_string(study.dt_s * study.output_every) +
+            " s is longer than the 0.001 s (1 kHz) the comfort criteria need");
   }
 
   // The vehicle first: targets and criteria depend on its axles.

@@ -133,10 +133,9 @@ StudyObjective::Outcome StudyObjective::Run(std::span<const double> x) const {
     options.dt_s = study_.dt_s;
     options.output_every = study_.output_every;
     options.duration_s = c.duration_s;
+    model::Response response;
     try {
-      const model::Response response =
-          model::Simulate(vehicle, prepared_road(i), model::KmhToMps(c.speed_kmh), options);
-      out.criteria.push_back(model::ComputeCriteria(response, c.window));
+      response = model::Simulate(vehicle, prepared_road(i), model::KmhToMps(c.speed_kmh), options);
     } catch (const model::SimulationDiverged& e) {
       out.failure_reason = "case \"" + c.name + "\": simulation diverged: " + e.what();
       return out;
@@ -146,6 +145,9 @@ StudyObjective::Outcome StudyObjective::Run(std::span<const double> x) const {
       out.failure_reason = "case \"" + c.name + "\": " + e.what();
       return out;
     }
+    // Errors of the criteria are the study's settings (window, sampling), not the design: they
+    // propagate.
+    out.criteria.push_back(model::ComputeCriteria(response, c.window));
     const model::Criteria& criteria = out.criteria.back();
     for (std::size_t k = 0; k < criteria.values.size(); ++k) {
       if (!std::isfinite(criteria.values[k])) {

@@ -21,7 +21,7 @@ const std::filesystem::path kSource(VSOPT_SOURCE_DIR);
 const std::filesystem::path kThesis = kSource / "studies/thesis";
 // The ditch is 20 m in: the front axle reaches it after 3.6 s at 20 km/h and 4.8 s at 15 km/h,
 // the rear axle 4.2 m later; the runs stop soon after (5 s and 7 s).
-constexpr double kDt = 0.002;  // s; coarser than the thesis studies to keep tests fast
+constexpr double kDt = 0.001;  // s; the criteria need output at 1 kHz
 
 // Two cases on the ditch bump (short runs), the damper branches as variables, and whatever
 // objective and constraint tables the test adds.
@@ -29,7 +29,7 @@ std::string StudyText(const std::string& extra, const std::string& case_extra = 
   return R"(
 name = "t"
 vehicle = "../../model/vehicles/apc6x6.toml"
-dt = 0.002
+dt = 0.001
 [[cases]]
 name = "ditch-20"
 road = "../../model/roads/ditch_bump.toml"

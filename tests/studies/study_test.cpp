@@ -264,6 +264,15 @@ TEST(StudyFileError, NonPositiveNumbers) {
   EXPECT_THAT(ErrorOf(kHeader + c + kVariable + kObjective, "cases"), HasSubstr("sum to zero"));
 }
 
+TEST(StudyFileError, OutputTooCoarseForTheCriteria) {
+  std::string h = kHeader;
+  h.replace(h.find("0.001"), 5, "0.002");
+  EXPECT_THAT(ErrorOf(h + kCase + kVariable + kObjective, "dt"), HasSubstr("1 kHz"));
+  EXPECT_THAT(
+      ErrorOf(kHeader + "output_every = 2\n" + kCase + kVariable + kObjective, "output_every"),
+      HasSubstr("1 kHz"));
+}
+
 TEST(StudyFileError, NothingToDo) {
   EXPECT_THAT(ErrorOf(kHeader + kVariable + kObjective, "cases"), HasSubstr("at least one"));
   EXPECT_THAT(ErrorOf(kHeader + kCase + kObjective, "variables"), HasSubstr("at least one"));
