@@ -7,6 +7,7 @@
 #include <Eigen/Dense>
 #include <chrono>
 #include <cstdint>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -20,7 +21,8 @@ namespace vsopt::optimisers {
 
 // Why an evaluation was made; a column of the history.
 enum class EvaluationKind { kValue, kGradientProbe, kGradientBase, kLineSearch, kSubproblem };
-std::string_view ToString(EvaluationKind kind);
+std::string_view ToString(EvaluationKind kind);  // "value", "gradient_probe", ...
+std::optional<EvaluationKind> ParseEvaluationKind(std::string_view text);  // inverse of ToString
 
 enum class FailurePolicy {
   kPenalty,  // a failed evaluation returns failure_penalty (and +failure_penalty constraints)
@@ -52,6 +54,11 @@ class BudgetExhausted : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+// The time limit (StoppingCriteria::max_time_s) in kStrict mode: Minimise reports kMaxTime.
+class TimeLimitReached : public BudgetExhausted {
+ public:
+  using BudgetExhausted::BudgetExhausted;
+};
 // Thrown under FailurePolicy::kAbort when an evaluation fails.
 class EvaluationAborted : public std::runtime_error {
  public:
@@ -65,7 +72,7 @@ struct HistoryRow {
   double constraint_violation = 0.0;  // max(0, max g, max |h|)
   std::vector<double> criteria;
   EvaluationKind kind = EvaluationKind::kValue;
-  long iteration = 0;  // the optimiser's iteration when the evaluation was made
+  long iteration = 0;   // the optimiser's iteration when the evaluation was made
   double time_s = 0.0;  // since the harness was created
   bool ok = true;
   std::string failure_reason;
@@ -77,8 +84,8 @@ struct History {
 // Values at a point as the optimiser sees them.
 struct PointValues {
   double f = 0.0;
-  Eigen::VectorXd g;  // inequalities, feasible <= 0
-  Eigen::VectorXd h;  // equalities, feasible == 0
+  Eigen::VectorXd g;          // inequalities, feasible <= 0
+  Eigen::VectorXd h;          // equalities, feasible == 0
   Eigen::VectorXd residuals;  // the objective's least-squares residuals (empty when none)
   bool ok = true;
   double constraint_violation = 0.0;
@@ -109,6 +116,10 @@ class Harness {
   const StoppingCriteria& stopping() const { return options_.stopping; }
   // The finite-difference step of variable i at x (the variable's fd_step or the default).
   double FiniteDifferenceStep(int i, double x_i) const;
+  // The thesis bound rule (ALGORITHMS.md) for LFOPC and Dynamic-Q on studies: x projected onto
+  // [lower - 2 delta_i, upper + 2 delta_i], delta_i = FiniteDifferenceStep(i, x_i). Finite
+  // differences from a point outside the box probe inward.
+  Eigen::VectorXd ClampToBoundAllowance(const Eigen::VectorXd& x) const;
 
   // One counted evaluation (or a cache hit, not counted). Throws BudgetExhausted in kStrict mode
   // when the budget is used up, EvaluationAborted under kAbort on a failure.
@@ -146,6 +157,18 @@ class Harness {
 
  private:
   // (implementation details: cache, counters, clock)
+  struct Probe;
+  void CheckBudget(long n_new) const;
+  void Sanitise(Evaluation& e) const;
+  Evaluation Call(const Eigen::VectorXd& x, double* seconds) const;
+  PointValues ToPointValues(const Evaluation& e) const;
+  // Counts one evaluation, appends its history row, updates the best point and the cache.
+  PointValues Record(const Eigen::VectorXd& x, std::string key, Evaluation e, EvaluationKind kind,
+                     double seconds);
+  // Evaluates a batch of points (in parallel when allowed) and records them in order.
+  std::vector<PointValues> EvaluateBatch(const std::vector<Eigen::VectorXd>& points,
+                                         EvaluationKind kind);
+  int ProbeThreads() const;
   const Objective& objective_;
   HarnessOptions options_;
   Eigen::VectorXd lower_, upper_, initial_;

@@ -56,6 +56,9 @@ struct Evaluation {
 struct Gradient {
   std::vector<double> value;                     // df/dx_i
   std::vector<std::vector<double>> constraints;  // [constraint][i]
+  // Optional exact Jacobian of the least-squares residuals, [residual][i]; empty: the harness
+  // uses finite differences.
+  std::vector<std::vector<double>> residuals;
 };
 
 struct KnownOptimum {

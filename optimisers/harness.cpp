@@ -1,0 +1,565 @@
+#include "optimisers/harness.hpp"
+
+#include <algorithm>
+#include <atomic>
+#include <climits>
+#include <cmath>
+#include <exception>
+#include <thread>
+#include <unordered_set>
+
+namespace vsopt::optimisers {
+
+namespace {
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+std::string KeyOf(const Eigen::VectorXd& x) {
+  return std::string(reinterpret_cast<const char*>(x.data()),
+                     static_cast<std::size_t>(x.size()) * sizeof(double));
+}
+
+std::string Num(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.17g", v);
+  return buffer;
+}
+
+bool Fail(std::string* why, std::string message) {
+  if (why != nullptr) *why = std::move(message);
+  return false;
+}
+
+}  // namespace
+
+std::string_view ToString(EvaluationKind kind) {
+  switch (kind) {
+    case EvaluationKind::kValue:
+      return "value";
+    case EvaluationKind::kGradientProbe:
+      return "gradient_probe";
+    case EvaluationKind::kGradientBase:
+      return "gradient_base";
+    case EvaluationKind::kLineSearch:
+      return "line_search";
+    case EvaluationKind::kSubproblem:
+      return "subproblem";
+  }
+  return "unknown";
+}
+
+std::optional<EvaluationKind> ParseEvaluationKind(std::string_view text) {
+  for (int i = 0; i <= static_cast<int>(EvaluationKind::kSubproblem); ++i) {
+    const auto kind = static_cast<EvaluationKind>(i);
+    if (ToString(kind) == text) return kind;
+  }
+  return std::nullopt;
+}
+
+bool HarnessOptions::IsValid(std::string* why) const {
+  std::string stopping_why;
+  if (!stopping.IsValid(&stopping_why)) return Fail(why, "stopping." + stopping_why);
+  if (!std::isfinite(failure_penalty) || failure_penalty <= 0.0) {
+    return Fail(why, "failure_penalty: must be finite and > 0, got " + Num(failure_penalty));
+  }
+  if (!std::isfinite(feasibility_tolerance) || feasibility_tolerance < 0.0) {
+    return Fail(
+        why, "feasibility_tolerance: must be finite and >= 0, got " + Num(feasibility_tolerance));
+  }
+  if (threads < 0) return Fail(why, "threads: must be >= 0, got " + std::to_string(threads));
+  return true;
+}
+
+// One finite-difference column: d = (c0 v(x) + c1 v(p1) + c2 v(p2)) / h, where p1, p2 are
+// entries of the probe list (-1: unused).
+struct Harness::Probe {
+  double h = 1.0;
+  double c0 = 0.0, c1 = 0.0, c2 = 0.0;
+  int p1 = -1, p2 = -1;
+};
+
+Harness::Harness(const Objective& objective, HarnessOptions options)
+    : objective_(objective),
+      options_(std::move(options)),
+      start_(std::chrono::steady_clock::now()) {
+  std::string why;
+  if (!options_.IsValid(&why)) throw std::invalid_argument("harness options: " + why);
+  const auto& vars = objective_.variables();
+  const int n = static_cast<int>(vars.size());
+  if (n == 0) throw std::invalid_argument(objective_.name() + ": has no variables");
+  lower_.resize(n);
+  upper_.resize(n);
+  initial_.resize(n);
+  for (int i = 0; i < n; ++i) {
+    const Variable& v = vars[static_cast<std::size_t>(i)];
+    const std::string what = objective_.name() + ": variable '" + v.name + "': ";
+    if (std::isnan(v.lower) || std::isnan(v.upper) || v.lower > v.upper) {
+      throw std::invalid_argument(what + "needs lower <= upper, got [" + Num(v.lower) + ", " +
+                                  Num(v.upper) + "]");
+    }
+    if (!std::isfinite(v.initial) || v.initial < v.lower || v.initial > v.upper) {
+      throw std::invalid_argument(what + "initial value " + Num(v.initial) +
+                                  " must be finite and inside [" + Num(v.lower) + ", " +
+                                  Num(v.upper) + "]");
+    }
+    if (!std::isfinite(v.fd_step) || v.fd_step < 0.0) {
+      throw std::invalid_argument(what + "fd_step must be finite and >= 0, got " + Num(v.fd_step));
+    }
+    lower_(i) = v.lower;
+    upper_(i) = v.upper;
+    initial_(i) = v.initial;
+  }
+  const auto& cons = objective_.constraints();
+  for (std::size_t j = 0; j < cons.size(); ++j) {
+    (cons[j].kind == ConstraintKind::kInequality ? inequality_index_ : equality_index_)
+        .push_back(static_cast<int>(j));
+  }
+}
+
+int Harness::dimension() const { return static_cast<int>(initial_.size()); }
+int Harness::n_inequality() const { return static_cast<int>(inequality_index_.size()); }
+int Harness::n_equality() const { return static_cast<int>(equality_index_.size()); }
+bool Harness::has_exact_gradient() const { return objective_.has_gradient(); }
+
+double Harness::FiniteDifferenceStep(int i, double x_i) const {
+  const double given = objective_.variables().at(static_cast<std::size_t>(i)).fd_step;
+  if (given > 0.0) return given;
+  // Optimal steps for rounding error ~eps in f: O(sqrt(eps)) forward, O(cbrt(eps)) central
+  // (Nocedal and Wright, 2006, section 8.1), scaled by the size of x_i.
+  const double scale = std::max(1.0, std::abs(x_i));
+  return options_.fd_scheme == FiniteDifferenceScheme::kForward ? std::sqrt(kEps) * scale
+                                                                : std::cbrt(kEps) * scale;
+}
+
+Eigen::VectorXd Harness::ClampToBoundAllowance(const Eigen::VectorXd& x) const {
+  if (x.size() != dimension()) throw std::logic_error("ClampToBoundAllowance: wrong size of x");
+  Eigen::VectorXd y = x;
+  for (int i = 0; i < dimension(); ++i) {
+    const double allowance = 2.0 * FiniteDifferenceStep(i, x(i));
+    y(i) = std::clamp(x(i), lower_(i) - allowance, upper_(i) + allowance);
+  }
+  return y;
+}
+
+long Harness::evaluations_left() const {
+  const long budget = options_.stopping.max_evaluations;
+  if (budget <= 0) return LONG_MAX;
+  return std::max(0L, budget - n_evaluations_);
+}
+
+long Harness::budget_overshoot() const {
+  const long budget = options_.stopping.max_evaluations;
+  if (budget <= 0) return 0;
+  return std::max(0L, n_evaluations_ - budget);
+}
+
+double Harness::elapsed_s() const {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+}
+
+bool Harness::ShouldStop() const {
+  const StoppingCriteria& s = options_.stopping;
+  if (s.max_evaluations > 0 && n_evaluations_ >= s.max_evaluations) return true;
+  if (s.max_time_s > 0.0 && std::isfinite(s.max_time_s) && elapsed_s() >= s.max_time_s) {
+    return true;
+  }
+  if (has_best()) {
+    const HistoryRow& b = best();
+    if (b.constraint_violation <= options_.feasibility_tolerance && b.f <= s.f_target) return true;
+  }
+  return false;
+}
+
+void Harness::EndIteration(IterationRecord record) {
+  record.iteration = iteration_;
+  if (record.evaluations < 0) record.evaluations = n_evaluations_;
+  iterations_.push_back(std::move(record));
+  ++iteration_;
+}
+
+const HistoryRow& Harness::best() const {
+  if (best_index_ < 0) throw std::logic_error("Harness::best: no successful evaluation yet");
+  return history_.rows[static_cast<std::size_t>(best_index_)];
+}
+
+void Harness::CheckBudget(long n_new) const {
+  if (budget_mode_ != BudgetMode::kStrict || n_new <= 0) return;
+  const StoppingCriteria& s = options_.stopping;
+  if (s.max_evaluations > 0 && n_evaluations_ + n_new > s.max_evaluations) {
+    throw BudgetExhausted("budget of " + std::to_string(s.max_evaluations) +
+                          " evaluations: " + std::to_string(n_new) + " more needed, " +
+                          std::to_string(evaluations_left()) + " left");
+  }
+  if (s.max_time_s > 0.0 && std::isfinite(s.max_time_s) && elapsed_s() >= s.max_time_s) {
+    throw TimeLimitReached("time limit of " + Num(s.max_time_s) + " s reached");
+  }
+}
+
+void Harness::Sanitise(Evaluation& e) const {
+  if (!e.ok) {
+    if (e.failure_reason.empty()) e.failure_reason = "failed (no reason given)";
+    return;
+  }
+  const std::size_t m = objective_.n_residuals();
+  if (e.residuals.size() != m) {
+    throw std::logic_error(objective_.name() + ": returned " + std::to_string(e.residuals.size()) +
+                           " residuals, expected " + std::to_string(m));
+  }
+  bool finite = std::isfinite(e.value);
+  for (double c : e.constraints) finite = finite && std::isfinite(c);
+  for (double r : e.residuals) finite = finite && std::isfinite(r);
+  if (!finite) {
+    e.ok = false;
+    e.failure_reason = "non-finite objective, constraint or residual value";
+  }
+}
+
+Evaluation Harness::Call(const Eigen::VectorXd& x, double* seconds) const {
+  const auto t0 = std::chrono::steady_clock::now();
+  Evaluation e = objective_.Evaluate(std::span<const double>(x.data(), x.size()));
+  *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  Sanitise(e);
+  return e;
+}
+
+PointValues Harness::ToPointValues(const Evaluation& e) const {
+  PointValues pv;
+  pv.g.resize(n_inequality());
+  pv.h.resize(n_equality());
+  pv.ok = e.ok;
+  const double penalty = options_.failure_penalty;
+  if (e.ok) {
+    pv.f = e.value;
+    for (int k = 0; k < n_inequality(); ++k) {
+      pv.g(k) = e.constraints[static_cast<std::size_t>(inequality_index_[k])];
+    }
+    for (int k = 0; k < n_equality(); ++k) {
+      pv.h(k) = e.constraints[static_cast<std::size_t>(equality_index_[k])];
+    }
+    pv.residuals = Eigen::Map<const Eigen::VectorXd>(e.residuals.data(),
+                                                     static_cast<Eigen::Index>(e.residuals.size()));
+  } else {
+    // The penalty policy: a failed point looks very bad and very infeasible; the residuals
+    // are chosen so that their squares still sum to f.
+    pv.f = penalty;
+    pv.g.setConstant(penalty);
+    pv.h.setConstant(penalty);
+    const auto m = static_cast<Eigen::Index>(objective_.n_residuals());
+    pv.residuals =
+        Eigen::VectorXd::Constant(m, m > 0 ? std::sqrt(penalty / static_cast<double>(m)) : 0.0);
+  }
+  double violation = 0.0;
+  if (pv.g.size() > 0) violation = std::max(violation, pv.g.maxCoeff());
+  if (pv.h.size() > 0) violation = std::max(violation, pv.h.cwiseAbs().maxCoeff());
+  pv.constraint_violation = violation;
+  return pv;
+}
+
+PointValues Harness::Record(const Eigen::VectorXd& x, std::string key, Evaluation e,
+                            EvaluationKind kind, double seconds) {
+  PointValues pv = ToPointValues(e);
+  HistoryRow row;
+  row.index = n_evaluations_;
+  row.x.assign(x.data(), x.data() + x.size());
+  row.f = pv.f;
+  row.constraint_violation = pv.constraint_violation;
+  row.criteria = e.criteria;
+  if (row.criteria.empty() && !objective_.criterion_names().empty()) {
+    row.criteria.assign(objective_.criterion_names().size(),
+                        std::numeric_limits<double>::quiet_NaN());
+  }
+  row.kind = kind;
+  row.iteration = iteration_;
+  row.time_s = elapsed_s();
+  row.ok = e.ok;
+  row.failure_reason = e.failure_reason;
+
+  ++n_evaluations_;
+  if (!e.ok) ++n_failed_;
+  evaluation_time_s_ += seconds;
+  history_.rows.push_back(std::move(row));
+  if (e.ok) {
+    const HistoryRow& candidate = history_.rows.back();
+    const double tol = options_.feasibility_tolerance;
+    bool better = best_index_ < 0;
+    if (!better) {
+      const HistoryRow& b = best();
+      const bool cand_feasible = candidate.constraint_violation <= tol;
+      const bool best_feasible = b.constraint_violation <= tol;
+      if (cand_feasible != best_feasible) {
+        better = cand_feasible;
+      } else if (cand_feasible) {
+        better = candidate.f < b.f;
+      } else {
+        better = candidate.constraint_violation < b.constraint_violation;
+      }
+    }
+    if (better) best_index_ = candidate.index;
+  }
+  if (options_.cache) cache_.emplace(std::move(key), std::move(e));
+  return pv;
+}
+
+PointValues Harness::Evaluate(const Eigen::VectorXd& x, EvaluationKind kind) {
+  if (x.size() != dimension()) {
+    throw std::logic_error(objective_.name() + ": Harness::Evaluate got " +
+                           std::to_string(x.size()) + " variables, expected " +
+                           std::to_string(dimension()));
+  }
+  std::string key = KeyOf(x);
+  if (options_.cache) {
+    if (auto it = cache_.find(key); it != cache_.end()) {
+      ++n_cache_hits_;
+      PointValues pv = ToPointValues(it->second);
+      if (!pv.ok && options_.failure_policy == FailurePolicy::kAbort) {
+        throw EvaluationAborted(it->second.failure_reason);
+      }
+      return pv;
+    }
+  }
+  CheckBudget(1);
+  double seconds = 0.0;
+  Evaluation e = Call(x, &seconds);  // an exception from the objective leaves the harness as it was
+  const std::string reason = e.failure_reason;
+  PointValues pv = Record(x, std::move(key), std::move(e), kind, seconds);
+  if (!pv.ok && options_.failure_policy == FailurePolicy::kAbort) throw EvaluationAborted(reason);
+  return pv;
+}
+
+int Harness::ProbeThreads() const {
+  if (objective_.thread_safety() != ThreadSafety::kConcurrent) return 1;
+  if (options_.threads > 0) return options_.threads;
+  return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+}
+
+std::vector<PointValues> Harness::EvaluateBatch(const std::vector<Eigen::VectorXd>& points,
+                                                EvaluationKind kind) {
+  const std::size_t n = points.size();
+  std::vector<std::string> keys(n);
+  std::vector<std::size_t> to_evaluate;  // indices of the points the objective must see
+  std::unordered_set<std::string> seen;
+  for (std::size_t k = 0; k < n; ++k) {
+    keys[k] = KeyOf(points[k]);
+    if (options_.cache && (cache_.count(keys[k]) > 0 || !seen.insert(keys[k]).second)) continue;
+    to_evaluate.push_back(k);
+  }
+  CheckBudget(static_cast<long>(to_evaluate.size()));
+
+  std::vector<Evaluation> results(n);
+  std::vector<double> seconds(n, 0.0);
+  std::vector<std::exception_ptr> errors(n);
+  auto run = [&](std::size_t k) {
+    try {
+      results[k] = Call(points[k], &seconds[k]);
+    } catch (...) {
+      errors[k] = std::current_exception();
+    }
+  };
+  const int threads = std::min<int>(ProbeThreads(), static_cast<int>(to_evaluate.size()));
+  if (threads <= 1) {
+    for (std::size_t k : to_evaluate) run(k);
+  } else {
+    std::atomic<std::size_t> next{0};
+    std::vector<std::thread> workers;
+    workers.reserve(static_cast<std::size_t>(threads));
+    for (int t = 0; t < threads; ++t) {
+      workers.emplace_back([&] {
+        for (std::size_t j = next++; j < to_evaluate.size(); j = next++) run(to_evaluate[j]);
+      });
+    }
+    for (auto& w : workers) w.join();
+  }
+
+  // Record in probe order, so the history does not depend on the number of threads.
+  std::vector<PointValues> values(n);
+  std::vector<bool> evaluated(n, false);
+  for (std::size_t k : to_evaluate) evaluated[k] = true;
+  std::string first_failure;
+  bool failed = false;
+  for (std::size_t k = 0; k < n; ++k) {
+    if (evaluated[k]) {
+      if (errors[k]) std::rethrow_exception(errors[k]);
+      const std::string reason = results[k].failure_reason;
+      values[k] = Record(points[k], keys[k], std::move(results[k]), kind, seconds[k]);
+      if (!values[k].ok && !failed) {
+        failed = true;
+        first_failure = reason;
+      }
+    } else {
+      const Evaluation& cached = cache_.at(keys[k]);
+      ++n_cache_hits_;
+      values[k] = ToPointValues(cached);
+      if (!values[k].ok && !failed) {
+        failed = true;
+        first_failure = cached.failure_reason;
+      }
+    }
+  }
+  if (failed && options_.failure_policy == FailurePolicy::kAbort) {
+    throw EvaluationAborted(first_failure);
+  }
+  return values;
+}
+
+PointValues Harness::EvaluateWithGradient(const Eigen::VectorXd& x, PointGradients* gradients) {
+  if (gradients == nullptr) throw std::logic_error("EvaluateWithGradient: gradients is null");
+  if (x.size() != dimension()) {
+    throw std::logic_error(objective_.name() + ": EvaluateWithGradient got " +
+                           std::to_string(x.size()) + " variables, expected " +
+                           std::to_string(dimension()));
+  }
+  const int n = dimension();
+  const int n_g = n_inequality(), n_h = n_equality();
+  const auto m = static_cast<int>(objective_.n_residuals());
+  const bool exact = has_exact_gradient();
+
+  // The exact gradient first (it costs no function evaluation), so that we know whether the
+  // residual Jacobian still needs finite differences.
+  Gradient exact_gradient;
+  bool exact_dr = false;
+  if (exact) {
+    const auto t0 = std::chrono::steady_clock::now();
+    exact_gradient = objective_.EvaluateGradient(std::span<const double>(x.data(), x.size()));
+    evaluation_time_s_ +=
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    exact_dr = m > 0 && exact_gradient.residuals.size() == static_cast<std::size_t>(m);
+  }
+  const bool need_fd = !exact || (m > 0 && !exact_dr);
+
+  // Plan the probes: one-sided at a bound so that no probe leaves [lower, upper] (a point
+  // outside the box is probed inward).
+  std::vector<Probe> plan(static_cast<std::size_t>(n));
+  std::vector<Eigen::VectorXd> points;
+  if (need_fd) {
+    const bool central = options_.fd_scheme == FiniteDifferenceScheme::kCentral;
+    auto add = [&](int i, double xi) {
+      Eigen::VectorXd p = x;
+      p(i) = xi;
+      points.push_back(std::move(p));
+      return static_cast<int>(points.size()) - 1;
+    };
+    for (int i = 0; i < n; ++i) {
+      Probe& pr = plan[static_cast<std::size_t>(i)];
+      const double xi = x(i), lo = lower_(i), hi = upper_(i);
+      double h = FiniteDifferenceStep(i, xi);
+      const double up = hi - xi, down = xi - lo;
+      if (!central) {
+        double s = 1.0;
+        if (xi + h <= hi) {
+          s = 1.0;
+        } else if (xi - h >= lo) {
+          s = -1.0;
+        } else if (std::max(up, down) > 0.0) {  // the box is narrower than the step
+          s = up >= down ? 1.0 : -1.0;
+          h = std::max(up, down);
+        } else {
+          continue;  // a fixed variable: zero derivative, no probe
+        }
+        const double xp = xi + s * h;
+        pr.h = s * (xp - xi);  // the step actually taken, in floating point
+        pr.p1 = add(i, xp);
+        pr.c0 = -s;
+        pr.c1 = s;
+      } else if (xi - h >= lo && xi + h <= hi) {
+        const double xp = xi + h, xm = xi - h;
+        pr.h = 0.5 * (xp - xm);
+        pr.p1 = add(i, xp);
+        pr.p2 = add(i, xm);
+        pr.c1 = 0.5;
+        pr.c2 = -0.5;
+      } else {
+        // One-sided second-order formula f' = (-3 f0 + 4 f1 - f2) / (2h), error O(h^2) like
+        // the central difference.
+        double s = 1.0;
+        if (xi + 2.0 * h <= hi) {
+          s = 1.0;
+        } else if (xi - 2.0 * h >= lo) {
+          s = -1.0;
+        } else if (std::max(up, down) > 0.0) {
+          s = up >= down ? 1.0 : -1.0;
+          h = 0.5 * std::max(up, down);
+        } else {
+          continue;
+        }
+        const double x1 = xi + s * h;
+        pr.h = s * (x1 - xi);
+        const double x2 = std::clamp(xi + 2.0 * s * pr.h, std::min(lo, xi), std::max(hi, xi));
+        pr.p1 = add(i, x1);
+        pr.p2 = add(i, x2);
+        pr.c0 = -1.5 * s;
+        pr.c1 = 2.0 * s;
+        pr.c2 = -0.5 * s;
+      }
+    }
+  }
+
+  // Budget: the base point and every probe, or none of them.
+  if (budget_mode_ == BudgetMode::kStrict) {
+    std::unordered_set<std::string> needed;
+    if (!options_.cache || cache_.count(KeyOf(x)) == 0) needed.insert(KeyOf(x));
+    long count = static_cast<long>(needed.size());
+    for (const auto& p : points) {
+      std::string k = KeyOf(p);
+      if (!options_.cache) {
+        ++count;
+      } else if (cache_.count(k) == 0 && needed.insert(std::move(k)).second) {
+        ++count;
+      }
+    }
+    CheckBudget(count);
+  }
+
+  const PointValues base = Evaluate(x, EvaluationKind::kGradientBase);
+  const std::vector<PointValues> probes = EvaluateBatch(points, EvaluationKind::kGradientProbe);
+  ++n_gradient_evaluations_;
+
+  gradients->df.setZero(n);
+  gradients->dg.setZero(n_g, n);
+  gradients->dh.setZero(n_h, n);
+  gradients->dr.setZero(m, n);
+  if (exact) {
+    for (int i = 0; i < n; ++i)
+      gradients->df(i) = exact_gradient.value[static_cast<std::size_t>(i)];
+    for (int k = 0; k < n_g; ++k) {
+      const auto& row = exact_gradient.constraints[static_cast<std::size_t>(inequality_index_[k])];
+      for (int i = 0; i < n; ++i) gradients->dg(k, i) = row[static_cast<std::size_t>(i)];
+    }
+    for (int k = 0; k < n_h; ++k) {
+      const auto& row = exact_gradient.constraints[static_cast<std::size_t>(equality_index_[k])];
+      for (int i = 0; i < n; ++i) gradients->dh(k, i) = row[static_cast<std::size_t>(i)];
+    }
+    if (exact_dr) {
+      for (int k = 0; k < m; ++k) {
+        const auto& row = exact_gradient.residuals[static_cast<std::size_t>(k)];
+        for (int i = 0; i < n; ++i) gradients->dr(k, i) = row[static_cast<std::size_t>(i)];
+      }
+    }
+  }
+  if (need_fd) {
+    auto column = [&](const Probe& pr, auto value_of) {
+      double d = pr.c0 * value_of(base);
+      if (pr.p1 >= 0) d += pr.c1 * value_of(probes[static_cast<std::size_t>(pr.p1)]);
+      if (pr.p2 >= 0) d += pr.c2 * value_of(probes[static_cast<std::size_t>(pr.p2)]);
+      return d / pr.h;
+    };
+    for (int i = 0; i < n; ++i) {
+      const Probe& pr = plan[static_cast<std::size_t>(i)];
+      if (pr.p1 < 0) continue;  // fixed variable
+      if (!exact) {
+        gradients->df(i) = column(pr, [](const PointValues& v) { return v.f; });
+        for (int k = 0; k < n_g; ++k) {
+          gradients->dg(k, i) = column(pr, [k](const PointValues& v) { return v.g(k); });
+        }
+        for (int k = 0; k < n_h; ++k) {
+          gradients->dh(k, i) = column(pr, [k](const PointValues& v) { return v.h(k); });
+        }
+      }
+      for (int k = 0; k < m; ++k) {
+        gradients->dr(k, i) = column(pr, [k](const PointValues& v) { return v.residuals(k); });
+      }
+    }
+  }
+  return base;
+}
+
+}  // namespace vsopt::optimisers

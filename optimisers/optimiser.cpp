@@ -1,0 +1,175 @@
+#include "optimisers/optimiser.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace vsopt::optimisers {
+
+namespace {
+
+std::string Num(double v, const char* format = "%.10g") {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, format, v);
+  return buffer;
+}
+
+}  // namespace
+
+std::string Describe(const Capabilities& c) {
+  std::string out = c.needs_gradient ? "gradient" : "derivative-free";
+  if (c.inequality_constraints) out += ", ineq";
+  if (c.equality_constraints) out += ", eq";
+  if (c.respects_bounds) out += ", bounds";
+  if (c.needs_finite_bounds) out += ", finite bounds";
+  if (c.stochastic) out += ", seeded";
+  return out;
+}
+
+std::optional<std::string> Optimiser::DoRefusal(const Harness&) const { return std::nullopt; }
+
+std::optional<std::string> Optimiser::Refusal(const Harness& problem) const {
+  const Capabilities c = capabilities();
+  if (problem.n_inequality() > 0 && !c.inequality_constraints) {
+    return name() + " does not take inequality constraints (the problem has " +
+           std::to_string(problem.n_inequality()) + ")";
+  }
+  if (problem.n_equality() > 0 && !c.equality_constraints) {
+    return name() + " does not take equality constraints (the problem has " +
+           std::to_string(problem.n_equality()) + ")";
+  }
+  if (c.needs_finite_bounds) {
+    for (int i = 0; i < problem.dimension(); ++i) {
+      if (!std::isfinite(problem.lower()(i)) || !std::isfinite(problem.upper()(i))) {
+        return name() + " needs finite bounds on every variable; '" +
+               problem.objective().variables()[static_cast<std::size_t>(i)].name + "' has [" +
+               Num(problem.lower()(i)) + ", " + Num(problem.upper()(i)) + "]";
+      }
+    }
+  }
+  return DoRefusal(problem);
+}
+
+Summary Optimiser::Minimise(Harness& problem, std::uint64_t seed) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const Objective& objective = problem.objective();
+  Summary s;
+  s.optimiser = name();
+  s.problem = objective.name();
+  s.seed = seed;
+  for (const Variable& v : objective.variables()) s.variable_names.push_back(v.name);
+  s.lower.assign(problem.lower().data(), problem.lower().data() + problem.dimension());
+  s.upper.assign(problem.upper().data(), problem.upper().data() + problem.dimension());
+  s.x_initial.assign(problem.initial().data(), problem.initial().data() + problem.dimension());
+  s.criterion_names = objective.criterion_names();
+  for (OptionInfo& o : Options()) s.options.emplace_back(std::move(o.key), std::move(o.value));
+
+  if (std::optional<std::string> why = Refusal(problem)) {
+    s.termination = Termination::kRefused;
+    s.message = *why;
+  } else {
+    try {
+      // The initial point is evaluated first so that f_initial is always known; the cache makes
+      // the optimiser's own evaluation of x0 free (this costs one evaluation of the budget only
+      // for methods that never evaluate x0).
+      problem.Evaluate(problem.initial(), EvaluationKind::kValue);
+      const Outcome outcome = DoMinimise(problem, seed);
+      s.termination = outcome.termination;
+      s.message = outcome.message;
+      if (s.termination == Termination::kNotRun) {
+        s.termination = Termination::kFailure;
+        s.message = name() + ": DoMinimise returned no termination reason";
+      }
+    } catch (const TimeLimitReached& e) {
+      s.termination = Termination::kMaxTime;
+      s.message = e.what();
+    } catch (const BudgetExhausted& e) {
+      s.termination = Termination::kMaxEvaluations;
+      s.message = e.what();
+    } catch (const EvaluationAborted& e) {
+      s.termination = Termination::kEvaluationFailed;
+      s.message = std::string("evaluation failed: ") + e.what();
+    }
+  }
+
+  // f_initial: the value at x0 as the harness recorded it (absent only when refused).
+  for (const HistoryRow& row : problem.history().rows) {
+    if (row.x == s.x_initial) {
+      s.f_initial = row.f;
+      break;
+    }
+  }
+  if (problem.has_best()) {
+    const HistoryRow& b = problem.best();
+    s.x_best = b.x;
+    s.f_best = b.f;
+    s.constraint_violation_best = b.constraint_violation;
+    s.criteria_best = b.criteria;
+  }
+  s.n_evaluations = problem.n_evaluations();
+  s.n_gradient_evaluations = problem.n_gradient_evaluations();
+  s.n_iterations = problem.iteration();
+  s.n_failed_evaluations = problem.n_failed_evaluations();
+  s.n_cache_hits = problem.n_cache_hits();
+  s.budget_overshoot = problem.budget_overshoot();
+  s.evaluation_time_s = problem.evaluation_time_s();
+  s.iterations = problem.iterations();
+  s.history = problem.history();
+  s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return s;
+}
+
+std::string Summary::BriefReport() const {
+  std::string out = optimiser + " on " + problem + ": " + std::string(ToString(termination));
+  if (termination == Termination::kRefused) return out + " (" + message + ")";
+  out += ", f_best " + Num(f_best) + " (initial " + Num(f_initial) + "), violation " +
+         Num(constraint_violation_best, "%.3g") + ", " + std::to_string(n_evaluations) +
+         " evaluations, " + std::to_string(n_gradient_evaluations) + " gradients, " +
+         std::to_string(n_iterations) + " iterations, " + Num(wall_time_s, "%.3g") + " s";
+  return out;
+}
+
+std::string Summary::FullReport() const {
+  std::ostringstream out;
+  out << "optimiser:        " << optimiser << "\n";
+  out << "problem:          " << problem << "\n";
+  out << "seed:             " << seed << "\n";
+  out << "termination:      " << ToString(termination) << (message.empty() ? "" : ": ") << message
+      << "\n";
+  out << "f initial / best: " << Num(f_initial) << " / " << Num(f_best) << "\n";
+  out << "violation (best): " << Num(constraint_violation_best, "%.3g") << "\n";
+  out << "x best:          ";
+  for (std::size_t i = 0; i < x_best.size(); ++i) {
+    out << " " << (i < variable_names.size() ? variable_names[i] : "?") << "=" << Num(x_best[i]);
+  }
+  out << "\n";
+  for (std::size_t k = 0; k < criteria_best.size() && k < criterion_names.size(); ++k) {
+    out << "  " << criterion_names[k] << " = " << Num(criteria_best[k]) << "\n";
+  }
+  out << "evaluations:      " << n_evaluations << " (" << n_failed_evaluations << " failed, "
+      << n_cache_hits << " cache hits, overshoot " << budget_overshoot << ")\n";
+  out << "gradients:        " << n_gradient_evaluations << "\n";
+  out << "iterations:       " << n_iterations << "\n";
+  out << "time:             " << Num(wall_time_s, "%.3g") << " s wall, "
+      << Num(evaluation_time_s, "%.3g") << " s in the objective\n";
+  if (!options.empty()) {
+    out << "options:         ";
+    for (const auto& [key, value] : options) out << " " << key << "=" << value;
+    out << "\n";
+  }
+  if (!iterations.empty()) {
+    char line[160];
+    std::snprintf(line, sizeof line, "%6s %8s %16s %11s %11s  %s\n", "iter", "evals", "f",
+                  "violation", "step", "note");
+    out << line;
+    for (const IterationRecord& r : iterations) {
+      std::snprintf(line, sizeof line, "%6ld %8ld %16.9g %11.3g %11.3g  ", r.iteration,
+                    r.evaluations, r.f, r.constraint_violation, r.step_norm);
+      out << line << r.note << "\n";
+    }
+  }
+  return out.str();
+}
+
+}  // namespace vsopt::optimisers
