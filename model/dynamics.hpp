@@ -1,0 +1,120 @@
+#pragma once
+// The equations of motion of Vehsim2d (MODEL.md), one per-run workspace. Simulate() drives it;
+// tests use it directly (energy, kinematics).
+//
+// Coordinates, all from static equilibrium (StaticEquilibrium): q = [z, theta, w_1 .. w_n],
+// z the body bounce at the centre of gravity (m, up), theta the pitch (rad, nose up, small: a
+// body point at x moves z + x theta), w_k the absolute vertical travel of wheel centre k (m, up).
+// A single-axle vehicle is a quarter car: (ours) its pitch is held at zero.
+//
+// Axle k (x_k its current wheel-centre position, m ahead of the centre of gravity):
+//   suspension compression  s_k = s0_k + w_k - z - x_k theta                            (m)
+//   suspension force        F_s = spring(s) + damper(s_dot) + bump_stop(s)              (N)
+//   tyre deflection         d_k = d0_k + r_k - w_k, r_k the road (disc: envelope) height (m)
+//   tyre force              F_t = max(0, tyre(d) + c_t d_dot) if d > 0, else 0 (lift-off) (N)
+//   road position           p_k = V t + x_k - x_1,static: the front axle starts at 0       (m)
+// Equivalent trailing arm (length l, pivot h above the wheel centre at static, ahead of it):
+//   sin(beta) = h/l - (s - s0)/l, x_k = x_k0 - l (cos beta - cos beta0), dx_k/ds = -tan(beta)
+// (wheel recession). A disc tyre's contact force is normal to the envelope, so it has the
+// horizontal part F_x = -F_t slope(p_k) (point follower: 0). By virtual work with a massless arm
+// the suspension transmits F = F_s + F_x tan(beta), to the body at x_k and, reversed, to the
+// wheel. The horizontal forces' own pitch moment about the centre of gravity is neglected
+// (ours): constant speed, the longitudinal forces are balanced by the drive line.
+//   M z''     = sum_k F_k - M g
+//   I theta'' = sum_k x_k F_k
+//   m_k w_k'' = F_t,k - F_k - m_k g
+// Gravity stays explicit; static equilibrium makes every right-hand side zero at rest.
+// (ours) x_k and s_k depend on each other through theta; one fixed-point pass from x_k0 is
+// used (error of order (theta tan beta)^2 relative, far below the small-angle model's).
+#include <array>
+#include <vector>
+
+#include "model/equilibrium.hpp"
+#include "model/road_profile.hpp"
+#include "model/vehicle.hpp"
+
+namespace vsopt::model {
+
+class PreparedRoad;
+
+inline constexpr int kMaxDofs = 2 + kMaxAxles;
+
+struct DynamicState {
+  std::array<double, kMaxDofs> q{};  // z (m), theta (rad), w_1..w_n (m)
+  std::array<double, kMaxDofs> v{};  // their rates
+};
+
+// Everything about one axle at one instant (for the outputs).
+struct AxleState {
+  double compression = 0.0;        // m, s
+  double compression_rate = 0.0;   // m/s
+  double spring_force = 0.0;       // N
+  double damper_force = 0.0;       // N
+  double bump_stop_force = 0.0;    // N
+  double suspension_force = 0.0;   // N, F_s
+  double transmitted_force = 0.0;  // N, F_s + F_x tan(beta), on the body
+  double tyre_deflection = 0.0;    // m
+  double tyre_force = 0.0;         // N, vertical
+  double road_height = 0.0;        // m, what the tyre sees
+  double road_position = 0.0;      // m, along the road
+  double x = 0.0;                  // m, wheel centre ahead of the centre of gravity
+};
+
+// A piecewise-linear look-up that remembers its segment: O(1) when the argument moves little
+// between calls, as it does from one integration stage to the next.
+class SegmentCursor {
+ public:
+  SegmentCursor() = default;
+  explicit SegmentCursor(const Characteristic& c);
+  double operator()(double v) {
+    int i = segment_;
+    while (i > 0 && v < x_[i]) --i;
+    while (i < last_ && v >= x_[i + 1]) ++i;
+    segment_ = i;
+    return y_[i] + slope_[i] * (v - x_[i]);
+  }
+
+ private:
+  const double* x_ = nullptr;
+  const double* y_ = nullptr;
+  std::vector<double> slope_;
+  int last_ = 0;  // index of the last segment
+  int segment_ = 0;
+};
+
+class Dynamics {
+ public:
+  // The vehicle and road must outlive this. Throws std::invalid_argument for an invalid vehicle,
+  // a non-positive speed or a failed static equilibrium.
+  Dynamics(const Vehicle& vehicle, const PreparedRoad& road, double speed_mps);
+
+  int axles() const { return n_; }
+  int dofs() const { return 2 + n_; }
+  const StaticEquilibrium& equilibrium() const { return equilibrium_; }
+
+  // Accelerations at time t (s) in state `state`; `axle_states` (may be null) gets the details.
+  void Accelerations(double t, const DynamicState& state, std::array<double, kMaxDofs>& a,
+                     std::array<AxleState, kMaxAxles>* axle_states);
+  // One classic RK4 step of dt; `a0`/`axle_states` receive the first stage (the state at t).
+  void Step(double t, double dt, DynamicState& state, std::array<double, kMaxDofs>* a0,
+            std::array<AxleState, kMaxAxles>* axle_states);
+
+ private:
+  struct AxleData {
+    SegmentCursor spring, damper, bump_stop, tyre;
+    bool has_bump_stop = false;
+    double bump_stop_start = 0.0;
+    const RoadProfile* road = nullptr;
+    bool disc = false;
+    double x0 = 0.0, s0 = 0.0, d0 = 0.0, inverse_mass = 0.0, tyre_damping = 0.0;
+    bool has_arm = false;
+    double arm_length = 0.0, sin_beta0 = 0.0, cos_beta0 = 1.0;
+  };
+  int n_ = 0;
+  double speed_ = 0.0, g_ = 0.0, inverse_body_mass_ = 0.0, inverse_inertia_ = 0.0;
+  double front_x0_ = 0.0;
+  std::array<AxleData, kMaxAxles> axle_;
+  StaticEquilibrium equilibrium_;
+};
+
+}  // namespace vsopt::model

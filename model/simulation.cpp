@@ -1,0 +1,211 @@
+#include "model/simulation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "model/dynamics.hpp"
+
+namespace vsopt::model {
+
+// The rigid-disc envelope: the height of the lowest point of a disc of the unloaded radius R
+// rolled over the road, on the road's grid extended by R (+ one sample) at both ends so that it
+// is exact where the disc starts to feel the road. The tyre characteristic then acts on the
+// deflection from this envelope (MODEL.md "Tyre contact"; a 200 mm half-round bump gives a
+// finite slope, so a bounded force rate).
+// Exact at the grid points for the piecewise-linear road: the maximum of h(s) + sqrt(R^2 -
+// (s - x)^2) is either at a sample (first pass, O(N R/spacing), vectorised over x) or inside a
+// segment of slope m at s - x = R m / sqrt(1 + m^2), which for a uniform grid happens for one
+// grid x per segment (second pass, O(N)).
+RoadProfile DiscEnvelope(const RoadProfile& road, double radius_m) {
+  if (!(radius_m > 0.0) || !std::isfinite(radius_m)) {
+    throw std::invalid_argument("DiscEnvelope: radius must be positive and finite");
+  }
+  const std::vector<double>& h = road.heights_m();
+  const double dx = road.spacing_m();
+  const long n = static_cast<long>(h.size());
+  const long w = static_cast<long>(std::floor(radius_m / dx));  // samples within R of x
+  const long extra = w + 1;
+  const long m = n + 2 * extra;
+  // padded[i + w + j] is the road at output point i plus j samples (j in [-w, w]).
+  const long offset = 2 * w + 1;
+  std::vector<double> padded(static_cast<std::size_t>(m + 2 * w));
+  for (long p = 0; p < m + 2 * w; ++p) {
+    padded[static_cast<std::size_t>(p)] =
+        h[static_cast<std::size_t>(std::clamp(p - offset, 0L, n - 1))];
+  }
+  std::vector<double> envelope(static_cast<std::size_t>(m),
+                               -std::numeric_limits<double>::infinity());
+  double* e = envelope.data();
+  for (long j = -w; j <= w; ++j) {
+    const double u = static_cast<double>(j) * dx;
+    const double lift = std::sqrt(std::max(0.0, radius_m * radius_m - u * u)) - radius_m;
+    const double* row = padded.data() + (w + j);
+    for (long i = 0; i < m; ++i) {
+      const double candidate = row[i] + lift;
+      e[i] = candidate > e[i] ? candidate : e[i];
+    }
+  }
+  for (long j = 0; j + 1 < n; ++j) {
+    const double slope = (h[j + 1] - h[j]) / dx;
+    if (slope == 0.0) continue;
+    const double root = std::sqrt(1.0 + slope * slope);
+    const double q = radius_m * slope / root;  // touch point ahead of x
+    const long k = static_cast<long>(std::ceil(-q / dx));
+    const long i = j + k + extra;
+    if (i < 0 || i >= m) continue;
+    const double candidate = h[j] + slope * static_cast<double>(k) * dx + radius_m * (root - 1.0);
+    if (candidate > e[i]) e[i] = candidate;
+  }
+  return RoadProfile(road.start_m() - static_cast<double>(extra) * dx, dx, std::move(envelope),
+                     road.description() + ", disc envelope R = " + std::to_string(radius_m) + " m");
+}
+
+PreparedRoad::PreparedRoad(RoadProfile road, const Vehicle& vehicle) : road_(std::move(road)) {
+  for (const Axle& axle : vehicle.axles) {
+    if (axle.tyre.model != TyreModel::kDisc) continue;
+    const double r = axle.tyre.radius_m;
+    const bool have = std::any_of(envelopes_.begin(), envelopes_.end(),
+                                  [r](const auto& e) { return e.first == r; });
+    if (!have) envelopes_.emplace_back(r, DiscEnvelope(road_, r));
+  }
+}
+
+const RoadProfile& PreparedRoad::ForTyre(TyreModel model, double radius_m) const {
+  if (model == TyreModel::kPoint) return road_;
+  for (const auto& [r, envelope] : envelopes_) {
+    if (r == radius_m) return envelope;
+  }
+  throw std::invalid_argument("PreparedRoad: no disc envelope for radius " +
+                              std::to_string(radius_m) +
+                              " m (prepare the road with the vehicle it is used for)");
+}
+
+namespace {
+
+std::string TyreModels(const Vehicle& vehicle) {
+  std::string out;
+  for (const Axle& a : vehicle.axles) {
+    if (!out.empty()) out += ",";
+    out += a.tyre.model == TyreModel::kDisc ? "disc" : "point";
+  }
+  return out;
+}
+
+// Runaway bounds: far outside anything a vehicle can do, so only a blown-up run trips them.
+constexpr double kMaxTravel = 10.0;  // m, body bounce and wheel travel
+constexpr double kMaxPitch = 1.0;    // rad
+
+}  // namespace
+
+Response Simulate(const Vehicle& vehicle, const PreparedRoad& road, double speed_mps,
+                  const SimulationOptions& options) {
+  if (!(options.dt_s > 0.0) || !std::isfinite(options.dt_s)) {
+    throw std::invalid_argument("Simulate: dt must be positive and finite");
+  }
+  if (options.output_every < 1) throw std::invalid_argument("Simulate: output_every must be >= 1");
+  if (options.duration_s &&
+      (!(*options.duration_s >= 0.0) || !std::isfinite(*options.duration_s))) {
+    throw std::invalid_argument("Simulate: duration must be zero or positive and finite");
+  }
+  Dynamics dynamics(vehicle, road, speed_mps);
+  const int n = dynamics.axles();
+  const double dt = options.dt_s;
+  const double duration =
+      options.duration_s ? *options.duration_s : std::max(0.0, road.profile().end_m()) / speed_mps;
+  const long steps = static_cast<long>(std::floor(duration / dt + 1e-9));
+  const long every = options.output_every;
+  const auto samples = static_cast<std::size_t>(steps / every + 1);
+
+  Response r;
+  r.dt_s = dt;
+  r.output_dt_s = dt * static_cast<double>(every);
+  r.speed_mps = speed_mps;
+  r.tyre_models = TyreModels(vehicle);
+  const StaticEquilibrium& eq = dynamics.equilibrium();
+  r.static_tyre_force = eq.tyre_force;
+  r.static_suspension_deflection = eq.suspension_compression;
+  r.static_suspension_force = eq.suspension_force;
+  for (auto* v : {&r.time, &r.driver_acceleration, &r.body_displacement, &r.body_pitch,
+                  &r.body_acceleration, &r.pitch_acceleration}) {
+    v->reserve(samples);
+  }
+  r.axles.resize(static_cast<std::size_t>(n));
+  for (AxleResponse& a : r.axles) {
+    for (auto* v :
+         {&a.tyre_force, &a.tyre_deflection, &a.suspension_deflection, &a.suspension_velocity,
+          &a.suspension_force, &a.bump_stop_force, &a.wheel_travel, &a.road_height}) {
+      v->reserve(samples);
+    }
+  }
+
+  // The time loop: no allocation (everything reserved above), no virtual calls.
+  const double driver_x = vehicle.driver_x_m;
+  DynamicState state;  // static equilibrium: all zero
+  std::array<double, kMaxDofs> a{};
+  std::array<AxleState, kMaxAxles> axle_states{};
+  auto record = [&](double t, const DynamicState& at) {
+    r.time.push_back(t);
+    r.driver_acceleration.push_back(a[0] + driver_x * a[1]);
+    r.body_displacement.push_back(at.q[0]);
+    r.body_pitch.push_back(at.q[1]);
+    r.body_acceleration.push_back(a[0]);
+    r.pitch_acceleration.push_back(a[1]);
+    for (int k = 0; k < n; ++k) {
+      AxleResponse& out = r.axles[static_cast<std::size_t>(k)];
+      const AxleState& s = axle_states[static_cast<std::size_t>(k)];
+      out.tyre_force.push_back(s.tyre_force);
+      out.tyre_deflection.push_back(s.tyre_deflection);
+      out.suspension_deflection.push_back(s.compression);
+      out.suspension_velocity.push_back(s.compression_rate);
+      out.suspension_force.push_back(s.suspension_force);
+      out.bump_stop_force.push_back(s.bump_stop_force);
+      out.wheel_travel.push_back(at.q[2 + k]);
+      out.road_height.push_back(s.road_height);
+    }
+  };
+  for (long i = 0;; ++i) {
+    const double t = static_cast<double>(i) * dt;
+    const bool output = i % every == 0;
+    if (i == steps) {
+      if (output) {
+        dynamics.Accelerations(t, state, a, &axle_states);
+        record(t, state);
+      }
+      break;
+    }
+    // The first RK4 stage is the state at t: it doubles as the output sample.
+    if (output) {
+      const DynamicState at = state;
+      dynamics.Step(t, dt, state, &a, &axle_states);
+      record(t, at);
+    } else {
+      dynamics.Step(t, dt, state, nullptr, nullptr);
+    }
+    for (int j = 0; j < dynamics.dofs(); ++j) {
+      const double q = state.q[j], v = state.v[j];
+      if (!std::isfinite(q) || !std::isfinite(v)) {
+        throw SimulationDiverged("simulation diverged at t = " + std::to_string(t + dt) +
+                                 " s: a state is not finite");
+      }
+      const double bound = j == 1 ? kMaxPitch : kMaxTravel;
+      if (std::abs(q) > bound) {
+        throw SimulationDiverged("simulation diverged at t = " + std::to_string(t + dt) + " s: " +
+                                 (j == 0   ? std::string("body bounce")
+                                  : j == 1 ? std::string("body pitch")
+                                           : "wheel " + std::to_string(j - 1) + " travel") +
+                                 " beyond its runaway bound");
+      }
+    }
+  }
+  return r;
+}
+
+Response Simulate(const Vehicle& vehicle, const RoadProfile& road, double speed_mps,
+                  const SimulationOptions& options) {
+  return Simulate(vehicle, PreparedRoad(road, vehicle), speed_mps, options);
+}
+
+}  // namespace vsopt::model
