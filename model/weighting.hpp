@@ -1,0 +1,110 @@
+#pragma once
+// Frequency weightings of ISO 2631-1:1997 (Wk, Wd, We) and BS 6841:1987 (Wb) as cascades of
+// analog second-order stages (COMFORT.md, ISO 2631-1 Annex A, ISO 8041 Table 3) and their digital
+// realisation at a given sample rate.
+//
+// Digital form: each stage becomes one biquad, by whichever of two designs has the smaller
+// largest magnitude error against the analog stage over the 0.5-80 Hz band of the standards
+// (chosen at construction over a grid of design frequencies):
+//  - "bilinear": the bilinear transform pre-warped at the design frequency;
+//  - "matched": poles mapped exactly (z = exp(sT)), numerator set so that |H| matches the
+//    analog stage at 0 Hz, at the design frequency and at an upper frequency (80 Hz, 120 Hz or
+//    Nyquist) (after M. Vicanek, "Matched second order digital filters", 2016, who matches at
+//    0 Hz, the pole frequency and Nyquist).
+// Filtering is a cascade of biquads (transposed direct form II).
+//
+// Start-up: the filter starts from a zero state, i.e. it assumes the input was zero before the
+// first sample. Every simulation starts at static equilibrium with zero acceleration, so this is
+// exact there. A signal that does not start at zero sees a step at t = 0; the transient of the
+// 0.4 Hz band-limiting high-pass decays as exp(-t / 0.56 s) (below 1e-4 after about 5 s), and a
+// criteria window can exclude such a lead-in (ComputeCriteria filters the whole history and only
+// measures the window's samples).
+#include <complex>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace vsopt::model {
+
+// H(s) = (b[0] s^2 + b[1] s + b[2]) / (a[0] s^2 + a[1] s + a[2]), s in rad/s. First-order stages
+// have b[0] = a[0] = 0.
+struct AnalogStage {
+  double b[3];
+  double a[3];
+  std::complex<double> Response(double f_hz) const;
+};
+
+enum class Weighting { kWk, kWd, kWe, kWb };
+std::string_view WeightingName(Weighting weighting);  // "Wk", "Wd", "We", "Wb"
+
+class WeightingFilter {
+ public:
+  static constexpr double kDefaultSampleRateHz = 1000.0;
+  // Lowest sample rate accepted: COMFORT.md requires >= 1 kHz for the 100 Hz band limit.
+  static constexpr double kMinSampleRateHz = 1000.0;
+  // Band over which the pre-warping is optimised and the standards tabulate (Hz).
+  static constexpr double kBandLowHz = 0.5;
+  static constexpr double kBandHighHz = 80.0;
+
+  // The standard weightings; throws std::invalid_argument for sample_rate_hz < 1 kHz.
+  static WeightingFilter Make(Weighting weighting, double sample_rate_hz = kDefaultSampleRateHz);
+  static WeightingFilter Wk(double sample_rate_hz = kDefaultSampleRateHz) {
+    return Make(Weighting::kWk, sample_rate_hz);
+  }
+  static WeightingFilter Wd(double sample_rate_hz = kDefaultSampleRateHz) {
+    return Make(Weighting::kWd, sample_rate_hz);
+  }
+  static WeightingFilter We(double sample_rate_hz = kDefaultSampleRateHz) {
+    return Make(Weighting::kWe, sample_rate_hz);
+  }
+  static WeightingFilter Wb(double sample_rate_hz = kDefaultSampleRateHz) {
+    return Make(Weighting::kWb, sample_rate_hz);
+  }
+
+  // Any cascade of analog stages times gain (used for absorbed power).
+  WeightingFilter(std::string name, std::vector<AnalogStage> stages, double gain,
+                  double sample_rate_hz = kDefaultSampleRateHz);
+
+  // The analog (continuous) weighting at f_hz: gain * product of the stages. This is the
+  // transfer function for closed-form variance integrals (integral of |W|^2 S(f) df).
+  std::complex<double> AnalogResponse(double f_hz) const;
+  // The frequency response of the digital filter actually applied, at f_hz < sample_rate / 2.
+  std::complex<double> DigitalResponse(double f_hz) const;
+
+  // Filters input into output (same length; output may alias input), from a zero state.
+  // No allocation.
+  void Filter(std::span<const double> input, std::span<double> output) const;
+  std::vector<double> Filter(std::span<const double> input) const;
+
+  const std::string& name() const { return name_; }
+  const std::vector<AnalogStage>& analog_stages() const { return stages_; }
+  double gain() const { return gain_; }
+  double sample_rate_hz() const { return sample_rate_hz_; }
+  // How each stage was discretised, and its largest relative magnitude error over the band.
+  struct StageDesign {
+    std::string method;   // "bilinear" or "matched"
+    double frequency_hz;  // pre-warp or matching frequency
+    double band_error;    // max over 0.5-80 Hz of | |Hd|/|Ha| - 1 |
+  };
+  const std::vector<StageDesign>& stage_designs() const { return designs_; }
+
+ private:
+  struct Biquad {  // y = b0 x + b1 x1 + b2 x2 - a1 y1 - a2 y2
+    double b0, b1, b2, a1, a2;
+  };
+  static Biquad Bilinear(const AnalogStage& stage, double prewarp_hz, double sample_rate_hz);
+  // false when the magnitude match has no real solution at this frequency.
+  static bool Matched(const AnalogStage& stage, double match_hz, double high_hz,
+                      double sample_rate_hz, Biquad* out);
+  static std::complex<double> BiquadResponse(const Biquad& q, double f_hz, double sample_rate_hz);
+
+  std::string name_;
+  std::vector<AnalogStage> stages_;
+  double gain_;
+  double sample_rate_hz_;
+  std::vector<StageDesign> designs_;
+  std::vector<Biquad> biquads_;
+};
+
+}  // namespace vsopt::model
