@@ -127,7 +127,9 @@ Object::Object(std::int64_t id, HandleKind kind, std::shared_ptr<const std::stri
     : id_(id), kind_(kind), file_(std::move(file)), path_(std::move(path)) {}
 
 Object::Object(Object&& other) noexcept
-    : id_(other.id_), kind_(other.kind_), file_(std::move(other.file_)),
+    : id_(other.id_),
+      kind_(other.kind_),
+      file_(std::move(other.file_)),
       path_(std::move(other.path_)) {
   other.id_ = -1;
 }
@@ -288,8 +290,7 @@ std::vector<std::string> Object::GetStrings(std::string_view name) const {
   std::vector<std::string> values;
   const hid_t a = attribute.get();
   if (!ReadStringValues(
-          type.get(), count, [a](hid_t mem, void* buf) { return H5Aread(a, mem, buf); },
-          &values)) {
+          type.get(), count, [a](hid_t mem, void* buf) { return H5Aread(a, mem, buf); }, &values)) {
     Fail(path_ + "@" + n, "not a string attribute");
   }
   return values;
@@ -442,8 +443,8 @@ Dataset Group::CreateDataset(std::string_view name, std::int64_t type, int rank,
     H5Pset_shuffle(properties.get());
     H5Pset_deflate(properties.get(), kDeflateLevel);
   }
-  const hid_t d = H5Dcreate2(id_, n.c_str(), type, space.get(), H5P_DEFAULT, properties.get(),
-                             H5P_DEFAULT);
+  const hid_t d =
+      H5Dcreate2(id_, n.c_str(), type, space.get(), H5P_DEFAULT, properties.get(), H5P_DEFAULT);
   if (d < 0) Fail(ChildPath(n), "cannot create the dataset");
   return Dataset(d, HandleKind::kDataset, file_, ChildPath(n));
 }
@@ -500,8 +501,8 @@ Dataset Group::WriteStrings(std::string_view name, const std::vector<std::string
 void Group::CopyFrom(const Group& source, std::string_view name) {
   const std::string n(name);
   if (H5Ocopy(source.id_, n.c_str(), id_, n.c_str(), H5P_DEFAULT, H5P_DEFAULT) < 0) {
-    Fail(ChildPath(n), "cannot copy from " + Quoted(source.file_name()) + " " +
-                           Quoted(source.ChildPath(n)));
+    Fail(ChildPath(n),
+         "cannot copy from " + Quoted(source.file_name()) + " " + Quoted(source.ChildPath(n)));
   }
 }
 

@@ -78,8 +78,8 @@ class Object {
 
 class Dataset : public Object {
  public:
-  std::vector<std::size_t> shape() const;  // one entry per dimension
-  std::size_t size() const;                // number of elements
+  std::vector<std::size_t> shape() const;   // one entry per dimension
+  std::size_t size() const;                 // number of elements
   std::vector<double> ReadDoubles() const;  // any rank, flattened row-major
   Matrix ReadMatrix() const;                // rank 2 only
   std::vector<std::int64_t> ReadInts() const;
@@ -95,7 +95,7 @@ class Group : public Object {
   Group CreateGroup(std::string_view name);
   Group OpenGroup(std::string_view name) const;  // a path relative to this group
   Dataset OpenDataset(std::string_view name) const;
-  bool Has(std::string_view name) const;  // a link of that name (a relative path) exists
+  bool Has(std::string_view name) const;      // a link of that name (a relative path) exists
   std::vector<std::string> Children() const;  // direct children, in name order
 
   Dataset WriteDoubles(std::string_view name, std::span<const double> values);

@@ -49,9 +49,8 @@ constexpr std::array<BodySignal, 6> kBodySignals = {{
 
 // Attributes of /simulation that are not criteria.
 constexpr std::array<std::string_view, 12> kReserved = {
-    "dt",           "output_dt", "speed_kmh", "speed_mps",   "samples",        "n_axles",
-    "vehicle",      "road",      "road_file", "tyre_models", "criterion_names",
-    "vehicle_file"};
+    "dt",      "output_dt", "speed_kmh", "speed_mps",   "samples",         "n_axles",
+    "vehicle", "road",      "road_file", "tyre_models", "criterion_names", "vehicle_file"};
 
 bool IsReservedName(std::string_view name) {
   return std::find(kReserved.begin(), kReserved.end(), name) != kReserved.end();
@@ -169,9 +168,8 @@ SimulationFile ReadSimulation(const std::filesystem::path& path) {
     out.criteria.values.push_back(simulation.GetDouble(name));
   }
   for (const std::string& name : simulation.AttributeNames()) {
-    if (IsReservedName(name) ||
-        std::find(out.criteria.names.begin(), out.criteria.names.end(), name) !=
-            out.criteria.names.end()) {
+    if (IsReservedName(name) || std::find(out.criteria.names.begin(), out.criteria.names.end(),
+                                          name) != out.criteria.names.end()) {
       continue;
     }
     out.metadata.extra.emplace_back(name, simulation.GetString(name));

@@ -28,7 +28,7 @@ struct SimulationMetadata {
   std::string vehicle_file;  // as given on the command line ("" when built in code)
   std::string road;          // one line: type and parameters ("iso8608 class C, 1000 m, seed 1")
   std::string road_file;
-  FileMetadata file;         // root attributes
+  FileMetadata file;  // root attributes
   // Anything else worth keeping, as string attributes of /simulation (names must not clash).
   std::vector<std::pair<std::string, std::string>> extra;
 };

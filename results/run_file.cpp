@@ -1,0 +1,430 @@
+#include "results/run_file.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+#include <stdexcept>
+
+namespace vsopt::results {
+
+using optimisers::EvaluationKind;
+using optimisers::Termination;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+constexpr std::array<std::pair<Termination, std::string_view>, 12> kTerminationNames = {{
+    {Termination::kNotRun, "not_run"},
+    {Termination::kConverged, "converged"},
+    {Termination::kFTolerance, "f_tolerance"},
+    {Termination::kXTolerance, "x_tolerance"},
+    {Termination::kGradientTolerance, "gradient_tolerance"},
+    {Termination::kFTargetReached, "f_target_reached"},
+    {Termination::kMaxEvaluations, "max_evaluations"},
+    {Termination::kMaxIterations, "max_iterations"},
+    {Termination::kMaxTime, "max_time"},
+    {Termination::kRefused, "refused"},
+    {Termination::kEvaluationFailed, "evaluation_failed"},
+    {Termination::kFailure, "failure"},
+}};
+
+constexpr std::array<std::pair<EvaluationKind, std::string_view>, 5> kKindNames = {{
+    {EvaluationKind::kValue, "value"},
+    {EvaluationKind::kGradientProbe, "gradient_probe"},
+    {EvaluationKind::kGradientBase, "gradient_base"},
+    {EvaluationKind::kLineSearch, "line_search"},
+    {EvaluationKind::kSubproblem, "subproblem"},
+}};
+
+std::string RunWhere(const RunRecord& run) { return "WriteRuns: run '" + run.run_id + "': "; }
+
+void CheckSize(const RunRecord& run, std::string_view what, std::size_t size, std::size_t n) {
+  if (size != n) {
+    throw std::logic_error(RunWhere(run) + std::string(what) + " has " + std::to_string(size) +
+                           " values for " + std::to_string(n) + " variables");
+  }
+}
+
+void CheckRun(const RunRecord& run) {
+  const std::string& id = run.run_id;
+  if (id.empty() || id == "." || id == ".." || id.find('/') != std::string::npos) {
+    throw std::invalid_argument("WriteRuns: bad run id '" + id +
+                                "' (an HDF5 name: not empty, no '/', not '.' or '..')");
+  }
+  if (run.seed > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max())) {
+    throw std::invalid_argument(RunWhere(run) + "seed " + std::to_string(run.seed) +
+                                " does not fit int64");
+  }
+  const optimisers::Summary& s = run.summary;
+  const std::size_t rows = s.history.rows.size();
+  if (s.n_evaluations != static_cast<long>(rows)) {
+    throw std::logic_error(RunWhere(run) + "n_evaluations is " + std::to_string(s.n_evaluations) +
+                           " but the history has " + std::to_string(rows) +
+                           " rows (one row per counted evaluation, INTERFACE §6)");
+  }
+  const std::size_t n = s.variable_names.size();
+  CheckSize(run, "lower", s.lower.size(), n);
+  CheckSize(run, "upper", s.upper.size(), n);
+  CheckSize(run, "x_initial", s.x_initial.size(), n);
+  if (!s.x_best.empty()) CheckSize(run, "x_best", s.x_best.size(), n);
+  if (s.criteria_best.size() != s.criterion_names.size() && !s.criteria_best.empty()) {
+    throw std::logic_error(RunWhere(run) + "criteria_best has " +
+                           std::to_string(s.criteria_best.size()) + " values for " +
+                           std::to_string(s.criterion_names.size()) + " criteria");
+  }
+  for (const optimisers::HistoryRow& row : s.history.rows) {
+    const std::string where = "history row " + std::to_string(&row - s.history.rows.data());
+    CheckSize(run, where + " x", row.x.size(), n);
+    // A failed evaluation may have no criteria (written as NaN); any other row has them all.
+    if (row.criteria.size() != s.criterion_names.size() && (row.ok || !row.criteria.empty())) {
+      throw std::logic_error(RunWhere(run) + where + " has " + std::to_string(row.criteria.size()) +
+                             " criteria for " + std::to_string(s.criterion_names.size()) +
+                             " names");
+    }
+  }
+}
+
+void WriteRun(hdf5::Group& runs, const RunRecord& run, const FileMetadata& provenance) {
+  const optimisers::Summary& s = run.summary;
+  const std::size_t n = s.variable_names.size();
+  hdf5::Group g = runs.CreateGroup(run.run_id);
+  g.SetString("study", run.study);
+  g.SetString("case", run.case_name);
+  g.SetString("optimiser", run.optimiser);
+  g.SetInt("seed", static_cast<std::int64_t>(run.seed));
+  g.SetString("status", TerminationName(s.termination));
+  g.SetString("message", s.message);
+  g.SetString("problem", s.problem);
+  g.SetDouble("f_initial", s.f_initial);
+  g.SetDouble("f_best", s.f_best);
+  g.SetDouble("max_constraint_violation", s.constraint_violation_best);
+  g.SetInt("n_evaluations", s.n_evaluations);
+  g.SetInt("n_iterations", s.n_iterations);
+  g.SetInt("n_gradient_evaluations", s.n_gradient_evaluations);
+  g.SetInt("n_failed_evaluations", s.n_failed_evaluations);
+  g.SetInt("n_cache_hits", s.n_cache_hits);
+  g.SetInt("budget_overshoot", s.budget_overshoot);
+  g.SetDouble("wall_time_s", s.wall_time_s);
+  g.SetDouble("evaluation_time_s", s.evaluation_time_s);
+  g.SetString("vsopt_version", provenance.vsopt_version);
+  g.SetString("git_commit", provenance.git_commit);
+  g.SetString("created_utc", provenance.created_utc);
+
+  g.WriteStrings("variable_names", s.variable_names);
+  g.WriteDoubles("lower", s.lower);
+  g.WriteDoubles("upper", s.upper);
+  g.WriteDoubles("x_initial", s.x_initial);
+  if (s.x_best.empty()) {
+    g.WriteDoubles("x_best", std::vector<double>(n, kNaN));
+  } else {
+    g.WriteDoubles("x_best", s.x_best);
+  }
+  g.WriteStrings("criterion_names", s.criterion_names);
+  if (s.criteria_best.empty()) {
+    g.WriteDoubles("criteria_best", std::vector<double>(s.criterion_names.size(), kNaN));
+  } else {
+    g.WriteDoubles("criteria_best", s.criteria_best);
+  }
+  hdf5::Group options = g.CreateGroup("options");
+  for (const auto& [key, value] : s.options) options.SetString(key, value);
+
+  // History, column by column.
+  const auto& rows = s.history.rows;
+  const std::size_t m = rows.size();
+  const std::size_t n_criteria = s.criterion_names.size();
+  std::vector<double> f(m), violation(m), time(m), x(m * n), criteria(m * n_criteria, kNaN);
+  std::vector<std::int64_t> iteration(m), ok(m);
+  std::vector<std::string> kind(m), failure(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    const optimisers::HistoryRow& r = rows[i];
+    f[i] = r.f;
+    violation[i] = r.constraint_violation;
+    time[i] = r.time_s;
+    std::copy(r.x.begin(), r.x.end(), x.begin() + static_cast<std::ptrdiff_t>(i * n));
+    if (r.criteria.size() == n_criteria) {
+      std::copy(r.criteria.begin(), r.criteria.end(),
+                criteria.begin() + static_cast<std::ptrdiff_t>(i * n_criteria));
+    }
+    iteration[i] = r.iteration;
+    ok[i] = r.ok ? 1 : 0;
+    kind[i] = EvaluationKindName(r.kind);
+    failure[i] = r.failure_reason;
+  }
+  hdf5::Group h = g.CreateGroup("history");
+  h.WriteDoubles("f", f);
+  h.WriteMatrix("x", m, n, x);
+  h.WriteInts("iteration", iteration);
+  h.WriteStrings("kind", kind);
+  h.WriteDoubles("constraint_violation", violation);
+  h.WriteMatrix("criteria", m, n_criteria, criteria).SetStrings("names", s.criterion_names);
+  h.WriteInts("ok", ok);
+  h.WriteStrings("failure_reason", failure);
+  h.WriteDoubles("time_s", time);
+
+  const auto& its = s.iterations;
+  std::vector<std::int64_t> it_index(its.size()), it_evaluations(its.size());
+  std::vector<double> it_f(its.size()), it_violation(its.size()), it_step(its.size());
+  std::vector<std::string> it_note(its.size());
+  for (std::size_t i = 0; i < its.size(); ++i) {
+    it_index[i] = its[i].iteration;
+    it_evaluations[i] = its[i].evaluations;
+    it_f[i] = its[i].f;
+    it_violation[i] = its[i].constraint_violation;
+    it_step[i] = its[i].step_norm;
+    it_note[i] = its[i].note;
+  }
+  hdf5::Group it = g.CreateGroup("iterations");
+  it.WriteInts("iteration", it_index);
+  it.WriteInts("evaluations", it_evaluations);
+  it.WriteDoubles("f", it_f);
+  it.WriteDoubles("constraint_violation", it_violation);
+  it.WriteDoubles("step_norm", it_step);
+  it.WriteStrings("note", it_note);
+}
+
+// The rows of a history column, checked against the expected count.
+void CheckRows(const hdf5::Dataset& d, std::size_t rows) {
+  const std::vector<std::size_t> shape = d.shape();
+  if (shape.empty() || shape[0] != rows) {
+    throw hdf5::Error(d.file_name(), d.path(),
+                      "has " + std::to_string(shape.empty() ? 0 : shape[0]) +
+                          " rows, n_evaluations is " + std::to_string(rows));
+  }
+}
+
+RunRecord ReadRun(const hdf5::Group& runs, const std::string& id, bool with_history) {
+  const hdf5::Group g = runs.OpenGroup(id);
+  RunRecord run;
+  optimisers::Summary& s = run.summary;
+  run.run_id = id;
+  run.study = g.GetString("study");
+  run.case_name = g.GetString("case");
+  run.optimiser = g.GetString("optimiser");
+  const std::int64_t seed = g.GetInt("seed");
+  if (seed < 0) throw hdf5::Error(g.file_name(), g.path() + "@seed", "negative");
+  run.seed = static_cast<std::uint64_t>(seed);
+  s.optimiser = run.optimiser;
+  s.seed = run.seed;
+  const std::string status = g.GetString("status");
+  const auto termination = ParseTermination(status);
+  if (!termination) {
+    throw hdf5::Error(g.file_name(), g.path() + "@status", "unknown status '" + status + "'");
+  }
+  s.termination = *termination;
+  s.message = g.GetString("message");
+  s.problem = g.GetString("problem");
+  s.f_initial = g.GetDouble("f_initial");
+  s.f_best = g.GetDouble("f_best");
+  s.constraint_violation_best = g.GetDouble("max_constraint_violation");
+  s.n_evaluations = g.GetInt("n_evaluations");
+  s.n_iterations = g.GetInt("n_iterations");
+  s.n_gradient_evaluations = g.GetInt("n_gradient_evaluations");
+  s.n_failed_evaluations = g.GetInt("n_failed_evaluations");
+  s.n_cache_hits = g.GetInt("n_cache_hits");
+  s.budget_overshoot = g.GetInt("budget_overshoot");
+  s.wall_time_s = g.GetDouble("wall_time_s");
+  s.evaluation_time_s = g.GetDouble("evaluation_time_s");
+  run.vsopt_version = g.GetString("vsopt_version");
+  run.git_commit = g.GetString("git_commit");
+  run.created_utc = g.GetString("created_utc");
+
+  s.variable_names = g.ReadStrings("variable_names");
+  s.lower = g.ReadDoubles("lower");
+  s.upper = g.ReadDoubles("upper");
+  s.x_initial = g.ReadDoubles("x_initial");
+  s.x_best = g.ReadDoubles("x_best");
+  s.criterion_names = g.ReadStrings("criterion_names");
+  s.criteria_best = g.ReadDoubles("criteria_best");
+  const hdf5::Group options = g.OpenGroup("options");
+  for (const std::string& key : options.AttributeNames()) {
+    s.options.emplace_back(key, options.GetString(key));
+  }
+  if (!with_history) return run;
+
+  const hdf5::Group h = g.OpenGroup("history");
+  const std::size_t m = static_cast<std::size_t>(std::max<long>(s.n_evaluations, 0));
+  const std::size_t n = s.variable_names.size();
+  for (const char* column : {"f", "x", "iteration", "kind", "constraint_violation", "criteria",
+                             "ok", "failure_reason", "time_s"}) {
+    CheckRows(h.OpenDataset(column), m);
+  }
+  const std::vector<double> f = h.ReadDoubles("f");
+  const hdf5::Matrix x = h.ReadMatrix("x");
+  const hdf5::Matrix criteria = h.ReadMatrix("criteria");
+  if (x.cols != n) {
+    throw hdf5::Error(g.file_name(), g.path() + "/history/x",
+                      std::to_string(x.cols) + " columns for " + std::to_string(n) + " variables");
+  }
+  const std::vector<std::int64_t> iteration = h.ReadInts("iteration");
+  const std::vector<std::string> kind = h.ReadStrings("kind");
+  const std::vector<double> violation = h.ReadDoubles("constraint_violation");
+  const std::vector<std::int64_t> ok = h.ReadInts("ok");
+  const std::vector<std::string> failure = h.ReadStrings("failure_reason");
+  const std::vector<double> time = h.ReadDoubles("time_s");
+  s.history.rows.resize(m);
+  for (std::size_t i = 0; i < m; ++i) {
+    optimisers::HistoryRow& r = s.history.rows[i];
+    r.index = static_cast<long>(i);
+    r.f = f[i];
+    r.x.assign(x.data.begin() + static_cast<std::ptrdiff_t>(i * n),
+               x.data.begin() + static_cast<std::ptrdiff_t>((i + 1) * n));
+    r.criteria.assign(criteria.data.begin() + static_cast<std::ptrdiff_t>(i * criteria.cols),
+                      criteria.data.begin() + static_cast<std::ptrdiff_t>((i + 1) * criteria.cols));
+    r.iteration = iteration[i];
+    const auto k = ParseEvaluationKind(kind[i]);
+    if (!k) {
+      throw hdf5::Error(g.file_name(), g.path() + "/history/kind",
+                        "unknown kind '" + kind[i] + "' in row " + std::to_string(i));
+    }
+    r.kind = *k;
+    r.constraint_violation = violation[i];
+    r.ok = ok[i] != 0;
+    r.failure_reason = failure[i];
+    r.time_s = time[i];
+  }
+
+  const hdf5::Group it = g.OpenGroup("iterations");
+  const std::vector<std::int64_t> it_index = it.ReadInts("iteration");
+  const std::vector<std::int64_t> it_evaluations = it.ReadInts("evaluations");
+  const std::vector<double> it_f = it.ReadDoubles("f");
+  const std::vector<double> it_violation = it.ReadDoubles("constraint_violation");
+  const std::vector<double> it_step = it.ReadDoubles("step_norm");
+  const std::vector<std::string> it_note = it.ReadStrings("note");
+  const std::size_t n_it = it_index.size();
+  if (it_evaluations.size() != n_it || it_f.size() != n_it || it_violation.size() != n_it ||
+      it_step.size() != n_it || it_note.size() != n_it) {
+    throw hdf5::Error(g.file_name(), g.path() + "/iterations", "columns of different lengths");
+  }
+  for (std::size_t i = 0; i < n_it; ++i) {
+    s.iterations.push_back(
+        {it_index[i], it_evaluations[i], it_f[i], it_violation[i], it_step[i], it_note[i]});
+  }
+  return run;
+}
+
+}  // namespace
+
+std::string_view TerminationName(Termination termination) {
+  for (const auto& [t, name] : kTerminationNames) {
+    if (t == termination) return name;
+  }
+  throw std::logic_error("TerminationName: unknown Termination value " +
+                         std::to_string(static_cast<int>(termination)));
+}
+
+std::optional<Termination> ParseTermination(std::string_view name) {
+  for (const auto& [t, n] : kTerminationNames) {
+    if (n == name) return t;
+  }
+  return std::nullopt;
+}
+
+std::string_view EvaluationKindName(EvaluationKind kind) {
+  for (const auto& [k, name] : kKindNames) {
+    if (k == kind) return name;
+  }
+  throw std::logic_error("EvaluationKindName: unknown EvaluationKind value " +
+                         std::to_string(static_cast<int>(kind)));
+}
+
+std::optional<EvaluationKind> ParseEvaluationKind(std::string_view name) {
+  for (const auto& [k, n] : kKindNames) {
+    if (n == name) return k;
+  }
+  return std::nullopt;
+}
+
+std::string MakeRunId(std::string_view study, std::string_view case_name,
+                      std::string_view optimiser, std::uint64_t seed) {
+  std::string id(study);
+  if (!case_name.empty()) {
+    id += "__";
+    id += case_name;
+  }
+  id += "__";
+  id += optimiser;
+  id += "__s" + std::to_string(seed);
+  for (char& c : id) {
+    if (c == '/' || c == ' ' || c == '\t' || c == '\n' || c == '\r') c = '_';
+  }
+  return id;
+}
+
+void WriteRuns(const std::filesystem::path& path, const FileMetadata& metadata,
+               std::span<const RunRecord> runs) {
+  std::set<std::string> ids;
+  for (const RunRecord& run : runs) {
+    CheckRun(run);
+    if (!ids.insert(run.run_id).second) {
+      throw std::invalid_argument("WriteRuns: run id '" + run.run_id + "' appears twice");
+    }
+  }
+  hdf5::File file = hdf5::File::Create(path);
+  WriteFileMetadata(file, metadata, "runs");
+  // The root as written (defaults filled) is each run's provenance.
+  const FileMetadata provenance = ReadFileMetadata(file, "runs");
+  hdf5::Group group = file.CreateGroup("runs");
+  for (const RunRecord& run : runs) WriteRun(group, run, provenance);
+  file.Commit();
+}
+
+std::vector<RunRecord> ReadRuns(const std::filesystem::path& path, bool with_history) {
+  const hdf5::File file = hdf5::File::Open(path);
+  ReadFileMetadata(file, "runs");
+  const hdf5::Group runs = file.OpenGroup("runs");
+  std::vector<RunRecord> records;
+  for (const std::string& id : runs.Children()) records.push_back(ReadRun(runs, id, with_history));
+  return records;
+}
+
+FileMetadata ReadRunsMetadata(const std::filesystem::path& path) {
+  return ReadFileMetadata(hdf5::File::Open(path), "runs");
+}
+
+std::vector<std::filesystem::path> RunFilesIn(const std::filesystem::path& path) {
+  if (!std::filesystem::is_directory(path)) return {path};
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(path)) {
+    if (entry.is_regular_file() && entry.path().extension() == ".h5") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+void MergeRunFiles(std::span<const std::filesystem::path> inputs,
+                   const std::filesystem::path& output) {
+  if (inputs.empty()) throw std::invalid_argument("MergeRunFiles: no input files");
+  // Open and check every input before the output exists.
+  std::vector<hdf5::File> files;
+  std::vector<FileMetadata> metadata;
+  std::map<std::string, std::size_t> owner;  // run id -> index of its file
+  for (const std::filesystem::path& input : inputs) {
+    files.push_back(hdf5::File::Open(input));
+    metadata.push_back(ReadFileMetadata(files.back(), "runs"));
+    for (const std::string& id : files.back().OpenGroup("runs").Children()) {
+      const auto [it, inserted] = owner.emplace(id, files.size() - 1);
+      if (!inserted) {
+        throw hdf5::Error(input.string(), "/runs/" + id,
+                          "duplicate run id, also in '" + inputs[it->second].string() + "'");
+      }
+    }
+  }
+  FileMetadata merged = metadata.front();
+  merged.created_utc.clear();  // now
+  for (const FileMetadata& m : metadata) {
+    if (m.vsopt_version != merged.vsopt_version) merged.vsopt_version = "mixed";
+    if (m.git_commit != merged.git_commit) merged.git_commit = "mixed";
+  }
+  hdf5::File out = hdf5::File::Create(output);
+  WriteFileMetadata(out, merged, "runs");
+  out.SetInt("merged_files", static_cast<std::int64_t>(inputs.size()));
+  hdf5::Group runs = out.CreateGroup("runs");
+  for (const auto& [id, index] : owner) runs.CopyFrom(files[index].OpenGroup("runs"), id);
+  out.Commit();
+}
+
+}  // namespace vsopt::results

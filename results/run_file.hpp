@@ -1,0 +1,83 @@
+#pragma once
+// Optimisation results (INTERFACE §6): one file per task, merged into one suite file (§7).
+//
+// /                      root attributes of metadata.hpp, content = "runs"
+// /runs/<run_id>         attributes study, case, optimiser, seed (int64), status (Termination
+//                        name, below), message, problem, f_initial, f_best,
+//                        max_constraint_violation (at the best point), n_evaluations,
+//                        n_iterations, n_gradient_evaluations, n_failed_evaluations, n_cache_hits,
+//                        budget_overshoot, wall_time_s, evaluation_time_s, and the provenance of
+//                        the file the run was written in: vsopt_version, git_commit, created_utc
+//   variable_names (strings), lower, upper, x_initial, x_best (float64, one per variable; x_best
+//   is NaN when there is no best point), criterion_names (strings), criteria_best (float64)
+//   options/             one string attribute per option, key -> value as used
+//   history/             one row per counted evaluation, in order; n_evaluations == rows
+//     f, constraint_violation, time_s (float64), x (rows x variables), iteration (int64),
+//     kind (strings: value, gradient_probe, gradient_base, line_search, subproblem),
+//     ok (int64, 1 or 0), failure_reason (strings, "" when ok),
+//     criteria (rows x criteria, float64, NaN where a failed evaluation has none; its attribute
+//     `names` holds the column names)
+//   iterations/          one row per optimiser iteration: iteration, evaluations (int64), f,
+//                        constraint_violation, step_norm (float64), note (strings)
+//
+// Strings are variable-length UTF-8 (hdf5.hpp): in h5py, attributes read as str and string
+// datasets as bytes; `h5["runs/<id>/history/kind"].asstr()[:]` gives str, ready for pandas.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "optimisers/optimiser.hpp"
+#include "results/metadata.hpp"
+
+namespace vsopt::results {
+
+// The names written to the files (status, history/kind), and back.
+std::string_view TerminationName(optimisers::Termination termination);
+std::optional<optimisers::Termination> ParseTermination(std::string_view name);
+std::string_view EvaluationKindName(optimisers::EvaluationKind kind);
+std::optional<optimisers::EvaluationKind> ParseEvaluationKind(std::string_view name);
+
+struct RunRecord {
+  std::string run_id;      // unique in a file: an HDF5 name (no '/', not "." or "..")
+  std::string study;       // study name, or "problem:<name>" for a built-in problem
+  std::string case_name;   // the road case ("" when the study sums its cases or has none)
+  std::string optimiser;   // as given on the command line ("nlopt:LN_BOBYQA")
+  std::uint64_t seed = 0;  // < 2^63 (stored as int64)
+  optimisers::Summary summary;
+  // Read back only: where the run was written (the root attributes of its original file).
+  std::string vsopt_version, git_commit, created_utc;
+};
+
+// A stable run id: study, case (when not empty), optimiser and seed joined by "__", with '/' and
+// white space replaced by '_' ("damper-dirt__dirt-40__nlopt:LN_BOBYQA__s1").
+std::string MakeRunId(std::string_view study, std::string_view case_name,
+                      std::string_view optimiser, std::uint64_t seed);
+
+// Writes the runs into one new file, atomically. Everything is checked before the file exists:
+// std::invalid_argument for a bad or duplicate run id or a seed >= 2^63, std::logic_error when
+// n_evaluations differs from the number of history rows or a size does not match the variables.
+void WriteRuns(const std::filesystem::path& path, const FileMetadata& metadata,
+               std::span<const RunRecord> runs);
+
+// Every run of a file, in run-id order; without the history and iterations when with_history is
+// false (compare and report need the summary only). hdf5::Error names the object on bad input.
+std::vector<RunRecord> ReadRuns(const std::filesystem::path& path, bool with_history = true);
+FileMetadata ReadRunsMetadata(const std::filesystem::path& path);
+
+// The result files of a suite: `path` itself when it is a file, else every *.h5 file below it,
+// in sorted order.
+std::vector<std::filesystem::path> RunFilesIn(const std::filesystem::path& path);
+
+// Joins result files into one new file (atomically) by copying each /runs/<run_id> group whole.
+// Refuses (hdf5::Error naming both files and the run id) a run id found twice, and files that are
+// not schema-1 run files. The root of the output: vsopt_version and git_commit of the inputs
+// ("mixed" when they differ), the libraries of the first input, created_utc now, merged_files
+// (the number of inputs).
+void MergeRunFiles(std::span<const std::filesystem::path> inputs,
+                   const std::filesystem::path& output);
+
+}  // namespace vsopt::results
