@@ -202,6 +202,7 @@ herr_t WriteAttribute(hid_t id, const std::string& name, hid_t type, hid_t space
   if (H5Aexists(id, name.c_str()) > 0 && H5Adelete(id, name.c_str()) < 0) return -1;
   Temp attribute(H5Acreate2(id, name.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
   if (!attribute.ok()) return -1;
+  if (data == nullptr) return 0;  // an empty array: nothing to write (H5Awrite refuses a null)
   return H5Awrite(attribute.get(), type, data);
 }
 
@@ -242,7 +243,8 @@ void Object::SetStrings(std::string_view name, const std::vector<std::string>& v
   Temp type(MakeStringType(), H5Tclose);
   hsize_t dims[1] = {values.size()};
   Temp space(H5Screate_simple(1, dims, nullptr), H5Sclose);
-  if (WriteAttribute(id_, n, type.get(), space.get(), pointers.data()) < 0) {
+  if (WriteAttribute(id_, n, type.get(), space.get(),
+                     pointers.empty() ? nullptr : pointers.data()) < 0) {
     Fail(path_ + "@" + n, "cannot write the string-array attribute");
   }
 }

@@ -29,6 +29,7 @@ TEST(Hdf5Test, RoundTripsEveryKindOfValue) {
     g.WriteStrings("s", {"", "Ünïcode ✓", "plain"}).SetStrings("names", {"a", "b"});
     g.WriteDoubles("empty", std::vector<double>{});
     g.WriteMatrix("empty_m", 0, 4, std::vector<double>{});
+    g.SetStrings("none", {});
     g.SetDouble("x", 0.1);
     g.SetInt("n", -42);
     g.SetString("text", "hello");
@@ -56,7 +57,8 @@ TEST(Hdf5Test, RoundTripsEveryKindOfValue) {
     EXPECT_EQ(g.GetInt("n"), -42);
     EXPECT_EQ(g.GetDouble("n"), -42.0);  // integers read as float64 too
     EXPECT_EQ(g.GetString("text"), "replaced");
-    EXPECT_THAT(g.AttributeNames(), ElementsAre("n", "text", "x"));
+    EXPECT_TRUE(g.GetStrings("none").empty());
+    EXPECT_THAT(g.AttributeNames(), ElementsAre("n", "none", "text", "x"));
     EXPECT_TRUE(std::isnan(g.OpenGroup("nested").GetDouble("nan")));
     EXPECT_TRUE(f.Has("g/nested"));
     EXPECT_FALSE(f.Has("g/missing/deeper"));

@@ -1,0 +1,58 @@
+#pragma once
+// The CI gate (`vsopt compare`) and the markdown report (`vsopt report`) over run files (§6).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "results/run_file.hpp"
+
+namespace vsopt::results {
+
+struct CompareTolerances {
+  // f_best may exceed the baseline's by f_relative * |f_base| + f_absolute (the absolute part
+  // serves optima at f = 0).
+  double f_relative = 1e-6;
+  double f_absolute = 1e-9;
+  // n_evaluations may be at most evaluations_factor times the baseline's.
+  double evaluations_factor = 1.10;
+  // A candidate whose best point violates the constraints by more than this, where the
+  // baseline's did not, is a regression.
+  double feasibility_tolerance = 1e-6;
+};
+
+enum class Verdict {
+  kOk,
+  kNew,              // only in the candidate: reported, not a regression
+  kMissing,          // only in the baseline: a regression
+  kWorseF,           // f_best worse than the tolerance allows (or NaN where the baseline had one)
+  kMoreEvaluations,  // n_evaluations above the factor
+  kInfeasible,       // the best point became infeasible
+};
+std::string_view VerdictName(Verdict verdict);
+
+struct RunComparison {
+  std::string run_id;
+  Verdict verdict = Verdict::kOk;
+  double f_baseline = 0.0, f_candidate = 0.0;
+  long n_baseline = -1, n_candidate = -1;
+  std::string detail;  // why, for people
+};
+
+struct Comparison {
+  std::vector<RunComparison> runs;  // in run-id order
+  bool passed = true;               // no regression
+  std::string Table() const;        // markdown, one row per run, then the verdict
+};
+
+Comparison CompareRuns(const std::vector<RunRecord>& baseline,
+                       const std::vector<RunRecord>& candidate,
+                       const CompareTolerances& tolerances = {});
+Comparison CompareRuns(const std::filesystem::path& baseline,
+                       const std::filesystem::path& candidate,
+                       const CompareTolerances& tolerances = {});
+
+// Markdown: the file's metadata, then one table per (study, case) with a row per run sorted by
+// f_best (NaN last).
+std::string ReportRuns(const std::filesystem::path& path);
+
+}  // namespace vsopt::results
