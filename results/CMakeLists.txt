@@ -1,14 +1,15 @@
-#The HDF5 schema in one place : writers, reader, merge, compare and report.
-vsopt_sources(sources ${CMAKE_CURRENT_SOURCE_DIR}) if (NOT sources)
-    add_library(vsopt_results INTERFACE)
-        target_link_libraries(vsopt_results INTERFACE vsopt_model vsopt_optimisers) return ()
-            endif() add_library(vsopt_results STATIC ${sources})
-                target_include_directories(vsopt_results PUBLIC ${PROJECT_SOURCE_DIR})
-#HDF5 is public so that tests can check the layout with the raw C API, independently of ours.
-                    target_include_directories(vsopt_results SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
-                        target_link_libraries(vsopt_results PUBLIC vsopt_model vsopt_optimisers ${
-                            HDF5_C_LIBRARIES})
-                            target_compile_definitions(
-                                vsopt_results PUBLIC ${HDF5_C_DEFINITIONS} PRIVATE VSOPT_VERSION =
-                                    "${PROJECT_VERSION}")
-                                target_compile_options(vsopt_results PRIVATE ${VSOPT_WARNINGS})
+# The HDF5 schema in one place: writers, reader, merge, compare and report.
+vsopt_sources(sources ${CMAKE_CURRENT_SOURCE_DIR})
+if(NOT sources)
+  add_library(vsopt_results INTERFACE)
+  target_link_libraries(vsopt_results INTERFACE vsopt_model vsopt_optimisers)
+  return()
+endif()
+add_library(vsopt_results STATIC ${sources})
+target_include_directories(vsopt_results PUBLIC ${PROJECT_SOURCE_DIR})
+# HDF5 is public so that tests can check the layout with the raw C API, independently of ours.
+target_include_directories(vsopt_results SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
+target_link_libraries(vsopt_results PUBLIC vsopt_model vsopt_optimisers ${HDF5_C_LIBRARIES})
+target_compile_definitions(vsopt_results PUBLIC ${HDF5_C_DEFINITIONS}
+                           PRIVATE VSOPT_VERSION="${PROJECT_VERSION}")
+target_compile_options(vsopt_results PRIVATE ${VSOPT_WARNINGS})
