@@ -16,11 +16,20 @@ void Check(std::span<const double> x, double dt_s, const char* what) {
   }
 }
 
-// Trapezoidal integral of f(x) dt.
+// Trapezoidal integral of f(x) dt. Four partial sums break the add latency chain (the sum is
+// deterministic: the same order on every run).
 template <typename F>
 double Trapezoid(std::span<const double> x, double dt_s, F f) {
-  double sum = 0.0;
-  for (double v : x) sum += f(v);
+  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+  const std::size_t n = x.size(), n4 = n - n % 4;
+  for (std::size_t i = 0; i < n4; i += 4) {
+    s0 += f(x[i]);
+    s1 += f(x[i + 1]);
+    s2 += f(x[i + 2]);
+    s3 += f(x[i + 3]);
+  }
+  for (std::size_t i = n4; i < n; ++i) s0 += f(x[i]);
+  const double sum = (s0 + s1) + (s2 + s3);
   return (sum - 0.5 * (f(x.front()) + f(x.back()))) * dt_s;
 }
 
@@ -58,9 +67,14 @@ double Mtvv(std::span<const double> x, double dt_s, double tau_s) {
 
 double MaxAbs(std::span<const double> x) {
   if (x.empty()) throw std::invalid_argument("MaxAbs: empty signal");
-  double m = 0.0;
-  for (double v : x) m = std::max(m, std::abs(v));
-  return m;
+  double m0 = 0.0, m1 = 0.0;
+  const std::size_t n = x.size(), n2 = n - n % 2;
+  for (std::size_t i = 0; i < n2; i += 2) {
+    m0 = std::max(m0, std::abs(x[i]));
+    m1 = std::max(m1, std::abs(x[i + 1]));
+  }
+  if (n2 < n) m0 = std::max(m0, std::abs(x[n - 1]));
+  return std::max(m0, m1);
 }
 
 double CrestFactor(std::span<const double> x, double dt_s) {

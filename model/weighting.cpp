@@ -53,6 +53,27 @@ std::vector<AnalogStage> StagesOf(const WeightingParameters& p) {
   return stages;
 }
 
+// Sample by sample through the whole cascade: the stages' recurrences are independent chains,
+// so they overlap in the pipeline (stage by stage, each pass would be bound by one chain's
+// latency). The stage count is a template parameter so the inner loop unrolls and the states
+// stay in registers (transposed direct form II, zero at the start); no allocation.
+template <std::size_t kStages, typename Biquad>
+void FilterFixed(const Biquad* biquads, double gain, const double* x, double* y, std::size_t n) {
+  Biquad q[kStages];
+  double s1[kStages] = {}, s2[kStages] = {};
+  for (std::size_t k = 0; k < kStages; ++k) q[k] = biquads[k];
+  for (std::size_t i = 0; i < n; ++i) {
+    double v = x[i];
+    for (std::size_t k = 0; k < kStages; ++k) {
+      const double out = q[k].b0 * v + s1[k];
+      s1[k] = q[k].b1 * v - q[k].a1 * out + s2[k];
+      s2[k] = q[k].b2 * v - q[k].a2 * out;
+      v = out;
+    }
+    y[i] = gain * v;
+  }
+}
+
 }  // namespace
 
 std::complex<double> AnalogStage::Response(double f_hz) const {
@@ -245,27 +266,33 @@ void WeightingFilter::Filter(std::span<const double> input, std::span<double> ou
   if (input.size() != output.size()) {
     throw std::invalid_argument("WeightingFilter::Filter: input and output differ in length");
   }
-  const std::size_t n = input.size();
-  // Stage by stage over the whole signal: each pass is a short recurrence that stays in
-  // registers; the first pass reads the input, later passes work in place on the output.
-  bool first = true;
-  for (const Biquad& q : biquads_) {
-    const double* x = first ? input.data() : output.data();
-    double* y = output.data();
-    double s1 = 0.0, s2 = 0.0;  // transposed direct form II state, zero at the start
-    for (std::size_t i = 0; i < n; ++i) {
-      const double xi = x[i];
-      const double yi = q.b0 * xi + s1;
-      s1 = q.b1 * xi - q.a1 * yi + s2;
-      s2 = q.b2 * xi - q.a2 * yi;
-      y[i] = yi;
-    }
-    first = false;
+  FilterCascade(biquads_.data(), biquads_.size(), gain_, input.data(), output.data(), input.size());
+}
+
+void WeightingFilter::FilterCascade(const Biquad* biquads, std::size_t n_stages, double gain,
+                                    const double* x, double* y, std::size_t n) {
+  switch (n_stages) {
+    case 0:
+      for (std::size_t i = 0; i < n; ++i) y[i] = gain * x[i];
+      return;
+    case 1:
+      return FilterFixed<1>(biquads, gain, x, y, n);
+    case 2:
+      return FilterFixed<2>(biquads, gain, x, y, n);
+    case 3:
+      return FilterFixed<3>(biquads, gain, x, y, n);
+    case 4:
+      return FilterFixed<4>(biquads, gain, x, y, n);
+    case 5:
+      return FilterFixed<5>(biquads, gain, x, y, n);
+    case 6:
+      return FilterFixed<6>(biquads, gain, x, y, n);
+    default:
+      break;
   }
-  if (first) std::copy(input.begin(), input.end(), output.begin());
-  if (gain_ != 1.0) {
-    for (double& v : output) v *= gain_;
-  }
+  // Longer cascades: in chunks of up to 6 stages, in place after the first.
+  FilterFixed<6>(biquads, 1.0, x, y, n);
+  FilterCascade(biquads + 6, n_stages - 6, gain, y, y, n);
 }
 
 std::vector<double> WeightingFilter::Filter(std::span<const double> input) const {

@@ -98,6 +98,8 @@ class WeightingFilter {
   static bool Matched(const AnalogStage& stage, double match_hz, double high_hz,
                       double sample_rate_hz, Biquad* out);
   static std::complex<double> BiquadResponse(const Biquad& q, double f_hz, double sample_rate_hz);
+  static void FilterCascade(const Biquad* biquads, std::size_t n_stages, double gain,
+                            const double* x, double* y, std::size_t n);
 
   std::string name_;
   std::vector<AnalogStage> stages_;
