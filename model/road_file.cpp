@@ -13,6 +13,16 @@
 
 #include "model/road_generators.hpp"
 
+// Keys per type (defaults in brackets; lengths in m; every key not listed is refused):
+//   iso8608:        class (A..H) or gd_n0 (m^3), waviness [2], length [1000], seed [1],
+//                   n_min [0.01], n_max [10], lead_in [0], spacing [auto, see MakeIso8608]
+//   dirt_road:      length [1000], seed [1], lead_in [0], spacing [auto]
+//   belgian_paving: length [500], seed [1], lead_in [0], spacing [0.005], pitch [0.20],
+//                   pitch_jitter [0.03], height_sigma [0.008], joint_width [0.020],
+//                   joint_depth [0.010]
+//   ditch:          depth, length, lead_in [20], run_out [30], spacing [0.002]
+//   half_round:     height (the radius), lead_in [20], run_out [30], spacing [0.002]
+//   table:          file, lead_in [0], run_out [0], spacing [the smallest point spacing]
 namespace vsopt::model {
 namespace {
 

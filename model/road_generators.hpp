@@ -1,6 +1,8 @@
 #pragma once
 // Road profiles from their definitions (ROADS.md, INTERFACE §3). Every profile starts at distance
-// 0 (where the front axle starts) with `lead_in_m` of level road at height 0.
+// 0 (where the front axle starts) with `lead_in_m` of level road at height 0. The grid is shifted
+// so that a sample falls on the end of the lead-in: its first sample lies in [0, spacing) (at 0
+// when the lead-in is a multiple of the spacing), and the road is level at 0 before it.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -19,7 +21,9 @@ double Iso8608ClassGdN0(char road_class);
 
 // A random profile with displacement PSD Gd(n) = gd_n0 (n / n0)^-waviness, n0 = 0.1 cycles/m, as a
 // sum of sinusoids with amplitudes sqrt(2 Gd(n_k) dn) and uniformly random phases. The same seed
-// gives the same profile on every machine and compiler.
+// gives the same profile on every machine and compiler: the phases are bitwise portable
+// (model/random.hpp), the heights equal to the rounding of libm's pow/sin/cos and the FFT
+// (bitwise identical for one build).
 //
 // Components: n_k = k dn for every integer k with n_min <= k dn <= n_max, dn = 1 / P, where P is
 // the period of the synthesis (P = length with the default spacing, see below); phases
