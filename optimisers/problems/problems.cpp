@@ -1,0 +1,64 @@
+#include "optimisers/problems/problems.hpp"
+
+#include <stdexcept>
+
+#include "optimisers/problems/analytic.hpp"
+
+namespace vsopt::optimisers::problems {
+
+std::vector<Variable> Vars(const std::vector<std::array<double, 3>>& lower_upper_initial) {
+  std::vector<Variable> out;
+  for (std::size_t i = 0; i < lower_upper_initial.size(); ++i) {
+    const auto& [lower, upper, initial] = lower_upper_initial[i];
+    Variable v;
+    v.name = "x";
+    v.name += std::to_string(i + 1);
+    v.lower = lower;
+    v.upper = upper;
+    v.initial = initial;
+    out.push_back(std::move(v));
+  }
+  return out;
+}
+
+std::vector<ConstraintInfo> Cons(const std::vector<ConstraintKind>& kinds) {
+  std::vector<ConstraintInfo> out;
+  int n_g = 0, n_h = 0;
+  for (ConstraintKind k : kinds) {
+    const bool ineq = k == ConstraintKind::kInequality;
+    std::string name(ineq ? "g" : "h");
+    name += std::to_string(ineq ? ++n_g : ++n_h);
+    out.push_back({std::move(name), k});
+  }
+  return out;
+}
+
+namespace {
+
+const std::vector<ProblemEntry>& All() {
+  static const std::vector<ProblemEntry> all = [] {
+    std::vector<ProblemEntry> out = HockSchittkowskiProblems();
+    for (ProblemEntry& e : ClassicProblems()) out.push_back(std::move(e));
+    return out;
+  }();
+  return all;
+}
+
+}  // namespace
+
+std::vector<ProblemInfo> ListProblems() {
+  std::vector<ProblemInfo> out;
+  for (const ProblemEntry& e : All()) out.push_back(e.info);
+  return out;
+}
+
+std::unique_ptr<Objective> MakeProblem(std::string_view name) {
+  for (const ProblemEntry& e : All()) {
+    if (e.info.name == name) return e.make();
+  }
+  std::string known;
+  for (const ProblemEntry& e : All()) known += (known.empty() ? "" : ", ") + e.info.name;
+  throw std::invalid_argument("unknown problem '" + std::string(name) + "' (known: " + known + ")");
+}
+
+}  // namespace vsopt::optimisers::problems

@@ -1,0 +1,228 @@
+// Self-consistency of the analytic test problems against TEST_PROBLEMS.md (Hock and Schittkowski,
+// 1981), typed here independently of the sources: dimensions, constraint kinds, x0, bounds,
+// f* = f(x*), feasibility of x*, exact gradients against central differences, residuals.
+#include "optimisers/problems/problems.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <set>
+
+namespace vsopt::optimisers::problems {
+namespace {
+
+constexpr double kInf = kInfinity;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+struct Row {
+  std::string name;
+  int n_ineq, n_eq;
+  std::vector<double> x0, lower, upper;
+  double f_star;
+  double f_x0;  // f at x0 worked out by hand from the formula (NaN: not checked)
+};
+
+std::vector<double> Fill(int n, double v) {
+  return std::vector<double>(static_cast<std::size_t>(n), v);
+}
+
+std::vector<Row> Table() {
+  const double r3 = std::sqrt(3.0), pi = std::numbers::pi;
+  return {
+      {"hs001", 0, 0, {-2, 1}, {-kInf, -1.5}, {kInf, kInf}, 0.0, 909.0},
+      // x0 (-2, 1) projected onto x2 >= 1.5.
+      {"hs002", 0, 0, {-2, 1.5}, {-kInf, 1.5}, {kInf, kInf}, 0.0504261879, kNaN},
+      {"hs003", 0, 0, {10, 1}, {-kInf, 0}, {kInf, kInf}, 0.0, 1.0 + 1e-5 * 81.0},
+      {"hs004", 0, 0, {1.125, 0.125}, {1, 0}, {kInf, kInf}, 8.0 / 3.0, kNaN},
+      {"hs005", 0, 0, {0, 0}, {-1.5, -3}, {4, 3}, -r3 / 2.0 - pi / 3.0, 1.0},
+      {"hs006", 0, 1, {-1.2, 1}, {-kInf, -kInf}, {kInf, kInf}, 0.0, 4.84},
+      {"hs007", 0, 1, {2, 2}, {-kInf, -kInf}, {kInf, kInf}, -r3, std::log(5.0) - 2.0},
+      {"hs010", 1, 0, {-10, 10}, {-kInf, -kInf}, {kInf, kInf}, -1.0, -20.0},
+      {"hs011", 1, 0, {4.9, 0.1}, {-kInf, -kInf}, {kInf, kInf}, -8.498464223, kNaN},
+      {"hs012", 1, 0, {0, 0}, {-kInf, -kInf}, {kInf, kInf}, -30.0, 0.0},
+      {"hs014", 1, 1, {2, 2}, {-kInf, -kInf}, {kInf, kInf}, 9.0 - 2.875 * std::sqrt(7.0), 1.0},
+      {"hs015", 2, 0, {-2, 1}, {-kInf, -kInf}, {0.5, kInf}, 306.5, 909.0},
+      // x0 (-1, -1) projected onto x1 >= 2.
+      {"hs021", 1, 0, {2, -1}, {2, -50}, {50, 50}, -99.96, kNaN},
+      {"hs023", 5, 0, {3, 1}, Fill(2, -50), Fill(2, 50), 2.0, 10.0},
+      {"hs024", 3, 0, {1, 0.5}, {0, 0}, {kInf, kInf}, -1.0, kNaN},
+      {"hs026", 0, 1, {-2.6, 2, 2}, Fill(3, -kInf), Fill(3, kInf), 0.0, 21.16},
+      {"hs027", 0, 1, {2, 2, 2}, Fill(3, -kInf), Fill(3, kInf), 0.04, 4.01},
+      {"hs028", 0, 1, {-4, 1, 1}, Fill(3, -kInf), Fill(3, kInf), 0.0, 13.0},
+      {"hs035", 1, 0, {0.5, 0.5, 0.5}, Fill(3, 0), Fill(3, kInf), 1.0 / 9.0, 2.25},
+      {"hs038", 0, 0, {-3, -1, -3, -1}, Fill(4, -10), Fill(4, 10), 0.0, 19192.0},
+      {"hs043", 3, 0, Fill(4, 0), Fill(4, -kInf), Fill(4, kInf), -44.0, 0.0},
+      // x0 (-5, 5, 0) projected onto |x1|, |x2| <= 4.5.
+      {"hs065",
+       1,
+       0,
+       {-4.5, 4.5, 0},
+       {-4.5, -4.5, -5},
+       {4.5, 4.5, 5},
+       0.9535288567,
+       81.0 + 100.0 / 9.0 + 25.0},
+      {"hs071", 1, 1, {1, 5, 5, 1}, Fill(4, 1), Fill(4, 5), 17.0140173, 16.0},
+      {"hs076", 3, 0, Fill(4, 0.5), Fill(4, 0), Fill(4, kInf), -4.681818181, -1.25},
+      {"hs100", 4, 0, {1, 2, 0, 4, 0, 1, 1}, Fill(7, -kInf), Fill(7, kInf), 680.6300573, 714.0},
+      {"rosenbrock2", 0, 0, {-1.2, 1}, Fill(2, -kInf), Fill(2, kInf), 0.0, 24.2},
+      {"rosenbrock10",
+       0,
+       0,
+       {-1.2, 1, -1.2, 1, -1.2, 1, -1.2, 1, -1.2, 1},
+       Fill(10, -kInf),
+       Fill(10, kInf),
+       0.0,
+       5.0 * 24.2 + 4.0 * (100.0 * std::pow(-1.2 - 1.0, 2) + 0.0)},
+      {"quadratic1e3", 0, 0, Fill(10, 0), Fill(10, -kInf), Fill(10, kInf), 0.0, kNaN},
+      {"wood", 0, 0, {-3, -1, -3, -1}, Fill(4, -kInf), Fill(4, kInf), 0.0, 19192.0},
+  };
+}
+
+int Count(const Objective& p, ConstraintKind kind) {
+  int n = 0;
+  for (const auto& c : p.constraints()) n += c.kind == kind;
+  return n;
+}
+
+double Violation(const Evaluation& e, const Objective& p) {
+  double v = 0.0;
+  for (std::size_t j = 0; j < e.constraints.size(); ++j) {
+    const double c = e.constraints[j];
+    v = std::max(v, p.constraints()[j].kind == ConstraintKind::kInequality ? c : std::abs(c));
+  }
+  return v;
+}
+
+TEST(Problems, ListMatchesTheTableAndNamesAreUnique) {
+  const auto list = ListProblems();
+  std::set<std::string> names;
+  for (const auto& p : list) {
+    EXPECT_TRUE(names.insert(p.name).second) << p.name;
+    EXPECT_FALSE(p.description.empty()) << p.name;
+  }
+  std::set<std::string> expected;
+  for (const Row& r : Table()) expected.insert(r.name);
+  EXPECT_EQ(names, expected);
+}
+
+TEST(Problems, UnknownNameListsTheKnownOnes) {
+  try {
+    MakeProblem("hs999");
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("hs999"), std::string::npos) << what;
+    EXPECT_NE(what.find("hs071"), std::string::npos) << what;
+    EXPECT_NE(what.find("rosenbrock10"), std::string::npos) << what;
+  }
+}
+
+TEST(Problems, DimensionsConstraintsStartAndBoundsAsPublished) {
+  for (const Row& r : Table()) {
+    SCOPED_TRACE(r.name);
+    const auto p = MakeProblem(r.name);
+    ASSERT_EQ(p->dimension(), r.x0.size());
+    EXPECT_EQ(p->name(), r.name);
+    EXPECT_EQ(Count(*p, ConstraintKind::kInequality), r.n_ineq);
+    EXPECT_EQ(Count(*p, ConstraintKind::kEquality), r.n_eq);
+    EXPECT_TRUE(p->has_gradient());
+    EXPECT_EQ(p->thread_safety(), ThreadSafety::kConcurrent);
+    for (std::size_t i = 0; i < r.x0.size(); ++i) {
+      EXPECT_EQ(p->variables()[i].initial, r.x0[i]) << i;
+      EXPECT_EQ(p->variables()[i].lower, r.lower[i]) << i;
+      EXPECT_EQ(p->variables()[i].upper, r.upper[i]) << i;
+    }
+    if (!std::isnan(r.f_x0)) {
+      EXPECT_NEAR(p->Evaluate(r.x0).value, r.f_x0, 1e-12 * std::max(1.0, std::abs(r.f_x0)));
+    }
+  }
+}
+
+TEST(Problems, PublishedOptimumIsConsistent) {
+  for (const Row& r : Table()) {
+    SCOPED_TRACE(r.name);
+    const auto p = MakeProblem(r.name);
+    const auto opt = p->known_optimum();
+    ASSERT_TRUE(opt.has_value());
+    EXPECT_FALSE(opt->source.empty());
+    // f* as typed from TEST_PROBLEMS.md, to its published digits.
+    EXPECT_NEAR(opt->f, r.f_star, 1e-9 * std::max(1.0, std::abs(r.f_star)));
+    ASSERT_EQ(opt->x.size(), p->dimension());
+    const Evaluation e = p->Evaluate(opt->x);
+    ASSERT_TRUE(e.ok);
+    // x* is published to about 7 significant digits (hs071, hs100), so f(x*) agrees with f*
+    // to about 1e-7 relative and the constraints hold to about 1e-6.
+    EXPECT_NEAR(e.value, r.f_star, 2e-7 * std::max(1.0, std::abs(r.f_star)));
+    EXPECT_LE(Violation(e, *p), 5e-6);
+    for (std::size_t i = 0; i < opt->x.size(); ++i) {
+      EXPECT_GE(opt->x[i], r.lower[i]);
+      EXPECT_LE(opt->x[i], r.upper[i]);
+    }
+  }
+}
+
+// Central differences with h = 1e-5 max(1, |x|): truncation O(h^2 f''') plus rounding
+// O(eps |f| / h), far below the tolerance for these smooth functions at moderate points.
+void ExpectGradientMatches(const Objective& p, const std::vector<double>& x) {
+  const Gradient g = p.EvaluateGradient(x);
+  const Evaluation e0 = p.Evaluate(x);
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    const double h = 1e-5 * std::max(1.0, std::abs(x[i]));
+    std::vector<double> xp = x, xm = x;
+    xp[i] += h;
+    xm[i] -= h;
+    const Evaluation ep = p.Evaluate(xp), em = p.Evaluate(xm);
+    auto check = [&](double exact, double plus, double minus, double scale, const char* what) {
+      const double fd = (plus - minus) / (2.0 * h);
+      EXPECT_NEAR(exact, fd, 1e-6 * std::max(1.0, std::abs(scale)) + 1e-6 * std::abs(exact))
+          << what << " d/dx" << i + 1;
+    };
+    check(g.value[i], ep.value, em.value, e0.value, "f");
+    for (std::size_t j = 0; j < e0.constraints.size(); ++j) {
+      check(g.constraints[j][i], ep.constraints[j], em.constraints[j], e0.constraints[j], "c");
+    }
+    for (std::size_t k = 0; k < e0.residuals.size(); ++k) {
+      ASSERT_EQ(g.residuals.size(), e0.residuals.size());
+      check(g.residuals[k][i], ep.residuals[k], em.residuals[k], e0.residuals[k], "r");
+    }
+  }
+}
+
+TEST(Problems, ExactGradientsMatchCentralDifferences) {
+  for (const Row& r : Table()) {
+    SCOPED_TRACE(r.name);
+    const auto p = MakeProblem(r.name);
+    ExpectGradientMatches(*p, r.x0);
+    // A second, generic point (no zero coordinates, no symmetry), kept inside the bounds.
+    std::vector<double> x = r.x0;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      x[i] = std::clamp(x[i] + 0.3 + 0.17 * static_cast<double>(i), r.lower[i], r.upper[i]);
+    }
+    ExpectGradientMatches(*p, x);
+  }
+}
+
+TEST(Problems, ResidualsSquareSumToTheObjective) {
+  int with_residuals = 0;
+  for (const Row& r : Table()) {
+    SCOPED_TRACE(r.name);
+    const auto p = MakeProblem(r.name);
+    if (p->n_residuals() == 0) continue;
+    ++with_residuals;
+    for (double shift : {0.0, 0.37}) {
+      std::vector<double> x = r.x0;
+      for (double& xi : x) xi += shift;
+      const Evaluation e = p->Evaluate(x);
+      ASSERT_EQ(e.residuals.size(), p->n_residuals());
+      double sum = 0.0;
+      for (double ri : e.residuals) sum += ri * ri;
+      EXPECT_NEAR(sum, e.value, 1e-12 * std::max(1.0, std::abs(e.value)));
+    }
+  }
+  // Rosenbrock (3), hs001, hs002, hs015, wood, hs038, hs006, hs027, hs028, hs065, quadratic.
+  EXPECT_GE(with_residuals, 12);
+}
+
+}  // namespace
+}  // namespace vsopt::optimisers::problems
