@@ -75,7 +75,7 @@ TEST(Optimiser, RefusesConstraintsItDoesNotTakeWithoutEvaluating) {
   Harness h(obj, {});
   const Summary s = d.Minimise(h, 7);
   EXPECT_EQ(s.termination, Termination::kRefused);
-  EXPECT_NE(s.message.find("equality"), std::string::npos) << s.message;
+  EXPECT_NE(s.message.find("does not take equality"), std::string::npos) << s.message;
   EXPECT_EQ(s.n_evaluations, 0);
   EXPECT_EQ(obj.count(), 0);
   EXPECT_TRUE(s.history.rows.empty());
