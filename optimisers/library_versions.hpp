@@ -1,0 +1,13 @@
+#pragma once
+// Versions of the libraries linked into vsopt, for the HDF5 root attributes (INTERFACE §6).
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace vsopt::optimisers {
+
+// {"nlopt", "2.7.1"}, {"ipopt", "3.11.9"}, {"ceres", "2.1.0"}, {"eigen", "3.4.0"}: NLopt's from
+// the library at run time (nlopt_version), the others from their headers at build time.
+std::vector<std::pair<std::string, std::string>> LibraryVersions();
+
+}  // namespace vsopt::optimisers

@@ -1,0 +1,445 @@
+#include "optimisers/nlopt/nlopt_optimiser.hpp"
+
+#include <nlopt.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <memory>
+#include <stdexcept>
+
+#include "optimisers/adapter_support.hpp"
+
+namespace vsopt::optimisers {
+namespace {
+
+using adapters::CallbackError;
+using adapters::FormatDouble;
+using adapters::ParseDouble;
+using adapters::ParseLong;
+using adapters::PointCache;
+
+constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
+
+// The algorithms we adapt, with what NLopt's documentation says they take (NLopt manual,
+// "NLopt Algorithms"). Bounds are taken by all of them; the global ones need them finite.
+struct AlgorithmInfo {
+  std::string_view name;
+  nlopt_algorithm id;
+  Capabilities capabilities;
+  std::string_view description;
+};
+
+constexpr Capabilities Caps(bool gradient, bool ineq, bool eq, bool finite_bounds,
+                            bool stochastic) {
+  Capabilities c;
+  c.needs_gradient = gradient;
+  c.inequality_constraints = ineq;
+  c.equality_constraints = eq;
+  c.respects_bounds = true;
+  c.needs_finite_bounds = finite_bounds;
+  c.stochastic = stochastic;
+  return c;
+}
+
+// clang-format off
+const AlgorithmInfo kAlgorithms[] = {
+  {"LN_BOBYQA", NLOPT_LN_BOBYQA, Caps(false, false, false, false, false),
+   "Powell's BOBYQA: bound-constrained quadratic-model trust region, derivative-free"},
+  {"LN_COBYLA", NLOPT_LN_COBYLA, Caps(false, true, true, false, false),
+   "Powell's COBYLA: linear-approximation trust region, derivative-free, constraints"},
+  {"LN_NELDERMEAD", NLOPT_LN_NELDERMEAD, Caps(false, false, false, false, false),
+   "Nelder-Mead simplex with bounds, derivative-free"},
+  {"LN_SBPLX", NLOPT_LN_SBPLX, Caps(false, false, false, false, false),
+   "Rowan's Subplex (Nelder-Mead on subspaces), derivative-free"},
+  {"LN_PRAXIS", NLOPT_LN_PRAXIS, Caps(false, false, false, false, true),
+   "Brent's principal-axis method, derivative-free, random restarts (seeded)"},
+  {"LD_SLSQP", NLOPT_LD_SLSQP, Caps(true, true, true, false, false),
+   "Kraft's SLSQP: sequential quadratic programming with BFGS, constraints"},
+  {"LD_MMA", NLOPT_LD_MMA, Caps(true, true, false, false, false),
+   "Svanberg's method of moving asymptotes, inequality constraints"},
+  {"LD_CCSAQ", NLOPT_LD_CCSAQ, Caps(true, true, false, false, false),
+   "Svanberg's CCSA with quadratic approximations, inequality constraints"},
+  {"LD_LBFGS", NLOPT_LD_LBFGS, Caps(true, false, false, false, false),
+   "Luksan's limited-memory BFGS with bounds"},
+  {"LD_TNEWTON_PRECOND_RESTART", NLOPT_LD_TNEWTON_PRECOND_RESTART,
+   Caps(true, false, false, false, false),
+   "Luksan's preconditioned truncated Newton with restarts, bounds"},
+  {"GN_DIRECT_L", NLOPT_GN_DIRECT_L, Caps(false, false, false, true, false),
+   "Gablonsky-Kelley locally biased DIRECT, global, deterministic"},
+  {"GN_CRS2_LM", NLOPT_GN_CRS2_LM, Caps(false, false, false, true, true),
+   "Kaelo-Ali controlled random search with local mutation, global (seeded)"},
+  {"GN_ISRES", NLOPT_GN_ISRES, Caps(false, true, true, true, true),
+   "Runarsson-Yao improved stochastic ranking evolution strategy, global, constraints (seeded)"},
+  {"GN_ESCH", NLOPT_GN_ESCH, Caps(false, false, false, true, true),
+   "da Silva Santos' evolutionary algorithm, global, stops only at the budget (seeded)"},
+};
+// clang-format on
+
+// Local methods AUGLAG may wrap: they only see the bounds (AUGLAG puts every constraint in the
+// penalty), so any bound-taking local method will do.
+constexpr std::string_view kAuglagLocals[] = {
+    "LN_BOBYQA", "LN_COBYLA", "LN_NELDERMEAD", "LN_SBPLX", "LN_PRAXIS",
+    "LD_SLSQP",  "LD_MMA",    "LD_CCSAQ",      "LD_LBFGS", "LD_TNEWTON_PRECOND_RESTART"};
+constexpr std::string_view kDefaultAuglagLocal = "LN_BOBYQA";
+
+const AlgorithmInfo* FindAlgorithm(std::string_view name) {
+  for (const AlgorithmInfo& a : kAlgorithms) {
+    if (a.name == name) return &a;
+  }
+  return nullptr;
+}
+
+std::string KnownAlgorithms() {
+  std::string s;
+  for (const AlgorithmInfo& a : kAlgorithms) s += std::string(a.name) + ", ";
+  return s + "AUGLAG[:<LOCAL>]";
+}
+
+std::string KnownLocals() {
+  std::string s;
+  for (std::string_view l : kAuglagLocals) s += (s.empty() ? "" : ", ") + std::string(l);
+  return s;
+}
+
+const char* ResultName(nlopt_result r) {
+  const char* s = nlopt_result_to_string(r);
+  return s != nullptr ? s : "UNKNOWN";
+}
+
+// Everything a callback needs; `opt` is the handle to force-stop (NLopt passes a force stop on
+// to the subsidiary optimiser of AUGLAG).
+struct CallbackContext {
+  Harness* harness = nullptr;
+  nlopt_opt opt = nullptr;
+  PointCache* cache = nullptr;
+  CallbackError error;
+  long objective_calls = 0;
+};
+
+double ObjectiveCallback(unsigned n, const double* x, double* grad, void* data) {
+  auto* c = static_cast<CallbackContext*>(data);
+  if (c->error.has_error()) {
+    nlopt_force_stop(c->opt);
+    return std::numeric_limits<double>::infinity();
+  }
+  try {
+    double f = 0.0;
+    if (grad != nullptr) {
+      const PointGradients& d = c->cache->Gradients(x);
+      std::copy(d.df.data(), d.df.data() + n, grad);
+      f = c->cache->values().f;
+    } else {
+      f = c->cache->Values(x).f;
+    }
+    ++c->objective_calls;
+    // NLopt has no iterations of its own: one objective call is one iteration.
+    IterationRecord record;
+    record.iteration = c->harness->iteration();
+    record.evaluations = c->harness->n_evaluations();
+    record.f = f;
+    record.constraint_violation = c->cache->values().constraint_violation;
+    c->harness->EndIteration(std::move(record));
+    return f;
+  } catch (...) {
+    c->error.Capture();
+    nlopt_force_stop(c->opt);
+    return std::numeric_limits<double>::infinity();
+  }
+}
+
+template <bool kInequality>
+void ConstraintCallback(unsigned m, double* result, unsigned n, const double* x, double* grad,
+                        void* data) {
+  auto* c = static_cast<CallbackContext*>(data);
+  if (c->error.has_error()) {
+    nlopt_force_stop(c->opt);
+    std::fill(result, result + m, std::numeric_limits<double>::infinity());
+    return;
+  }
+  try {
+    if (grad != nullptr) {
+      const PointGradients& d = c->cache->Gradients(x);
+      const Eigen::MatrixXd& jac = kInequality ? d.dg : d.dh;
+      for (unsigned i = 0; i < m; ++i) {
+        for (unsigned j = 0; j < n; ++j) grad[i * n + j] = jac(i, j);
+      }
+    }
+    const PointValues& v = grad != nullptr ? c->cache->values() : c->cache->Values(x);
+    const Eigen::VectorXd& values = kInequality ? v.g : v.h;
+    std::copy(values.data(), values.data() + m, result);
+  } catch (...) {
+    c->error.Capture();
+    nlopt_force_stop(c->opt);
+    std::fill(result, result + m, std::numeric_limits<double>::infinity());
+  }
+}
+
+struct OptDeleter {
+  void operator()(nlopt_opt o) const { nlopt_destroy(o); }
+};
+using OptHandle = std::unique_ptr<std::remove_pointer_t<nlopt_opt>, OptDeleter>;
+
+class NloptOptimiser final : public Optimiser {
+ public:
+  // `info` nullptr: AUGLAG around `local`.
+  NloptOptimiser(const AlgorithmInfo* info, std::string local)
+      : info_(info), local_(std::move(local)) {}
+
+  std::string name() const override {
+    return info_ != nullptr ? "nlopt:" + std::string(info_->name) : "nlopt:AUGLAG:" + local_;
+  }
+  std::string description() const override {
+    if (info_ != nullptr) return "NLopt " + std::string(info_->description);
+    return "NLopt augmented Lagrangian (all constraints penalised) around " + local_ +
+           " for the bounds";
+  }
+  Capabilities capabilities() const override {
+    if (info_ != nullptr) return info_->capabilities;
+    Capabilities c = FindAlgorithm(local_)->capabilities;
+    c.inequality_constraints = true;
+    c.equality_constraints = true;
+    return c;
+  }
+
+  void SetOption(std::string_view key, std::string_view value) override;
+  std::vector<OptionInfo> Options() const override;
+
+ protected:
+  std::optional<std::string> DoRefusal(const Harness& problem) const override {
+    const bool global = info_ != nullptr && info_->name.starts_with("GN_");
+    const StoppingCriteria& s = problem.stopping();
+    if (global && s.max_evaluations <= 0 && s.max_time_s <= 0.0 && maxeval_ <= 0) {
+      return name() + " stops only at an evaluation or time limit (it ignores ftol, xtol and " +
+             "stopval): give it a budget";
+    }
+    return std::nullopt;
+  }
+  Outcome DoMinimise(Harness& problem, std::uint64_t seed) override;
+
+ private:
+  void Configure(nlopt_opt opt, const Harness& problem, bool local) const;
+
+  const AlgorithmInfo* info_;  // nullptr: AUGLAG
+  std::string local_;          // AUGLAG's local method
+  // Options; NaN: from the shared stopping criteria (or NLopt's default).
+  double ftol_rel_ = kUnset, xtol_rel_ = kUnset, ftol_abs_ = 0.0, xtol_abs_ = 0.0;
+  double stopval_ = kUnset, initial_step_ = 0.0, constraint_tol_ = 0.0;
+  double local_ftol_rel_ = kUnset, local_xtol_rel_ = kUnset;
+  long maxeval_ = 0, population_ = 0, vector_storage_ = 0;
+};
+
+void NloptOptimiser::SetOption(std::string_view key, std::string_view value) {
+  const std::string n = name();
+  auto non_negative = [&](double v) {
+    if (!(v >= 0.0)) {
+      throw OptionError(n + ": option '" + std::string(key) + "' must be >= 0, got " +
+                        std::string(value));
+    }
+    return v;
+  };
+  if (key == "ftol_rel") {
+    ftol_rel_ = non_negative(ParseDouble(n, key, value));
+  } else if (key == "xtol_rel") {
+    xtol_rel_ = non_negative(ParseDouble(n, key, value));
+  } else if (key == "ftol_abs") {
+    ftol_abs_ = non_negative(ParseDouble(n, key, value));
+  } else if (key == "xtol_abs") {
+    xtol_abs_ = non_negative(ParseDouble(n, key, value));
+  } else if (key == "stopval") {
+    stopval_ = ParseDouble(n, key, value);
+  } else if (key == "initial_step") {
+    initial_step_ = non_negative(ParseDouble(n, key, value));
+  } else if (key == "constraint_tol") {
+    constraint_tol_ = non_negative(ParseDouble(n, key, value));
+  } else if (key == "maxeval") {
+    maxeval_ = static_cast<long>(non_negative(static_cast<double>(ParseLong(n, key, value))));
+  } else if (key == "population") {
+    population_ = static_cast<long>(non_negative(static_cast<double>(ParseLong(n, key, value))));
+  } else if (key == "vector_storage") {
+    vector_storage_ =
+        static_cast<long>(non_negative(static_cast<double>(ParseLong(n, key, value))));
+  } else if (info_ == nullptr && key == "local") {
+    if (std::find(std::begin(kAuglagLocals), std::end(kAuglagLocals), value) ==
+        std::end(kAuglagLocals)) {
+      throw OptionError(n + ": option 'local': '" + std::string(value) +
+                        "' is not a local method AUGLAG can wrap (known: " + KnownLocals() + ")");
+    }
+    local_ = std::string(value);
+  } else if (info_ == nullptr && key == "local_ftol_rel") {
+    local_ftol_rel_ = non_negative(ParseDouble(n, key, value));
+  } else if (info_ == nullptr && key == "local_xtol_rel") {
+    local_xtol_rel_ = non_negative(ParseDouble(n, key, value));
+  } else {
+    std::string known;
+    for (const OptionInfo& o : Options()) known += (known.empty() ? "" : ", ") + o.key;
+    adapters::ThrowUnknownOption(n, key, known);
+  }
+}
+
+std::vector<OptionInfo> NloptOptimiser::Options() const {
+  auto text = [](double v, const char* fallback) {
+    return std::isnan(v) ? std::string(fallback) : FormatDouble(v);
+  };
+  std::vector<OptionInfo> o = {
+      {"ftol_rel", text(ftol_rel_, "stopping"),
+       "relative change of f to stop (>= 0; default the shared f_tolerance_rel)"},
+      {"xtol_rel", text(xtol_rel_, "stopping"),
+       "relative change of x to stop (>= 0; default the shared x_tolerance_rel)"},
+      {"ftol_abs", FormatDouble(ftol_abs_), "absolute change of f to stop (>= 0; 0: off)"},
+      {"xtol_abs", FormatDouble(xtol_abs_),
+       "absolute change of every x_i to stop, in the units of x (>= 0; 0: off)"},
+      {"stopval", text(stopval_, "stopping"), "stop when f <= stopval (default the f target)"},
+      {"maxeval", std::to_string(maxeval_),
+       "NLopt's own objective-call limit (0: the budget); the harness enforces the budget"},
+      {"initial_step", FormatDouble(initial_step_),
+       "initial step of derivative-free methods, in the units of x (0: NLopt's choice)"},
+      {"population", std::to_string(population_),
+       "population of CRS2, ISRES, ESCH (0: NLopt's default)"},
+      {"vector_storage", std::to_string(vector_storage_),
+       "stored updates of LBFGS, TNEWTON, MMA/CCSAQ (0: NLopt's default)"},
+      {"constraint_tol", FormatDouble(constraint_tol_),
+       "tolerance NLopt allows on each constraint (>= 0)"},
+  };
+  if (info_ == nullptr) {
+    o.push_back({"local", local_, "the local method inside AUGLAG (" + KnownLocals() + ")"});
+    o.push_back({"local_ftol_rel", text(local_ftol_rel_, "ftol_rel"),
+                 "ftol_rel of the local method (default: as the outer)"});
+    o.push_back({"local_xtol_rel", text(local_xtol_rel_, "xtol_rel"),
+                 "xtol_rel of the local method (default: as the outer)"});
+  }
+  return o;
+}
+
+void NloptOptimiser::Configure(nlopt_opt opt, const Harness& problem, bool local) const {
+  const StoppingCriteria& s = problem.stopping();
+  double ftol = std::isnan(ftol_rel_) ? s.f_tolerance_rel : ftol_rel_;
+  double xtol = std::isnan(xtol_rel_) ? s.x_tolerance_rel : xtol_rel_;
+  if (local) {
+    if (!std::isnan(local_ftol_rel_)) ftol = local_ftol_rel_;
+    if (!std::isnan(local_xtol_rel_)) xtol = local_xtol_rel_;
+  }
+  nlopt_set_ftol_rel(opt, ftol);
+  nlopt_set_xtol_rel(opt, xtol);
+  nlopt_set_ftol_abs(opt, ftol_abs_);
+  nlopt_set_xtol_abs1(opt, xtol_abs_);
+  if (initial_step_ > 0.0) nlopt_set_initial_step1(opt, initial_step_);
+  if (vector_storage_ > 0) nlopt_set_vector_storage(opt, static_cast<unsigned>(vector_storage_));
+  if (population_ > 0) nlopt_set_population(opt, static_cast<unsigned>(population_));
+}
+
+Optimiser::Outcome NloptOptimiser::DoMinimise(Harness& problem, std::uint64_t seed) {
+  const int n = problem.dimension();
+  const StoppingCriteria& s = problem.stopping();
+  const nlopt_algorithm id = info_ != nullptr ? info_->id : NLOPT_AUGLAG;
+  OptHandle opt(nlopt_create(id, static_cast<unsigned>(n)));
+  if (!opt) throw std::runtime_error(name() + ": nlopt_create failed");
+
+  PointCache cache(problem);
+  CallbackContext context;
+  context.harness = &problem;
+  context.opt = opt.get();
+  context.cache = &cache;
+
+  nlopt_set_lower_bounds(opt.get(), problem.lower().data());
+  nlopt_set_upper_bounds(opt.get(), problem.upper().data());
+  nlopt_set_min_objective(opt.get(), ObjectiveCallback, &context);
+  Configure(opt.get(), problem, /*local=*/false);
+  const double stopval = std::isnan(stopval_) ? s.f_target : stopval_;
+  if (stopval > -kInfinity) nlopt_set_stopval(opt.get(), stopval);
+  if (s.max_time_s > 0.0) nlopt_set_maxtime(opt.get(), s.max_time_s);
+  // NLopt's maxeval counts objective calls, each of which costs one evaluation or a gradient (up
+  // to 2n + 1 with central differences); the harness's kStrict budget is the hard limit.
+  long maxeval = maxeval_;
+  if (maxeval <= 0) maxeval = s.max_evaluations;
+  if (s.max_iterations > 0 && (maxeval <= 0 || s.max_iterations < maxeval)) {
+    maxeval = s.max_iterations;
+  }
+  if (maxeval > 0) {
+    nlopt_set_maxeval(opt.get(),
+                      static_cast<int>(std::min<long>(maxeval, std::numeric_limits<int>::max())));
+  }
+
+  std::vector<double> tol_g(problem.n_inequality(), constraint_tol_);
+  std::vector<double> tol_h(problem.n_equality(), constraint_tol_);
+  if (!tol_g.empty()) {
+    nlopt_add_inequality_mconstraint(opt.get(), static_cast<unsigned>(tol_g.size()),
+                                     ConstraintCallback<true>, &context, tol_g.data());
+  }
+  if (!tol_h.empty()) {
+    nlopt_add_equality_mconstraint(opt.get(), static_cast<unsigned>(tol_h.size()),
+                                   ConstraintCallback<false>, &context, tol_h.data());
+  }
+  if (info_ == nullptr) {
+    OptHandle local(nlopt_create(FindAlgorithm(local_)->id, static_cast<unsigned>(n)));
+    Configure(local.get(), problem, /*local=*/true);
+    nlopt_set_local_optimizer(opt.get(), local.get());  // NLopt keeps a copy
+  }
+
+  // NLopt's random generator is per thread: seed it for every run (stochastic or not, harmless).
+  nlopt_srand(static_cast<unsigned long>(seed));
+  problem.set_budget_mode(BudgetMode::kStrict);
+
+  std::vector<double> x(problem.initial().data(), problem.initial().data() + n);
+  double f = 0.0;
+  const nlopt_result r = nlopt_optimize(opt.get(), x.data(), &f);
+  // A BudgetExhausted, EvaluationAborted or any other exception from a callback: re-thrown now
+  // that NLopt has returned (the harness keeps the best point).
+  context.error.RethrowIfAny();
+
+  const std::string code = ResultName(r);
+  switch (r) {
+    case NLOPT_SUCCESS:
+      return {Termination::kConverged, code};
+    case NLOPT_STOPVAL_REACHED:
+      return {Termination::kFTargetReached, code};
+    case NLOPT_FTOL_REACHED:
+      return {Termination::kFTolerance, code};
+    case NLOPT_XTOL_REACHED:
+      return {Termination::kXTolerance, code};
+    case NLOPT_MAXEVAL_REACHED:
+      return {s.max_evaluations > 0 && problem.evaluations_left() <= 0
+                  ? Termination::kMaxEvaluations
+                  : Termination::kMaxIterations,
+              code + " (" + std::to_string(context.objective_calls) + " objective calls)"};
+    case NLOPT_MAXTIME_REACHED:
+      return {Termination::kMaxTime, code};
+    case NLOPT_ROUNDOFF_LIMITED:
+      // SLSQP reports this after converging when its line search can no longer decrease f
+      // (LIBRARIES.md): the point is kept, the status recorded.
+      return {Termination::kConverged, code + ": roundoff-limited, result kept"};
+    default:
+      return {Termination::kFailure, code + (nlopt_get_errmsg(opt.get()) != nullptr
+                                                 ? std::string(": ") + nlopt_get_errmsg(opt.get())
+                                                 : std::string())};
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<Optimiser> MakeNloptOptimiser(std::string_view algorithm) {
+  if (algorithm == "AUGLAG") {
+    return std::make_unique<NloptOptimiser>(nullptr, std::string(kDefaultAuglagLocal));
+  }
+  if (algorithm.starts_with("AUGLAG:")) {
+    auto optimiser = std::make_unique<NloptOptimiser>(nullptr, std::string(kDefaultAuglagLocal));
+    optimiser->SetOption("local", algorithm.substr(7));
+    return optimiser;
+  }
+  const AlgorithmInfo* info = FindAlgorithm(algorithm);
+  if (info == nullptr) {
+    throw OptionError("unknown NLopt algorithm '" + std::string(algorithm) +
+                      "' (known: " + KnownAlgorithms() + ")");
+  }
+  return std::make_unique<NloptOptimiser>(info, "");
+}
+
+std::vector<std::string> NloptOptimiserNames() {
+  std::vector<std::string> names;
+  for (const AlgorithmInfo& a : kAlgorithms) names.push_back("nlopt:" + std::string(a.name));
+  names.push_back("nlopt:AUGLAG:LN_BOBYQA");
+  names.push_back("nlopt:AUGLAG:LD_LBFGS");
+  return names;
+}
+
+}  // namespace vsopt::optimisers
