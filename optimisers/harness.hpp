@@ -65,7 +65,7 @@ struct HistoryRow {
   double constraint_violation = 0.0;  // max(0, max g, max |h|)
   std::vector<double> criteria;
   EvaluationKind kind = EvaluationKind::kValue;
-  long iteration = 0;   // the optimiser's iteration when the evaluation was made
+  long iteration = 0;  // the optimiser's iteration when the evaluation was made
   double time_s = 0.0;  // since the harness was created
   bool ok = true;
   std::string failure_reason;
@@ -77,8 +77,8 @@ struct History {
 // Values at a point as the optimiser sees them.
 struct PointValues {
   double f = 0.0;
-  Eigen::VectorXd g;          // inequalities, feasible <= 0
-  Eigen::VectorXd h;          // equalities, feasible == 0
+  Eigen::VectorXd g;  // inequalities, feasible <= 0
+  Eigen::VectorXd h;  // equalities, feasible == 0
   Eigen::VectorXd residuals;  // the objective's least-squares residuals (empty when none)
   bool ok = true;
   double constraint_violation = 0.0;

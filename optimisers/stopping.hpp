@@ -13,32 +13,32 @@ struct StoppingCriteria {
   long max_iterations = 0;
   double max_time_s = 0.0;
   double f_target = -std::numeric_limits<double>::infinity();  // stop when f <= f_target
-  double f_tolerance_rel = 1e-10;    // relative change of f between iterations
-  double x_tolerance_rel = 1e-8;     // relative change of x between iterations
+  double f_tolerance_rel = 1e-10;  // relative change of f between iterations
+  double x_tolerance_rel = 1e-8;   // relative change of x between iterations
   double gradient_tolerance = 1e-6;  // norm of the (projected) gradient, where an optimiser uses it
   bool IsValid(std::string* why) const;
 };
 
 enum class Termination {
-  kNotRun,     // sentinel: the summary was never filled
-  kConverged,  // the optimiser's own convergence test
+  kNotRun,             // sentinel: the summary was never filled
+  kConverged,          // the optimiser's own convergence test
   kFTolerance,
   kXTolerance,
   kGradientTolerance,
   kFTargetReached,
-  kMaxEvaluations,  // the harness's budget
+  kMaxEvaluations,     // the harness's budget
   kMaxIterations,
   kMaxTime,
-  kRefused,           // the optimiser cannot take this problem (reason in the message)
-  kEvaluationFailed,  // a failed evaluation under the abort policy
-  kFailure,           // the optimiser itself failed (a library error code, ...)
+  kRefused,            // the optimiser cannot take this problem (reason in the message)
+  kEvaluationFailed,   // a failed evaluation under the abort policy
+  kFailure,            // the optimiser itself failed (a library error code, ...)
 };
 std::string_view ToString(Termination termination);
 bool IsSuccess(Termination termination);  // converged, a tolerance or the f target
 
 struct IterationRecord {
   long iteration = -1;
-  long evaluations = -1;                                // harness count at the end of the iteration
+  long evaluations = -1;  // harness count at the end of the iteration
   double f = std::numeric_limits<double>::quiet_NaN();  // the optimiser's current point
   double constraint_violation = std::numeric_limits<double>::quiet_NaN();
   double step_norm = std::numeric_limits<double>::quiet_NaN();
