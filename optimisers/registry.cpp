@@ -2,6 +2,9 @@
 
 #include <functional>
 
+#include "optimisers/library_adapters.hpp"
+#include "optimisers/nlopt/nlopt_optimiser.hpp"
+
 namespace vsopt::optimisers {
 
 namespace {
@@ -20,7 +23,16 @@ struct Entry {
 //   {"lfopc", [](std::string_view) { return std::make_unique<Lfopc>(); }, nullptr},
 //   {"nlopt:", [](std::string_view n) { return MakeNlopt(n); }, NloptNames},
 const std::vector<Entry>& Table() {
-  static const std::vector<Entry> table = {};
+  static const std::vector<Entry> table = {
+      // Library adapters (optimisers/library_adapters.hpp).
+      {"nlopt:", [](std::string_view n) { return MakeLibraryOptimiser(n); }, NloptOptimiserNames},
+      {"ipopt", [](std::string_view n) { return MakeLibraryOptimiser(n); }, nullptr},
+      {"ceres", [](std::string_view n) { return MakeLibraryOptimiser(n); }, nullptr},
+      {"ceres:", [](std::string_view n) { return MakeLibraryOptimiser(n); },
+       [] {
+         return std::vector<std::string>{"ceres:lm", "ceres:dogleg"};
+       }},
+  };
   return table;
 }
 

@@ -79,7 +79,6 @@ class HarnessTnlp final : public Ipopt::TNLP {
 
   const CallbackError& error() const { return error_; }
   bool stopped_by_harness() const { return stopped_by_harness_; }
-  double initial_shift() const { return initial_shift_; }
   long n_failed_callbacks() const { return n_failed_callbacks_; }
 
   bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
@@ -206,28 +205,15 @@ class HarnessTnlp final : public Ipopt::TNLP {
       return false;
     }
   }
-  void NoteShift(const Number* x) {
-    if (seen_first_) return;
-    seen_first_ = true;
-    for (int i = 0; i < harness_.dimension(); ++i) {
-      initial_shift_ = std::max(initial_shift_, std::abs(x[i] - harness_.initial()[i]));
-    }
-  }
-  const PointValues& Values(const Number* x) {
-    NoteShift(x);
-    return cache_.Values(x);
-  }
-  const PointGradients& Gradients(const Number* x) {
-    NoteShift(x);
-    return cache_.Gradients(x);
-  }
+  // Ipopt 3.11 first asks for the gradient at x0 itself (gradient-based scaling, on the bounds
+  // when x0 is), then iterates strictly inside them (bound_push, bound_relax_factor = 0).
+  const PointValues& Values(const Number* x) { return cache_.Values(x); }
+  const PointGradients& Gradients(const Number* x) { return cache_.Gradients(x); }
 
   Harness& harness_;
   PointCache cache_;
   CallbackError error_;
   bool stopped_by_harness_ = false;
-  bool seen_first_ = false;
-  double initial_shift_ = 0.0;
   long n_failed_callbacks_ = 0;
 };
 
@@ -377,10 +363,6 @@ Optimiser::Outcome IpoptOptimiser::DoMinimise(Harness& problem, std::uint64_t) {
   tnlp->error().RethrowIfAny();
 
   std::string message = StatusName(status);
-  if (tnlp->initial_shift() > 0.0) {
-    message +=
-        "; bound_push moved x0 into the interior by up to " + FormatDouble(tnlp->initial_shift());
-  }
   if (tnlp->n_failed_callbacks() > 0) {
     message += "; " + std::to_string(tnlp->n_failed_callbacks()) +
                " callbacks reported failed evaluations";

@@ -351,9 +351,14 @@ Optimiser::Outcome NloptOptimiser::DoMinimise(Harness& problem, std::uint64_t se
   // NLopt's maxeval counts objective calls, each of which costs one evaluation or a gradient (up
   // to 2n + 1 with central differences); the harness's kStrict budget is the hard limit.
   long maxeval = maxeval_;
-  if (maxeval <= 0) maxeval = s.max_evaluations;
+  bool maxeval_is_budget = false;
+  if (maxeval <= 0) {
+    maxeval = s.max_evaluations;
+    maxeval_is_budget = maxeval > 0;
+  }
   if (s.max_iterations > 0 && (maxeval <= 0 || s.max_iterations < maxeval)) {
     maxeval = s.max_iterations;
+    maxeval_is_budget = false;
   }
   if (maxeval > 0) {
     nlopt_set_maxeval(opt.get(),
@@ -398,7 +403,9 @@ Optimiser::Outcome NloptOptimiser::DoMinimise(Harness& problem, std::uint64_t se
     case NLOPT_XTOL_REACHED:
       return {Termination::kXTolerance, code};
     case NLOPT_MAXEVAL_REACHED:
-      return {s.max_evaluations > 0 && problem.evaluations_left() <= 0
+      // NLopt also counts the calls the harness answers from its cache (not evaluations), so
+      // its maxeval, set to the budget, can be reached first: still the budget.
+      return {maxeval_is_budget || (s.max_evaluations > 0 && problem.evaluations_left() <= 0)
                   ? Termination::kMaxEvaluations
                   : Termination::kMaxIterations,
               code + " (" + std::to_string(context.objective_calls) + " objective calls)"};

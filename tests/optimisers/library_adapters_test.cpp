@@ -1,0 +1,293 @@
+// Every library adapter (NLopt, Ipopt, Ceres) on the Hock-Schittkowski rows its capabilities
+// allow, scored as TEST_PROBLEMS.md says: f re-evaluated at Summary.x_best, relative error
+// |f - f*| / max(1, |f*|), largest constraint violation. Then, for every adapter: the harness's
+// count equals an independent counter in the objective, the budget holds (overshoot recorded for
+// the optimisers stopped at iteration boundaries), exceptions from the objective propagate with
+// their message, and constrained problems are refused where they must be.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+
+#include "optimisers/library_adapters.hpp"
+#include "optimisers/registry.hpp"
+#include "tests/optimisers/library_test_support.hpp"
+
+namespace vsopt::optimisers {
+namespace {
+
+using testing::MakeTestProblem;
+using testing::OptionsWithBudget;
+using testing::RecordingObjective;
+using testing::ScoreAt;
+
+struct Case {
+  std::string optimiser;
+  std::string problem;
+  long budget;
+  double f_tolerance;          // on the relative error of f
+  double violation_tolerance;  // on the largest constraint violation
+  // Empty: must solve. Otherwise an expected failure and its reason (then only checked to run).
+  std::string expected_failure = {};
+  std::vector<std::pair<std::string, std::string>> options = {};
+};
+
+std::string CaseName(const ::testing::TestParamInfo<Case>& info) {
+  std::string s = info.param.optimiser + "_" + info.param.problem;
+  for (char& c : s) {
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  }
+  return s;
+}
+
+// Tolerances (relative error of f, violation) and why:
+// - gradient methods with exact gradients: 1e-6 / 1e-6 (they converge to tight tolerances);
+// - derivative-free local methods: 1e-4 / 1e-5 (model- or simplex-based, stopped by xtol_rel
+//   1e-8 of the shared stopping criteria, reach 4+ digits);
+// - global methods within a small budget: 1e-2 (ESCH, CRS2, ISRES are stochastic samplers; a
+//   budget of a few thousand evaluations buys 2-3 digits on these 2-4 variable problems).
+std::vector<Case> Cases() {
+  std::vector<Case> c;
+  const std::vector<std::string> bound_only = {"hs001", "hs004", "hs005", "hs038"};
+  // Rosenbrock-like valleys (hs001, hs038) defeat the conservative separable approximations of
+  // MMA/CCSAQ and the linear models of COBYLA within the budget: they crawl along the valley
+  // (relative error 3e-4 .. 3e-2 after 5000 evaluations), a property of the methods.
+  const std::string crawl =
+      "crawls along the curved valley of Rosenbrock's function: not solved in 5000 evaluations";
+  for (const char* o : {"nlopt:LD_SLSQP", "nlopt:LD_LBFGS", "nlopt:LD_TNEWTON_PRECOND_RESTART",
+                        "ipopt", "ceres", "ceres:dogleg", "nlopt:LD_MMA", "nlopt:LD_CCSAQ"}) {
+    const std::string name = o;
+    const bool slow = name == "nlopt:LD_MMA" || name == "nlopt:LD_CCSAQ";
+    for (const std::string& p : bound_only) {
+      Case k{o, p, 5000, 1e-6, 1e-6};
+      if (slow && (p == "hs001" || p == "hs038")) k.expected_failure = crawl;
+      // hs005 has no residuals and f < 0: Ceres minimises r = sqrt(f - f_lower) with the a-priori
+      // bound f >= -1 - 1.5*4 - 2.5*3 + 1 = -13.5 over the box (sin >= -1, square >= 0).
+      if (name.starts_with("ceres") && p == "hs005") k.options = {{"f_lower", "-13.5"}};
+      c.push_back(k);
+    }
+  }
+  for (const char* o : {"nlopt:LN_BOBYQA", "nlopt:LN_COBYLA", "nlopt:LN_NELDERMEAD",
+                        "nlopt:LN_SBPLX", "nlopt:LN_PRAXIS"}) {
+    const std::string name = o;
+    for (const std::string& p : bound_only) {
+      Case k{o, p, 5000, 1e-4, 1e-5};
+      if (name == "nlopt:LN_COBYLA" && (p == "hs001" || p == "hs038")) {
+        k.expected_failure = crawl;
+      }
+      if (name == "nlopt:LN_PRAXIS" && p == "hs004") {
+        // NLopt gives PRAXIS bounds by returning +inf outside them: it stalls at hs004's corner.
+        k.expected_failure = "PRAXIS stalls at the bound corner (relative error 1e-4)";
+      }
+      if (name == "nlopt:LN_SBPLX" && p == "hs038") {
+        k.expected_failure = "Subplex stalls on Wood's function (f = 0.147 at the budget)";
+      }
+      c.push_back(k);
+    }
+  }
+  c.push_back({"nlopt:GN_DIRECT_L", "hs038", 3000, 1e-2, 1e-5,
+               "DIRECT's boxes cannot resolve Wood's narrow valley in 3000 evaluations"});
+  for (const char* o :
+       {"nlopt:GN_DIRECT_L", "nlopt:GN_CRS2_LM", "nlopt:GN_ISRES", "nlopt:GN_ESCH"}) {
+    c.push_back({o, "hs005", 3000, 1e-2, 1e-5});
+  }
+  const std::vector<std::string> constrained = {"hs006", "hs035", "hs071", "hs076"};
+  for (const char* o : {"nlopt:LD_SLSQP", "ipopt"}) {
+    for (const std::string& p : constrained) c.push_back({o, p, 5000, 1e-6, 1e-6});
+  }
+  for (const std::string& p : constrained) c.push_back({"nlopt:LN_COBYLA", p, 5000, 1e-4, 1e-5});
+  for (const char* o : {"nlopt:AUGLAG:LN_BOBYQA", "nlopt:AUGLAG:LD_LBFGS"}) {
+    for (const std::string& p : constrained) c.push_back({o, p, 20000, 1e-4, 1e-5});
+  }
+  for (const char* o : {"nlopt:LD_MMA", "nlopt:LD_CCSAQ"}) {
+    for (const char* p : {"hs035", "hs076"}) c.push_back({o, p, 5000, 1e-6, 1e-6});
+  }
+  // ISRES on inequalities only (hs065); with hs071's equality its stochastic ranking does not
+  // reach the feasible manifold within the budget.
+  c.push_back({"nlopt:GN_ISRES", "hs065", 10000, 1e-2, 1e-4});
+  c.push_back({"nlopt:GN_ISRES", "hs071", 5000, 1e-2, 1e-4,
+               "stochastic ranking does not reach hs071's equality within 5000 evaluations"});
+  return c;
+}
+
+class TestProblemTable : public ::testing::TestWithParam<Case> {};
+
+TEST_P(TestProblemTable, SolvesWithinTolerance) {
+  const Case& k = GetParam();
+  const std::unique_ptr<Objective> problem = MakeTestProblem(k.problem);
+  Harness harness(*problem, OptionsWithBudget(k.budget));
+  const std::unique_ptr<Optimiser> optimiser = MakeOptimiser(k.optimiser);
+  for (const auto& [key, value] : k.options) optimiser->SetOption(key, value);
+  const Summary s = optimiser->Minimise(harness, /*seed=*/1);
+  ASSERT_NE(s.termination, Termination::kRefused) << s.message;
+  ASSERT_FALSE(s.x_best.empty()) << s.BriefReport();
+  const testing::Score score = ScoreAt(*problem, s.x_best);
+  std::printf("[table] %-32s %-6s f=%-14.10g relerr=%-9.2e viol=%-9.2e evals=%-6ld %s\n",
+              k.optimiser.c_str(), k.problem.c_str(), score.f, score.relative_error,
+              score.violation, s.n_evaluations, std::string(ToString(s.termination)).c_str());
+  if (!k.expected_failure.empty()) {
+    GTEST_SKIP() << "expected failure: " << k.expected_failure;
+  }
+  EXPECT_LE(score.relative_error, k.f_tolerance) << s.BriefReport() << " " << s.message;
+  EXPECT_LE(score.violation, k.violation_tolerance) << s.BriefReport() << " " << s.message;
+  EXPECT_LE(s.n_evaluations, k.budget + s.budget_overshoot);
+}
+
+INSTANTIATE_TEST_SUITE_P(Adapters, TestProblemTable, ::testing::ValuesIn(Cases()), CaseName);
+
+// One problem per adapter that it takes: bound-only for the bound-only methods, hs071 otherwise.
+std::string ProblemFor(const Optimiser& optimiser) {
+  if (optimiser.name().starts_with("ceres")) return "hs038";  // with least-squares residuals
+  const Capabilities c = optimiser.capabilities();
+  return c.inequality_constraints && c.equality_constraints && !c.needs_finite_bounds ? "hs071"
+                                                                                      : "hs005";
+}
+
+class EveryAdapter : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(EveryAdapter, HarnessCountEqualsObjectiveCountAndNoPointLeavesTheBounds) {
+  const std::unique_ptr<Optimiser> optimiser = MakeOptimiser(GetParam());
+  const std::unique_ptr<Objective> problem = MakeTestProblem(ProblemFor(*optimiser));
+  // No exact gradient: every finite-difference probe is an evaluation of the objective.
+  RecordingObjective recorder(*problem, 0, /*hide_gradient=*/true);
+  Harness harness(recorder, OptionsWithBudget(400));
+  const Summary s = optimiser->Minimise(harness, 7);
+  ASSERT_NE(s.termination, Termination::kRefused) << s.message;
+  EXPECT_GT(recorder.calls(), 1);
+  EXPECT_EQ(harness.n_evaluations(), recorder.calls());
+  EXPECT_EQ(s.n_evaluations, recorder.calls());
+  EXPECT_EQ(static_cast<long>(s.history.rows.size()), recorder.calls());
+  if (optimiser->capabilities().respects_bounds) {
+    EXPECT_EQ(recorder.MaxBoundViolation(), 0.0) << "evaluated outside the bounds";
+  }
+}
+
+TEST_P(EveryAdapter, BudgetHoldsOrOvershootIsRecorded) {
+  const std::unique_ptr<Optimiser> optimiser = MakeOptimiser(GetParam());
+  const std::unique_ptr<Objective> problem = MakeTestProblem(ProblemFor(*optimiser));
+  RecordingObjective recorder(*problem, 0, /*hide_gradient=*/true);
+  constexpr long kBudget = 23;  // far too few for any of them to converge
+  Harness harness(recorder, OptionsWithBudget(kBudget));
+  const Summary s = optimiser->Minimise(harness, 3);
+  EXPECT_EQ(s.n_evaluations, recorder.calls());
+  EXPECT_EQ(s.termination, Termination::kMaxEvaluations) << s.message;
+  const std::string name = GetParam();
+  if (name.starts_with("nlopt:")) {
+    // Strict budget: never exceeded; it stops short only by less than one gradient (n + 1
+    // evaluations, refused as a whole by the harness).
+    EXPECT_LE(s.n_evaluations, kBudget);
+    EXPECT_GT(s.n_evaluations, kBudget - (harness.dimension() + 1));
+    EXPECT_EQ(s.budget_overshoot, 0);
+  } else {
+    // Ipopt and Ceres stop at the next iteration boundary: the overshoot is recorded.
+    EXPECT_GE(s.n_evaluations, kBudget);
+    EXPECT_EQ(s.budget_overshoot, s.n_evaluations - kBudget);
+  }
+}
+
+TEST_P(EveryAdapter, ExceptionInTheObjectivePropagatesWithItsMessage) {
+  const std::unique_ptr<Optimiser> optimiser = MakeOptimiser(GetParam());
+  const std::unique_ptr<Objective> problem = MakeTestProblem(ProblemFor(*optimiser));
+  RecordingObjective recorder(*problem, /*throw_at=*/6, /*hide_gradient=*/true);
+  Harness harness(recorder, OptionsWithBudget(1000));
+  try {
+    optimiser->Minimise(harness, 1);
+    ADD_FAILURE() << GetParam() << ": no exception";
+  } catch (const std::runtime_error& e) {
+    EXPECT_STREQ(e.what(), "objective exploded at call 6");
+  }
+  // Nothing was evaluated after the exception.
+  EXPECT_EQ(recorder.calls(), 6);
+}
+
+TEST_P(EveryAdapter, DescribesItselfAndListsItsOptions) {
+  const std::unique_ptr<Optimiser> optimiser = MakeOptimiser(GetParam());
+  EXPECT_EQ(optimiser->name(), GetParam());
+  EXPECT_FALSE(optimiser->description().empty());
+  EXPECT_EQ(optimiser->description().find('\n'), std::string::npos);
+  for (const OptionInfo& o : optimiser->Options()) {
+    // Every listed option can be set back to its listed value (unless "from stopping").
+    if (o.value == "stopping" || o.value == "ftol_rel" || o.value == "xtol_rel") continue;
+    EXPECT_NO_THROW(optimiser->SetOption(o.key, o.value)) << o.key << "=" << o.value;
+  }
+  EXPECT_THROW(optimiser->SetOption("no_such_option", "1"), OptionError);
+}
+
+std::string AdapterName(const ::testing::TestParamInfo<std::string>& param) {
+  std::string s = param.param;
+  for (char& c : s) {
+    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+  }
+  return s;
+}
+
+INSTANTIATE_TEST_SUITE_P(Adapters, EveryAdapter, ::testing::ValuesIn(LibraryOptimiserNames()),
+                         AdapterName);
+
+TEST(LibraryAdapters, RefuseConstrainedProblemsTheyCannotTake) {
+  for (const char* name : {"ceres", "ceres:dogleg", "nlopt:LN_BOBYQA", "nlopt:LD_LBFGS"}) {
+    const std::unique_ptr<Objective> problem = MakeTestProblem("hs071");
+    RecordingObjective recorder(*problem);
+    Harness harness(recorder, OptionsWithBudget(100));
+    const Summary s = MakeOptimiser(name)->Minimise(harness, 1);
+    EXPECT_EQ(s.termination, Termination::kRefused) << name;
+    EXPECT_NE(s.message.find("constraints"), std::string::npos) << s.message;
+    EXPECT_EQ(s.n_evaluations, 0) << name;
+    EXPECT_EQ(recorder.calls(), 0) << name;
+  }
+  // MMA takes inequalities only: hs071 has an equality.
+  const std::unique_ptr<Objective> problem = MakeTestProblem("hs071");
+  Harness harness(*problem, OptionsWithBudget(100));
+  const Summary s = MakeOptimiser("nlopt:LD_MMA")->Minimise(harness, 1);
+  EXPECT_EQ(s.termination, Termination::kRefused);
+  EXPECT_NE(s.message.find("equality"), std::string::npos) << s.message;
+}
+
+TEST(LibraryAdapters, GlobalMethodsRefuseInfiniteBoundsAndMissingBudgets) {
+  const std::unique_ptr<Objective> hs001 = MakeTestProblem("hs001");  // x1 free
+  Harness h1(*hs001, OptionsWithBudget(100));
+  const Summary s1 = MakeOptimiser("nlopt:GN_DIRECT_L")->Minimise(h1, 1);
+  EXPECT_EQ(s1.termination, Termination::kRefused);
+  EXPECT_NE(s1.message.find("finite bounds"), std::string::npos) << s1.message;
+
+  const std::unique_ptr<Objective> hs005 = MakeTestProblem("hs005");
+  Harness h2(*hs005, OptionsWithBudget(0));  // no budget, no time limit
+  const Summary s2 = MakeOptimiser("nlopt:GN_ESCH")->Minimise(h2, 1);
+  EXPECT_EQ(s2.termination, Termination::kRefused);
+  EXPECT_NE(s2.message.find("budget"), std::string::npos) << s2.message;
+}
+
+TEST(LibraryAdapters, RegistryKnowsEveryName) {
+  const std::vector<std::string> all = OptimiserNames();
+  for (const std::string& name : LibraryOptimiserNames()) {
+    EXPECT_NE(std::find(all.begin(), all.end(), name), all.end()) << name;
+    EXPECT_EQ(MakeOptimiser(name)->name(), name);
+  }
+  EXPECT_EQ(MakeOptimiser("nlopt:AUGLAG")->name(), "nlopt:AUGLAG:LN_BOBYQA");
+  EXPECT_THROW(MakeOptimiser("nlopt:LN_NO_SUCH"), OptionError);
+  EXPECT_THROW(MakeOptimiser("nlopt:AUGLAG:GN_ESCH"), OptionError);
+  EXPECT_THROW(MakeOptimiser("ceres:no_such"), OptionError);
+}
+
+TEST(LibraryAdapters, StochasticMethodsAreDeterministicForOneSeed) {
+  for (const char* name :
+       {"nlopt:GN_CRS2_LM", "nlopt:GN_ISRES", "nlopt:GN_ESCH", "nlopt:LN_PRAXIS"}) {
+    const std::unique_ptr<Optimiser> optimiser = MakeOptimiser(name);
+    EXPECT_TRUE(optimiser->capabilities().stochastic) << name;
+    const std::unique_ptr<Objective> problem = MakeTestProblem("hs005");
+    Harness a(*problem, OptionsWithBudget(200)), b(*problem, OptionsWithBudget(200)),
+        c(*problem, OptionsWithBudget(200));
+    const Summary sa = optimiser->Minimise(a, 11);
+    const Summary sb = optimiser->Minimise(b, 11);
+    const Summary sc = optimiser->Minimise(c, 12);
+    EXPECT_EQ(sa.x_best, sb.x_best) << name;
+    ASSERT_EQ(sa.history.rows.size(), sb.history.rows.size()) << name;
+    bool differ = sa.history.rows.size() != sc.history.rows.size();
+    for (std::size_t i = 0; i < std::min(sa.history.rows.size(), sc.history.rows.size()); ++i) {
+      differ = differ || sa.history.rows[i].x != sc.history.rows[i].x;
+    }
+    EXPECT_TRUE(differ) << name << ": another seed gave the same points";
+  }
+}
+
+}  // namespace
+}  // namespace vsopt::optimisers
