@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "optimisers/library_adapters.hpp"
+#include "optimisers/library_versions.hpp"
 #include "optimisers/registry.hpp"
 #include "tests/optimisers/library_test_support.hpp"
 
@@ -287,6 +288,20 @@ TEST(LibraryAdapters, StochasticMethodsAreDeterministicForOneSeed) {
     }
     EXPECT_TRUE(differ) << name << ": another seed gave the same points";
   }
+}
+
+TEST(LibraryAdapters, ReportsTheLibraryVersions) {
+  const auto versions = LibraryVersions();
+  std::vector<std::string> names;
+  for (const auto& [name, version] : versions) {
+    names.push_back(name);
+    int a = -1, b = -1, c = -1;
+    EXPECT_EQ(std::sscanf(version.c_str(), "%d.%d.%d", &a, &b, &c), 3) << name << " " << version;
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"nlopt", "ipopt", "ceres", "eigen"}));
+  // Debian 12's versions (LIBRARIES.md); NLopt's is read from the library at run time.
+  EXPECT_EQ(versions[0].second.substr(0, 4), "2.7.");
+  EXPECT_EQ(versions[1].second, "3.11.9");
 }
 
 }  // namespace
