@@ -1,11 +1,13 @@
 // Cost of a study evaluation against the simulations it is made of, and of a finite-difference
 // gradient through the harness (threads 1 and 2) against one simulation. Each benchmark checks
-// its result after the timed loop (STYLE.md 9).
+// its result after the timed loop (STYLE.md 9). DoNotOptimize gets const references: with GCC 12
+// the non-const overload of Google Benchmark 1.7.1 ("+m,r") was seen to clobber a double.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 #include <filesystem>
 #include <stdexcept>
+#include <utility>
 
 #include "model/criteria.hpp"
 #include "model/simulation.hpp"
@@ -39,9 +41,13 @@ void BM_AllRoadsStudyEvaluation(benchmark::State& state) {
   optimisers::Evaluation e;
   for (auto _ : state) {
     e = objective.Evaluate(kDesign);
-    benchmark::DoNotOptimize(e.value);
+    benchmark::DoNotOptimize(std::as_const(e.value));
   }
-  Check(e.ok && std::isfinite(e.value) && e.value > 0.0, "all-roads evaluation failed");
+  if (!e.ok) throw std::runtime_error("all-roads evaluation failed: " + e.failure_reason);
+  Check(std::isfinite(e.value) && e.value > 0.0,
+        ("all-roads objective not positive: " + std::to_string(e.value) + " after " +
+         std::to_string(state.iterations()) + " iterations")
+            .c_str());
 }
 BENCHMARK(BM_AllRoadsStudyEvaluation)->Unit(benchmark::kMillisecond)->UseRealTime();
 
@@ -64,7 +70,7 @@ void BM_AllRoadsThreeSimulations(benchmark::State& state) {
                                  c.window);
       wk_sum += criteria.Get("wk_rms_driver_acceleration") / objective.normaliser(i, 0);
     }
-    benchmark::DoNotOptimize(wk_sum);
+    benchmark::DoNotOptimize(std::as_const(wk_sum));
   }
   const optimisers::Evaluation e = objective.Evaluate(kDesign);
   Check(e.ok && std::abs(e.value - wk_sum) <= 1e-12 * e.value, "direct sum differs from study");
@@ -83,7 +89,7 @@ void BM_DitchOneSimulation(benchmark::State& state) {
     const model::Response r =
         model::Simulate(vehicle, objective.prepared_road(0), model::KmhToMps(c.speed_kmh), options);
     samples = r.samples();
-    benchmark::DoNotOptimize(samples);
+    benchmark::DoNotOptimize(std::as_const(samples));
   }
   Check(samples > 0, "no samples");
 }
@@ -105,7 +111,7 @@ void BM_DitchForwardGradientThroughHarness(benchmark::State& state) {
   for (auto _ : state) {
     optimisers::Harness harness(objective, options);
     const optimisers::PointValues p = harness.EvaluateWithGradient(x, &g);
-    benchmark::DoNotOptimize(p.f);
+    benchmark::DoNotOptimize(std::as_const(p.f));
     evaluations = harness.n_evaluations();
   }
   Check(evaluations == 3 && g.df.size() == 2 && std::isfinite(g.df[0]) && std::isfinite(g.df[1]),
