@@ -295,6 +295,25 @@ TEST(StudyObjective, InvalidDesignIsAFailedEvaluationAndThePenaltyRunGoesOn) {
   EXPECT_EQ(harness.best().index, 1);
 }
 
+TEST(StudyObjective, ConcurrentProbesGiveTheSameGradientAsSerialOnes) {
+  const StudyObjective objective(Parse(StudyText(kWk)));
+  ASSERT_EQ(objective.thread_safety(), optimisers::ThreadSafety::kConcurrent);
+  Eigen::VectorXd x(2);
+  x << 1.3, 0.9;
+  Eigen::VectorXd df[2];
+  for (int threads : {1, 2}) {
+    optimisers::HarnessOptions options = HarnessOptionsFor(objective.study());
+    options.threads = threads;
+    optimisers::Harness harness(objective, options);
+    optimisers::PointGradients g;
+    ASSERT_TRUE(harness.EvaluateWithGradient(x, &g).ok);
+    EXPECT_EQ(harness.n_evaluations(), 3);  // forward: the point and one probe per variable
+    df[threads - 1] = g.df;
+  }
+  EXPECT_EQ(df[0], df[1]);  // bit for bit: the evaluations share nothing mutable
+  EXPECT_NE(df[0][0], 0.0);
+}
+
 TEST(StudyObjective, EvaluateStudyFreeFunctionAtTheInitialDesign) {
   const Study study = Parse(StudyText(kWk));
   const StudyEvaluation s = EvaluateStudy(study, study.initial());
