@@ -39,6 +39,11 @@ Dynamics::Dynamics(const Vehicle& vehicle, const PreparedRoad& road, double spee
       d.bump_stop_start = a.bump_stop->x().front();
     }
     d.road = &road.ForTyre(a.tyre.model, a.tyre.radius_m);
+    d.road_heights = d.road->heights_m().data();
+    d.road_samples = d.road->heights_m().size();
+    d.road_last = static_cast<double>(d.road_samples - 1);
+    d.road_start = d.road->start_m();
+    d.road_inverse_spacing = 1.0 / d.road->spacing_m();
     d.disc = a.tyre.model == TyreModel::kDisc;
     d.x0 = a.x_m;
     d.s0 = equilibrium_.suspension_compression[k];
@@ -66,24 +71,37 @@ void Dynamics::Accelerations(double t, const DynamicState& state, std::array<dou
     double x = d.x0, tan_beta = 0.0;
     double s = base - x * theta;
     if (d.has_arm) {
-      // sin(beta) clamped short of +-1: the arm cannot pass vertical (a runaway state anyway).
-      auto kinematics = [&](double compression) {
-        const double sin_beta =
-            std::clamp(d.sin_beta0 - (compression - d.s0) / d.arm_length, -0.999, 0.999);
-        const double cos_beta = std::sqrt(1.0 - sin_beta * sin_beta);
-        x = d.x0 - d.arm_length * (cos_beta - d.cos_beta0);
-        tan_beta = sin_beta / cos_beta;
-      };
-      kinematics(s);
+      // x_k(s) at s evaluated with x_k0 in the pitch term: x and tan(beta) then differ from the
+      // exact fixed point by tan(beta) (x - x0) theta, about 1e-6 m, far below the small-angle
+      // model's own error (ours). sin(beta) is clamped short of +-1: the arm cannot pass
+      // vertical (a runaway state anyway).
+      const double sin_beta = std::clamp(d.sin_beta0 - (s - d.s0) / d.arm_length, -0.999, 0.999);
+      const double cos_beta = std::sqrt(1.0 - sin_beta * sin_beta);
+      x = d.x0 - d.arm_length * (cos_beta - d.cos_beta0);
+      tan_beta = sin_beta / cos_beta;
       s = base - x * theta;
-      kinematics(s);
     }
     // s = s0 + w - z - x(s) theta  =>  s_dot (1 - tan(beta) theta) = w_dot - z_dot - x theta_dot.
     const double s_dot = (w_dot - z_dot - x * theta_dot) / (1.0 - tan_beta * theta);
     const double x_dot = -tan_beta * s_dot;
     const double position = speed_ * t + (x - front_x0_);
-    const double r = d.road->Height(position);
-    const double slope = d.road->Slope(position);
+    // The road (or envelope) height and slope in one look-up, as RoadProfile::Height/Slope.
+    double r, slope;
+    {
+      const double u = (position - d.road_start) * d.road_inverse_spacing;
+      if (u <= 0.0) {
+        r = d.road_heights[0];
+        slope = 0.0;
+      } else if (u >= d.road_last) {
+        r = d.road_heights[d.road_samples - 1];
+        slope = 0.0;
+      } else {
+        const auto i = static_cast<std::size_t>(u);
+        const double h0 = d.road_heights[i], h1 = d.road_heights[i + 1];
+        slope = (h1 - h0) * d.road_inverse_spacing;
+        r = h0 + (u - static_cast<double>(i)) * (h1 - h0);
+      }
+    }
     const double deflection = d.d0 + r - w;
     double tyre_force = 0.0;
     if (deflection > 0.0) {

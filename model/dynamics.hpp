@@ -24,8 +24,8 @@
 //   I theta'' = sum_k x_k F_k
 //   m_k w_k'' = F_t,k - F_k - m_k g
 // Gravity stays explicit; static equilibrium makes every right-hand side zero at rest.
-// (ours) x_k and s_k depend on each other through theta; one fixed-point pass from x_k0 is
-// used (error of order (theta tan beta)^2 relative, far below the small-angle model's).
+// (ours) x_k and s_k depend on each other through theta; x_k is evaluated at the compression
+// with x_k0 in the pitch term (error about tan(beta) (x - x0) theta, 1e-6 m).
 #include <array>
 #include <vector>
 
@@ -105,6 +105,9 @@ class Dynamics {
     bool has_bump_stop = false;
     double bump_stop_start = 0.0;
     const RoadProfile* road = nullptr;
+    const double* road_heights = nullptr;
+    std::size_t road_samples = 0;
+    double road_last = 0.0, road_start = 0.0, road_inverse_spacing = 0.0;
     bool disc = false;
     double x0 = 0.0, s0 = 0.0, d0 = 0.0, inverse_mass = 0.0, tyre_damping = 0.0;
     bool has_arm = false;

@@ -102,6 +102,13 @@ constexpr double kMaxPitch = 1.0;    // rad
 
 Response Simulate(const Vehicle& vehicle, const PreparedRoad& road, double speed_mps,
                   const SimulationOptions& options) {
+  Response r;
+  SimulateInto(vehicle, road, speed_mps, options, r);
+  return r;
+}
+
+void SimulateInto(const Vehicle& vehicle, const PreparedRoad& road, double speed_mps,
+                  const SimulationOptions& options, Response& r) {
   if (!(options.dt_s > 0.0) || !std::isfinite(options.dt_s)) {
     throw std::invalid_argument("Simulate: dt must be positive and finite");
   }
@@ -119,7 +126,6 @@ Response Simulate(const Vehicle& vehicle, const PreparedRoad& road, double speed
   const long every = options.output_every;
   const auto samples = static_cast<std::size_t>(steps / every + 1);
 
-  Response r;
   r.dt_s = dt;
   r.output_dt_s = dt * static_cast<double>(every);
   r.speed_mps = speed_mps;
@@ -130,6 +136,7 @@ Response Simulate(const Vehicle& vehicle, const PreparedRoad& road, double speed
   r.static_suspension_force = eq.suspension_force;
   for (auto* v : {&r.time, &r.driver_acceleration, &r.body_displacement, &r.body_pitch,
                   &r.body_acceleration, &r.pitch_acceleration}) {
+    v->clear();
     v->reserve(samples);
   }
   r.axles.resize(static_cast<std::size_t>(n));
@@ -137,6 +144,7 @@ Response Simulate(const Vehicle& vehicle, const PreparedRoad& road, double speed
     for (auto* v :
          {&a.tyre_force, &a.tyre_deflection, &a.suspension_deflection, &a.suspension_velocity,
           &a.suspension_force, &a.bump_stop_force, &a.wheel_travel, &a.road_height}) {
+      v->clear();
       v->reserve(samples);
     }
   }
@@ -200,7 +208,6 @@ Response Simulate(const Vehicle& vehicle, const PreparedRoad& road, double speed
       }
     }
   }
-  return r;
 }
 
 Response Simulate(const Vehicle& vehicle, const RoadProfile& road, double speed_mps,

@@ -14,8 +14,8 @@
 namespace vsopt::model {
 
 struct SimulationOptions {
-  double dt_s = 1e-3;       // RK4 step
-  int output_every = 1;     // one output sample every this many steps
+  double dt_s = 1e-3;    // RK4 step
+  int output_every = 1;  // one output sample every this many steps
   // Simulated time; default: until the front axle reaches the end of the road profile.
   std::optional<double> duration_s;
 };
@@ -47,6 +47,11 @@ Response Simulate(const Vehicle& vehicle, const PreparedRoad& road, double speed
                   const SimulationOptions& options = {});
 Response Simulate(const Vehicle& vehicle, const RoadProfile& road, double speed_mps,
                   const SimulationOptions& options = {});
+// The same into `out`, reusing its buffers: once they have grown, a run allocates nothing and
+// touches no fresh memory (at 1 ms output, writing ~0.25 MB per simulated second into new pages
+// costs about as much as the integration). For callers that run many simulations.
+void SimulateInto(const Vehicle& vehicle, const PreparedRoad& road, double speed_mps,
+                  const SimulationOptions& options, Response& out);
 
 class SimulationDiverged : public std::runtime_error {
  public:

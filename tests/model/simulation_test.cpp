@@ -366,6 +366,14 @@ TEST(Simulation, DoesNotAllocateInTheTimeLoop) {
   const long short_run = count(0.5), long_run = count(8.0);
   EXPECT_EQ(short_run, long_run);
   EXPECT_GT(short_run, 0);  // the counter works
+  // Reusing a Response: the same result, and no output buffer grows again.
+  Response reused;
+  SimulateInto(v, road, 10.0, {}, reused);
+  const long before = g_allocations.load();
+  SimulateInto(v, road, 10.0, {}, reused);
+  const long again = g_allocations.load() - before;
+  EXPECT_LT(again, short_run);
+  EXPECT_EQ(reused.driver_acceleration, Simulate(v, road, 10.0).driver_acceleration);
 }
 #endif
 
