@@ -1,21 +1,92 @@
 #include "studies/cli/cli.hpp"
 
 #include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
 #include <iostream>
+
+#include "model/input_error.hpp"
+#include "studies/cli/commands.hpp"
 
 namespace vsopt::cli {
 
+void Table::Print(std::ostream& out) const {
+  std::vector<std::size_t> width;
+  for (const auto& row : rows_) {
+    if (width.size() < row.size()) width.resize(row.size(), 0);
+    for (std::size_t c = 0; c < row.size(); ++c) width[c] = std::max(width[c], row[c].size());
+  }
+  for (std::size_t r = 0; r < rows_.size(); ++r) {
+    const auto& row = rows_[r];
+    std::string line;
+    for (std::size_t c = 0; c < row.size(); ++c) {
+      const std::string pad(width[c] - row[c].size(), ' ');
+      line += c == 0 ? row[c] + pad : "  " + pad + row[c];
+    }
+    while (!line.empty() && line.back() == ' ') line.pop_back();
+    out << line << '\n';
+    if (r == 0) {
+      std::size_t total = 0;
+      for (std::size_t c = 0; c < width.size(); ++c) total += width[c] + (c == 0 ? 0 : 2);
+      out << std::string(total, '-') << '\n';
+    }
+  }
+}
+
+std::string FormatNumber(double value) {
+  if (std::isnan(value)) return "nan";
+  if (std::isinf(value)) return value > 0 ? "inf" : "-inf";
+  char buffer[32];
+  const double magnitude = std::fabs(value);
+  if (value == 0.0 || (magnitude >= 1e-3 && magnitude < 1e6)) {
+    const int decimals = magnitude >= 1000  ? 0
+                         : magnitude >= 100 ? 1
+                         : magnitude >= 10  ? 2
+                         : magnitude >= 1   ? 3
+                                            : 4;
+    std::snprintf(buffer, sizeof buffer, "%.*f",
+                  value == 0.0 ? 0 : decimals + (magnitude < 0.01 ? 2 : 0), value);
+  } else {
+    std::snprintf(buffer, sizeof buffer, "%.4g", value);
+  }
+  return buffer;
+}
+
+results::FileMetadata RunMetadata() {
+  results::FileMetadata metadata;
+  metadata.git_commit = VSOPT_GIT_COMMIT;
+  return metadata;
+}
+
 int Run(int argc, char** argv) {
-  CLI::App app{"vsopt: vehicle suspension optimisation with Vehsim2d"};
+  CLI::App app{
+      "vsopt: vehicle suspension optimisation with Vehsim2d (a 2-D pitch-plane vehicle model)\n"
+      "and LFOPC, Dynamic-Q, NLopt, Ipopt and Ceres. Units are SI except speeds in km/h.\n"
+      "Run `vsopt <command> --help` for the options of a command."};
   app.set_version_flag("--version", VSOPT_VERSION);
   app.require_subcommand(0, 1);
+  int status = 0;
+  AddSimulate(app, status);
+  AddList(app, status);
+
   try {
-    app.parse(argc, argv);
+    app.parse(argc, argv);  // runs the chosen command's callback
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::cerr << "vsopt: " << e.what() << " (see --help)\n";
+    return 2;
+  } catch (const InputError& e) {
+    std::cerr << "vsopt: " << e.what() << '\n';
+    return 2;
+  } catch (const std::invalid_argument& e) {
+    std::cerr << "vsopt: " << e.what() << '\n';
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "vsopt: error: " << e.what() << '\n';
+    return 1;
   }
   if (app.get_subcommands().empty()) std::cout << app.help();
-  return 0;
+  return status;
 }
 
 }  // namespace vsopt::cli

@@ -1,0 +1,35 @@
+#pragma once
+// One function per vsopt subcommand: it registers the subcommand and its options on the CLI11 app
+// and a callback that runs it and sets the exit status (as Run describes). Errors in the inputs
+// are thrown (vsopt::InputError, std::invalid_argument) and turned into one line by Run.
+#include <CLI/CLI.hpp>
+#include <iosfwd>
+#include <string>
+#include <vector>
+
+#include "results/metadata.hpp"
+
+namespace vsopt::cli {
+
+void AddSimulate(CLI::App& app, int& status);
+void AddList(CLI::App& app, int& status);
+
+// A table for people: columns padded to their widest cell, the first left-aligned and the others
+// right-aligned (numbers).
+class Table {
+ public:
+  explicit Table(std::vector<std::string> header) : rows_{std::move(header)} {}
+  void Add(std::vector<std::string> row) { rows_.push_back(std::move(row)); }
+  void Print(std::ostream& out) const;
+
+ private:
+  std::vector<std::vector<std::string>> rows_;
+};
+
+// The root attributes of every file this build writes: version, commit, library versions.
+results::FileMetadata RunMetadata();
+
+// Numbers as people read them: 4 significant digits, fixed-point where it fits.
+std::string FormatNumber(double value);
+
+}  // namespace vsopt::cli

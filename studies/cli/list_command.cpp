@@ -1,0 +1,53 @@
+// vsopt list optimisers|criteria|problems|targets: what is available, one per line.
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "model/criteria.hpp"
+#include "optimisers/registry.hpp"
+#include "studies/cli/commands.hpp"
+
+namespace vsopt::cli {
+namespace {
+
+int ListOptimisers() {
+  Table table({"optimiser", "capabilities", "description"});
+  for (const auto& name : optimisers::OptimiserNames()) {
+    const auto optimiser = optimisers::MakeOptimiser(name);
+    table.Add({name, optimisers::Describe(optimiser->capabilities()), optimiser->description()});
+  }
+  table.Print(std::cout);
+  return 0;
+}
+
+int ListCriteria() {
+  // Per-axle criteria are listed once, with <k> for the 1-based axle index.
+  Table table({"criterion", "unit", "standard", "description"});
+  for (auto info : model::CriteriaCatalogue(1)) {
+    for (const std::string axle : {"_axle_1", "axle_1_"}) {
+      if (const auto at = info.name.find(axle); at != std::string::npos) {
+        info.name.replace(at, axle.size(), axle == "_axle_1" ? "_axle_<k>" : "axle_<k>_");
+      }
+    }
+    table.Add({info.name, info.unit, info.standard, info.description});
+  }
+  table.Print(std::cout);
+  return 0;
+}
+
+}  // namespace
+
+void AddList(CLI::App& app, int& status) {
+  auto what = std::make_shared<std::string>();
+  CLI::App* sub = app.add_subcommand(
+      "list", "List what is available: optimisers, criteria, problems or targets");
+  sub->add_option("what", *what, "optimisers | criteria | problems | targets")
+      ->required()
+      ->check(CLI::IsMember({"optimisers", "criteria", "problems", "targets"}));
+  sub->callback([what, &status] {
+    if (*what == "optimisers") status = ListOptimisers();
+    if (*what == "criteria") status = ListCriteria();
+  });
+}
+
+}  // namespace vsopt::cli

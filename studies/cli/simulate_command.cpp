@@ -1,0 +1,169 @@
+// vsopt simulate: one vehicle over one or more road cases (INTERFACE §1, §4).
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "model/criteria.hpp"
+#include "model/modes.hpp"
+#include "model/road_file.hpp"
+#include "model/simulation.hpp"
+#include "model/vehicle_file.hpp"
+#include "results/simulation_file.hpp"
+#include "studies/cli/commands.hpp"
+
+namespace vsopt::cli {
+namespace {
+
+struct SimulateArgs {
+  std::string vehicle;
+  std::vector<std::string> roads;
+  std::vector<double> speeds_kmh;
+  double dt_s = 1e-3;
+  double duration_s = 0.0;
+  std::string out;
+  bool json = false;
+};
+
+struct RoadCase {
+  std::string label;  // "dirt_road @ 40 km/h"
+  double speed_kmh = 0.0;
+  model::Response response;
+  model::Criteria criteria;
+};
+
+// "40" rather than "40.00": speeds are typed by people in whole km/h.
+std::string SpeedLabel(double speed_kmh) {
+  std::ostringstream out;
+  out << speed_kmh;
+  return out.str();
+}
+
+int RunSimulate(const SimulateArgs& args) {
+  if (args.speeds_kmh.size() != args.roads.size() && args.speeds_kmh.size() != 1) {
+    throw std::invalid_argument("simulate: give one --speed for every --road (" +
+                                std::to_string(args.roads.size()) + " roads, " +
+                                std::to_string(args.speeds_kmh.size()) + " speeds) or one for all");
+  }
+  if ((args.json || !args.out.empty()) && args.roads.size() != 1) {
+    throw std::invalid_argument("simulate: --json and --out take exactly one --road");
+  }
+  for (double speed : args.speeds_kmh) {
+    if (!(speed > 0.0)) throw std::invalid_argument("simulate: --speed must be > 0 km/h");
+  }
+  if (!(args.dt_s > 0.0) || args.dt_s > 0.01) {
+    throw std::invalid_argument("simulate: --dt must be in (0, 0.01] s");
+  }
+
+  // Every input is read and checked before any simulation runs.
+  const model::Vehicle vehicle = model::LoadVehicle(args.vehicle);
+  std::vector<model::RoadProfile> roads;
+  for (const auto& road : args.roads) roads.push_back(model::LoadRoad(road));
+
+  model::SimulationOptions options;
+  options.dt_s = args.dt_s;
+  if (args.duration_s > 0.0) options.duration_s = args.duration_s;
+
+  std::vector<RoadCase> cases;
+  for (std::size_t i = 0; i < roads.size(); ++i) {
+    RoadCase c;
+    c.speed_kmh = args.speeds_kmh.size() == 1 ? args.speeds_kmh[0] : args.speeds_kmh[i];
+    c.label = std::filesystem::path(args.roads[i]).stem().string() + " @ " +
+              SpeedLabel(c.speed_kmh) + " km/h";
+    const model::PreparedRoad prepared(roads[i], vehicle);
+    c.response = model::Simulate(vehicle, prepared, model::KmhToMps(c.speed_kmh), options);
+    c.criteria = model::ComputeCriteria(c.response);
+    cases.push_back(std::move(c));
+  }
+
+  if (!args.out.empty()) {
+    results::SimulationMetadata metadata;
+    metadata.vehicle = vehicle.name;
+    metadata.vehicle_file = args.vehicle;
+    metadata.road = roads[0].description();
+    metadata.road_file = args.roads[0];
+    metadata.file = RunMetadata();
+    results::WriteSimulation(args.out, cases[0].response, cases[0].criteria, metadata);
+    if (!args.json) std::cerr << "wrote " << args.out << '\n';
+  }
+
+  if (args.json) {
+    nlohmann::ordered_json j;
+    j["vehicle"] = vehicle.name;
+    j["road"] = roads[0].description();
+    j["speed_kmh"] = cases[0].speed_kmh;
+    j["dt"] = args.dt_s;
+    j["samples"] = cases[0].response.samples();
+    j["tyre_models"] = cases[0].response.tyre_models;
+    auto& criteria = j["criteria"] = nlohmann::ordered_json::object();
+    for (std::size_t k = 0; k < cases[0].criteria.names.size(); ++k) {
+      criteria[cases[0].criteria.names[k]] = cases[0].criteria.values[k];
+    }
+    std::cout << j.dump(2) << '\n';
+    return 0;
+  }
+
+  std::cout << "vehicle " << vehicle.name << ": " << vehicle.axles.size() << " axles, sprung mass "
+            << FormatNumber(vehicle.body_mass_kg) << " kg; dt " << FormatNumber(args.dt_s * 1e3)
+            << " ms\n";
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    std::cout << "  " << cases[i].label << ": " << roads[i].description() << ", "
+              << cases[i].response.samples() << " samples, tyres " << cases[i].response.tyre_models
+              << '\n';
+  }
+  std::cout << "  static suspension loads:";
+  for (std::size_t k = 0; k < vehicle.axles.size(); ++k) {
+    std::cout << (k ? ", " : " ")
+              << FormatNumber(cases[0].response.static_suspension_force[k] / 1e3);
+  }
+  std::cout << " kN (front first)\n  modes:";
+  const auto modes = model::LinearModes(vehicle);
+  for (std::size_t m = 0; m < modes.size(); ++m) {
+    std::cout << (m ? ", " : " ") << modes[m].name << " " << FormatNumber(modes[m].frequency_hz)
+              << " Hz (damping " << FormatNumber(modes[m].damping_ratio) << ")";
+  }
+  std::cout << "\n\n";
+  const auto catalogue = model::CriteriaCatalogue(static_cast<int>(vehicle.axles.size()));
+  std::vector<std::string> header{"criterion", "unit"};
+  for (const auto& c : cases) header.push_back(c.label);
+  Table table(header);
+  for (const auto& info : catalogue) {
+    std::vector<std::string> row{info.name, info.unit};
+    for (const auto& c : cases) row.push_back(FormatNumber(c.criteria.Get(info.name)));
+    table.Add(std::move(row));
+  }
+  table.Print(std::cout);
+  return 0;
+}
+
+}  // namespace
+
+void AddSimulate(CLI::App& app, int& status) {
+  auto args = std::make_shared<SimulateArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "simulate",
+      "Simulate a vehicle over one or more roads and print every criterion.\n"
+      "Several --road/--speed pairs give one table with a column per road case.");
+  sub->add_option("--vehicle", args->vehicle,
+                  "vehicle file (TOML), e.g. model/vehicles/apc6x6.toml")
+      ->required();
+  sub->add_option("--road", args->roads,
+                  "road file (TOML), e.g. model/roads/dirt_road.toml; repeatable")
+      ->required();
+  sub->add_option("--speed", args->speeds_kmh,
+                  "forward speed in km/h; one per --road, or one for all")
+      ->required();
+  sub->add_option("--dt", args->dt_s, "RK4 time step in s")->capture_default_str();
+  sub->add_option(
+      "--duration", args->duration_s,
+      "simulated time in s (default: until the front axle reaches the end of the road)");
+  sub->add_option("--out", args->out, "write the time histories to this HDF5 file (one road only)");
+  sub->add_flag("--json", args->json,
+                "print one JSON object (criteria, samples) instead of the table");
+  sub->callback([args, &status] { status = RunSimulate(*args); });
+}
+
+}  // namespace vsopt::cli
