@@ -1,0 +1,315 @@
+#include "optimisers/lfopc/leapfrog.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace vsopt::optimisers::lfopc {
+
+std::string_view ToString(VelocityAveraging averaging) {
+  return averaging == VelocityAveraging::kQuarter ? "quarter" : "half";
+}
+VelocityAveraging ParseVelocityAveraging(std::string_view text) {
+  if (text == "quarter") return VelocityAveraging::kQuarter;
+  if (text == "half") return VelocityAveraging::kHalf;
+  throw std::invalid_argument("expected quarter or half, got '" + std::string(text) + "'");
+}
+
+std::string_view ToString(ReversalCounting counting) {
+  return counting == ReversalCounting::kConsecutive ? "consecutive" : "cumulative";
+}
+ReversalCounting ParseReversalCounting(std::string_view text) {
+  if (text == "consecutive") return ReversalCounting::kConsecutive;
+  if (text == "cumulative") return ReversalCounting::kCumulative;
+  throw std::invalid_argument("expected consecutive or cumulative, got '" + std::string(text) +
+                              "'");
+}
+
+std::string_view ToString(LeapFrogStop stop) {
+  switch (stop) {
+    case LeapFrogStop::kGradient:
+      return "gradient";
+    case LeapFrogStop::kStep:
+      return "step";
+    case LeapFrogStop::kMaxSteps:
+      return "max_steps";
+    case LeapFrogStop::kObserver:
+      return "stopped";
+  }
+  return "?";
+}
+
+std::string_view ToString(Phase2Rule rule) {
+  switch (rule) {
+    case Phase2Rule::kNever:
+      return "never";
+    case Phase2Rule::kWhenActive:
+      return "when_active";
+    case Phase2Rule::kWhenActiveAtLeastN:
+      return "when_active_at_least_n";
+  }
+  return "?";
+}
+Phase2Rule ParsePhase2Rule(std::string_view text) {
+  if (text == "never") return Phase2Rule::kNever;
+  if (text == "when_active") return Phase2Rule::kWhenActive;
+  if (text == "when_active_at_least_n") return Phase2Rule::kWhenActiveAtLeastN;
+  throw std::invalid_argument("expected never, when_active or when_active_at_least_n, got '" +
+                              std::string(text) + "'");
+}
+
+bool LeapFrogOptions::IsValid(std::string* why) const {
+  auto fail = [why](const std::string& reason) {
+    if (why) *why = reason;
+    return false;
+  };
+  if (!(time_step > 0.0 && std::isfinite(time_step))) return fail("time_step must be > 0");
+  if (!(max_step > 0.0 && std::isfinite(max_step))) return fail("max_step must be > 0");
+  if (reversals_before_halving < 1) return fail("reversals_before_halving must be >= 1");
+  if (!(time_step_growth >= 0.0 && time_step_growth < 1.0)) {
+    return fail("time_step_growth must be in [0, 1)");
+  }
+  if (!(gradient_tolerance >= 0.0)) return fail("gradient_tolerance must be >= 0");
+  if (!(step_tolerance >= 0.0)) return fail("step_tolerance must be >= 0");
+  if (max_steps < 1) return fail("max_steps must be >= 1");
+  return true;
+}
+
+bool PenaltyOptions::IsValid(std::string* why) const {
+  if (!leap_frog.IsValid(why)) return false;
+  if (!(mu0 > 0.0 && mu1 >= mu0 && std::isfinite(mu1))) {
+    if (why) *why = "need 0 < mu0 <= mu1 < inf";
+    return false;
+  }
+  return true;
+}
+
+namespace {
+
+// Holds x inside the region and drops the outward velocity of every held variable.
+void Hold(const HoldRegion& hold, Eigen::VectorXd* x, Eigen::VectorXd* v) {
+  if (hold.empty()) return;
+  for (Eigen::Index i = 0; i < x->size(); ++i) {
+    if ((*x)[i] < hold.lower[i]) {
+      (*x)[i] = hold.lower[i];
+      if (v && (*v)[i] < 0.0) (*v)[i] = 0.0;
+    } else if ((*x)[i] > hold.upper[i]) {
+      (*x)[i] = hold.upper[i];
+      if (v && (*v)[i] > 0.0) (*v)[i] = 0.0;
+    }
+  }
+}
+
+}  // namespace
+
+// The numbered steps follow Snyman (2005), section 6.2 (LFOP1(b)); see ALGORITHMS.md.
+LeapFrogResult MinimiseLeapFrog(const GradientFunction& gradient, const Eigen::VectorXd& x0,
+                                const LeapFrogOptions& options, const HoldRegion& hold,
+                                const StepObserver& observer) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("LFOP options: " + why);
+  const Eigen::Index n = x0.size();
+  if (!hold.empty() && (hold.lower.size() != n || hold.upper.size() != n)) {
+    throw std::invalid_argument("LFOP: hold region has the wrong size");
+  }
+  const double averaging = options.halving_averaging == VelocityAveraging::kQuarter ? 4.0 : 2.0;
+  const bool consecutive = options.reversal_counting == ReversalCounting::kConsecutive;
+
+  LeapFrogResult result;
+  // Step 1.
+  Eigen::VectorXd x = x0;
+  Hold(hold, &x, nullptr);
+  Eigen::VectorXd a(n), a_new(n), v(n), v_new(n), x_new(n), x_prev(n), v_prev(n), x_mid(n);
+  gradient(x, &a);
+  a = -a;
+  result.steps = 1;
+  auto finish = [&](const Eigen::VectorXd& at, const Eigen::VectorXd& acceleration,
+                    LeapFrogStop stop) {
+    result.x = at;
+    result.gradient = -acceleration;
+    result.stop = stop;
+    return result;
+  };
+  if (a.norm() <= options.gradient_tolerance) return finish(x, a, LeapFrogStop::kGradient);
+  double dt = options.time_step;
+  v = 0.5 * a * dt;
+  x_prev = x;
+  v_prev = v;
+  int i = 0, j = 2, s = 0;
+  double p = 1.0;
+
+  while (true) {
+    // Step 2: the step limit and the time-step control.
+    const double v_norm = v.norm();
+    if (v_norm * dt > options.max_step) {
+      v *= options.max_step / (v_norm * dt);
+      if (s >= options.reversals_before_halving) {
+        dt /= 2.0;
+        x = 0.5 * (x + x_prev);
+        v = (v + v_prev) / averaging;
+        s = 0;
+      }
+    } else {
+      p += options.time_step_growth;
+      dt *= p;
+    }
+    // Step 3: one leap-frog step.
+    x_new = x + v * dt;
+    Hold(hold, &x_new, &v);
+    double step_norm = (x_new - x).norm();
+    if (result.steps >= options.max_steps) return finish(x, a, LeapFrogStop::kMaxSteps);
+    gradient(x_new, &a_new);
+    a_new = -a_new;
+    ++result.steps;
+    v_new = v + a_new * dt;
+
+    // Steps 4-6, repeated at the midpoint after an energy interference.
+    while (true) {
+      const bool reversal = a_new.dot(a) <= 0.0;
+      if (reversal) {
+        ++s;
+        p = 1.0;
+      } else if (consecutive) {
+        s = 0;
+      }
+      if (observer && !observer(x_new, step_norm)) {
+        return finish(x_new, a_new, LeapFrogStop::kObserver);
+      }
+      if (a_new.norm() <= options.gradient_tolerance) {
+        return finish(x_new, a_new, LeapFrogStop::kGradient);
+      }
+      if (step_norm < options.step_tolerance) return finish(x_new, a_new, LeapFrogStop::kStep);
+      const bool faster = v_new.norm() > v.norm();
+      const bool unstable = faster && reversal && options.halve_on_unstable_reversal;
+      if (faster && !unstable) {  // still going downhill: next step
+        i = 0;
+        x_prev = x;
+        v_prev = v;
+        x = x_new;
+        v = v_new;
+        a = a_new;
+        break;
+      }
+      // Interference: the kinetic energy fell, f rose along the step; go back halfway and
+      // bleed the velocity (Snyman 1983): x_{k+2} = (x_{k+1} + x_k)/2, then k ← k + 1.
+      if (unstable) dt /= 2.0;
+      x_mid = 0.5 * (x_new + x);
+      ++i;
+      x_prev = x;
+      v_prev = v;
+      x = x_new;
+      if (i <= j) {
+        v = (v_new + v) / 4.0;
+      } else {
+        v.setZero();
+        j = 1;
+      }
+      a = a_new;
+      x_new = x_mid;
+      Hold(hold, &x_new, &v);
+      step_norm = (x_new - x).norm();
+      if (result.steps >= options.max_steps) return finish(x, a, LeapFrogStop::kMaxSteps);
+      gradient(x_new, &a_new);
+      a_new = -a_new;
+      ++result.steps;
+      v_new = v + a_new * dt;
+    }
+  }
+}
+
+namespace {
+
+// Gradient of the penalty function at x for one phase, from the problem's values.
+class Penalty {
+ public:
+  Penalty(const ConstrainedFunction& function, ConstrainedValues* values)
+      : function_(function), values_(values) {}
+  void set_phase(int phase, double mu, const std::vector<int>* active) {
+    phase_ = phase;
+    mu_ = mu;
+    active_ = active;
+  }
+  void Gradient(const Eigen::VectorXd& x, Eigen::VectorXd* gradient) const {
+    function_(x, values_);
+    const ConstrainedValues& c = *values_;
+    if (phase_ < 2) {
+      *gradient = c.df;
+      for (Eigen::Index j = 0; j < c.g.size(); ++j) {
+        if (c.g[j] > 0.0) *gradient += (2.0 * mu_ * c.g[j]) * c.dg.row(j).transpose();
+      }
+    } else {
+      gradient->setZero(x.size());
+      for (int j : *active_) *gradient += (2.0 * mu_ * c.g[j]) * c.dg.row(j).transpose();
+    }
+    for (Eigen::Index k = 0; k < c.h.size(); ++k) {
+      *gradient += (2.0 * mu_ * c.h[k]) * c.dh.row(k).transpose();
+    }
+  }
+
+ private:
+  const ConstrainedFunction& function_;
+  ConstrainedValues* values_;
+  int phase_ = 0;
+  double mu_ = 0.0;
+  const std::vector<int>* active_ = nullptr;
+};
+
+}  // namespace
+
+PenaltyResult MinimisePenalty(const ConstrainedFunction& function, const Eigen::VectorXd& x0,
+                              const PenaltyOptions& options, const HoldRegion& hold,
+                              const PhaseObserver& observer) {
+  std::string why;
+  if (!options.IsValid(&why)) throw std::invalid_argument("LFOPC options: " + why);
+  ConstrainedValues values;
+  Penalty penalty(function, &values);
+  PenaltyResult result;
+  std::vector<int> active;
+
+  auto run = [&](int phase, const Eigen::VectorXd& start) {
+    penalty.set_phase(phase, phase == 0 ? options.mu0 : options.mu1, &active);
+    StepObserver step_observer;
+    if (observer) {
+      step_observer = [&observer, phase](const Eigen::VectorXd& x, double step) {
+        return observer(phase, x, step);
+      };
+    }
+    LeapFrogResult r = MinimiseLeapFrog(
+        [&penalty](const Eigen::VectorXd& x, Eigen::VectorXd* g) { penalty.Gradient(x, g); }, start,
+        options.leap_frog, hold, step_observer);
+    result.steps[phase] = r.steps;
+    result.last_phase = phase;
+    result.stop = r.stop;
+    result.x = r.x;
+    return r;
+  };
+
+  LeapFrogResult r0 = run(0, x0);
+  if (r0.stop == LeapFrogStop::kObserver) return result;
+  LeapFrogResult r1 = run(1, r0.x);
+  // The values at the phase-1 result: LFOP's last gradient evaluation was made there.
+  function(r1.x, &values);
+  for (Eigen::Index j = 0; j < values.g.size(); ++j) {
+    if (values.g[j] > 0.0) active.push_back(static_cast<int>(j));
+  }
+  result.active_inequalities = active;
+  result.multiplier_g = (2.0 * options.mu1) * values.g.cwiseMax(0.0);
+  result.multiplier_h = (2.0 * options.mu1) * values.h;
+  if (r1.stop == LeapFrogStop::kObserver) return result;
+
+  const std::size_t n_active = active.size() + static_cast<std::size_t>(values.h.size());
+  bool phase2 = false;
+  switch (options.phase2) {
+    case Phase2Rule::kNever:
+      break;
+    case Phase2Rule::kWhenActive:
+      phase2 = n_active > 0;
+      break;
+    case Phase2Rule::kWhenActiveAtLeastN:
+      phase2 = n_active >= static_cast<std::size_t>(x0.size());
+      break;
+  }
+  if (phase2) run(2, r1.x);
+  return result;
+}
+
+}  // namespace vsopt::optimisers::lfopc
