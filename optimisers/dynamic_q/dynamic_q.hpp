@@ -1,0 +1,58 @@
+#pragma once
+// Dynamic-Q (Snyman and Hay 2002; Snyman 2005, ch. 6): LFOPC applied to successive spherical
+// quadratic approximations of the objective and of every constraint, within a move limit
+// ‖x − x^k‖ <= ρ. The subproblems are analytic and solved by the LFOPC core (no evaluations);
+// one true evaluation with gradient per iteration.
+#include <string>
+
+#include "optimisers/lfopc/leapfrog.hpp"
+#include "optimisers/lfopc/option_set.hpp"
+#include "optimisers/optimiser.hpp"
+
+namespace vsopt::optimisers::dynamic_q {
+
+// What to do with a negative curvature estimate (unconfirmed; ALGORITHMS.md).
+enum class NegativeCurvature { kKeep, kZero, kAbs };
+std::string_view ToString(NegativeCurvature treatment);
+NegativeCurvature ParseNegativeCurvature(std::string_view text);  // std::invalid_argument
+
+struct DynamicQOptions {
+  lfopc::PenaltyOptions subproblem;  // LFOPC on the approximate subproblem
+  // Initial move limit as a fraction of the diagonal of the scaled design box; a variable with
+  // an infinite bound counts with a width of free_width_factor * max(1, |x0_i|).
+  double move_limit = 0.1;
+  double free_width_factor = 10.0;
+  double reduction = 0.5;  // ρ ← reduction * ρ when a step makes the merit function worse
+  NegativeCurvature negative_curvature = NegativeCurvature::kKeep;
+  bool diagonal = false;  // one curvature per variable (Groenwold, Etman, Snyman, Rooda 2007)
+  bool curvature_from_rejected = true;  // a rejected trial point updates the curvatures at x^k
+  // Merit for constrained problems: f + r Σ (max(0, g) + |h|), r = max(r, merit_factor · the
+  // largest multiplier estimate of the subproblem's phase 1).
+  double merit_factor = 2.0;
+  double step_tolerance = 1e-7;   // ‖z^{k+1} − z^k‖, scaled variables
+  double f_tolerance_rel = 1e-9;  // |f^{k+1} − f^k| / max(1, |f^k|)
+  long max_iterations = 1000;     // subproblems (one true evaluation each)
+  bool box_scaling = true;
+  bool bound_rule = true;
+  bool IsValid(std::string* why) const;
+};
+
+class DynamicQ final : public Optimiser {
+ public:
+  DynamicQ();
+  std::string name() const override { return "dynamic-q"; }
+  std::string description() const override;
+  Capabilities capabilities() const override;
+  void SetOption(std::string_view key, std::string_view value) override;
+  std::vector<OptionInfo> Options() const override { return table_.List(); }
+  const DynamicQOptions& options() const { return options_; }
+
+ protected:
+  Outcome DoMinimise(Harness& problem, std::uint64_t seed) override;
+
+ private:
+  DynamicQOptions options_;
+  lfopc::OptionSet table_;
+};
+
+}  // namespace vsopt::optimisers::dynamic_q
