@@ -2,6 +2,9 @@
 
 #include <functional>
 
+#include "optimisers/dynamic_q/dynamic_q.hpp"
+#include "optimisers/lfopc/lfopc.hpp"
+
 namespace vsopt::optimisers {
 
 namespace {
@@ -20,7 +23,11 @@ struct Entry {
 //   {"lfopc", [](std::string_view) { return std::make_unique<Lfopc>(); }, nullptr},
 //   {"nlopt:", [](std::string_view n) { return MakeNlopt(n); }, NloptNames},
 const std::vector<Entry>& Table() {
-  static const std::vector<Entry> table = {};
+  static const std::vector<Entry> table = {
+      {"lfopc", [](std::string_view) { return std::make_unique<lfopc::Lfopc>(); }, nullptr},
+      {"dynamic-q", [](std::string_view) { return std::make_unique<dynamic_q::DynamicQ>(); },
+       nullptr},
+  };
   return table;
 }
 

@@ -68,3 +68,72 @@ TEST(Penalty, CircleConstraint) {
 
 }  // namespace
 }  // namespace vsopt::optimisers::lfopc
+
+#include "optimisers/dynamic_q/dynamic_q.hpp"
+#include "optimisers/lfopc/lfopc.hpp"
+#include "optimisers/registry.hpp"
+
+namespace vsopt::optimisers {
+namespace {
+
+// f = (x + 1)² with x >= 0 and an fd step of 1e-3: the optimum of f lies below the bound, the
+// constrained optimum is x = 0 (f = 1).
+class BelowBound final : public Objective {
+ public:
+  std::string name() const override { return "below_bound"; }
+  const std::vector<Variable>& variables() const override { return variables_; }
+
+ protected:
+  Evaluation DoEvaluate(std::span<const double> x) const override {
+    Evaluation e;
+    e.value = (x[0] + 1.0) * (x[0] + 1.0);
+    return e;
+  }
+
+ private:
+  std::vector<Variable> variables_{{"x", 0.0, kInfinity, 2.0, 1e-3}};
+};
+
+class BoundRule : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BoundRule, NoEvaluationBelowTwiceTheStepAndResultOnTheBound) {
+  BelowBound objective;
+  Harness harness(objective, HarnessOptions{});
+  Summary s = MakeOptimiser(GetParam())->Minimise(harness, 0);
+  EXPECT_TRUE(s.succeeded()) << s.FullReport();
+  for (const HistoryRow& row : s.history.rows) {
+    ASSERT_GE(row.x[0], -2e-3 * (1.0 + 1e-12)) << "evaluation " << row.index;
+  }
+  // The final iterate (the last point evaluated that is not a probe) sits on the bound. The
+  // harness's best point does not count bound violations as infeasible, so Summary.x_best is a
+  // held point 2e-3 below the bound with a lower f: reported to the harness owner.
+  const HistoryRow* last = nullptr;
+  for (const HistoryRow& row : s.history.rows) {
+    if (row.kind != EvaluationKind::kGradientProbe) last = &row;
+  }
+  ASSERT_NE(last, nullptr);
+  EXPECT_NEAR(last->x[0], 0.0, 1e-6);
+  EXPECT_NEAR(last->f, 1.0, 2e-6);
+}
+
+// Without the rule LFOPC's trajectory does go further below (so the test above can fail; the
+// Dynamic-Q subproblem treats the bound exactly and needs no rule here).
+TEST(BoundRuleOff, LfopcGoesFurtherBelow) {
+  BelowBound objective;
+  Harness harness(objective, HarnessOptions{});
+  auto optimiser = MakeOptimiser("lfopc");
+  optimiser->SetOption("bound_rule", "false");
+  Summary s = optimiser->Minimise(harness, 0);
+  double lowest = 0.0;
+  for (const HistoryRow& row : s.history.rows) lowest = std::min(lowest, row.x[0]);
+  EXPECT_LT(lowest, -2e-3);
+}
+
+INSTANTIATE_TEST_SUITE_P(Both, BoundRule, ::testing::Values("lfopc", "dynamic-q"),
+                         [](const ::testing::TestParamInfo<std::string>& p) {
+                           return p.param == "lfopc" ? std::string("lfopc")
+                                                     : std::string("dynamic_q");
+                         });
+
+}  // namespace
+}  // namespace vsopt::optimisers
