@@ -120,8 +120,8 @@ int Curvature(double phi_k, const Eigen::VectorXd& grad_k, double phi_y,
 int UpdateCurvatures(const lfopc::ConstrainedValues& at, const lfopc::ConstrainedValues& other,
                      const Eigen::VectorXd& dz, int n_true_inequality, const DynamicQOptions& o,
                      Eigen::MatrixXd* c) {
-  int negative = Curvature(at.f, at.df, other.f, other.df, dz, o.diagonal, o.negative_curvature,
-                           c->row(0));
+  int negative =
+      Curvature(at.f, at.df, other.f, other.df, dz, o.diagonal, o.negative_curvature, c->row(0));
   for (int j = 0; j < n_true_inequality; ++j) {
     negative +=
         Curvature(at.g[j], at.dg.row(j).transpose(), other.g[j], other.dg.row(j).transpose(), dz,

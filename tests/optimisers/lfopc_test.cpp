@@ -137,3 +137,54 @@ INSTANTIATE_TEST_SUITE_P(Both, BoundRule, ::testing::Values("lfopc", "dynamic-q"
 
 }  // namespace
 }  // namespace vsopt::optimisers
+
+#include <set>
+
+#include "tests/optimisers/snyman_problems.hpp"
+
+namespace vsopt::optimisers {
+namespace {
+
+struct Case {
+  std::string problem;
+  bool exact;
+};
+class LfopcProblems : public ::testing::TestWithParam<Case> {};
+
+TEST_P(LfopcProblems, ReachesThePublishedOptimum) {
+  const Case& c = GetParam();
+  testing::Score s = testing::Run("lfopc", c.problem, c.exact);
+  std::printf("TABLE lfopc %s %s evals %ld iters %ld f %.10g rel %.2e viol %.2e %s\n",
+              c.problem.c_str(), c.exact ? "exact" : "fd", s.summary.n_evaluations,
+              s.summary.n_iterations, s.f, s.relative_error, s.violation,
+              s.summary.message.c_str());
+  // Known failures with the published defaults (README.md of the optimiser): reported as
+  // skipped with the measured error; a listed case that starts to pass fails, so the list stays
+  // true.
+  const std::set<std::string> known = {"hs002", "hs010", "hs012_exact", "hs023_exact",
+                                       "hs065", "hs071", "hs100"};
+  const bool ok = s.relative_error <= (c.exact ? 1e-4 : 1e-3) && s.violation <= 1e-4;
+  if (known.count(c.problem) || known.count(c.problem + (c.exact ? "_exact" : "_fd"))) {
+    ASSERT_FALSE(ok) << "known failure now passes: remove it from the list";
+    GTEST_SKIP() << "known failure: relative error " << s.relative_error;
+  }
+  EXPECT_LE(s.relative_error, c.exact ? 1e-4 : 1e-3) << s.summary.BriefReport();
+  EXPECT_LE(s.violation, 1e-4) << s.summary.BriefReport();
+}
+
+std::vector<Case> AllCases() {
+  std::vector<Case> cases;
+  for (const problems::ProblemInfo& p : problems::ListProblems()) {
+    cases.push_back({p.name, true});
+    cases.push_back({p.name, false});
+  }
+  return cases;
+}
+
+INSTANTIATE_TEST_SUITE_P(Table, LfopcProblems, ::testing::ValuesIn(AllCases()),
+                         [](const ::testing::TestParamInfo<Case>& p) {
+                           return p.param.problem + (p.param.exact ? "_exact" : "_fd");
+                         });
+
+}  // namespace
+}  // namespace vsopt::optimisers

@@ -1,0 +1,69 @@
+#pragma once
+// Shared by lfopc_test.cpp and dynamic_q_test.cpp: runs an optimiser on an analytic problem of
+// the table (TEST_PROBLEMS.md) from its published start, with exact gradients or the harness's
+// finite differences, and scores the result the NLopt/Ceres way: f re-evaluated at the returned
+// x, relative error |f − f*| / max(1, |f*|), largest constraint (and bound) violation.
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <string>
+
+#include "optimisers/harness.hpp"
+#include "optimisers/problems/problems.hpp"
+#include "optimisers/registry.hpp"
+
+namespace vsopt::optimisers::testing {
+
+// The same problem without its exact gradient, so that the harness differentiates it.
+class WithoutGradient final : public Objective {
+ public:
+  explicit WithoutGradient(std::unique_ptr<Objective> inner) : inner_(std::move(inner)) {}
+  std::string name() const override { return inner_->name(); }
+  const std::vector<Variable>& variables() const override { return inner_->variables(); }
+  const std::vector<ConstraintInfo>& constraints() const override { return inner_->constraints(); }
+  bool has_gradient() const override { return false; }
+  std::size_t n_residuals() const override { return inner_->n_residuals(); }
+  std::optional<KnownOptimum> known_optimum() const override { return inner_->known_optimum(); }
+
+ protected:
+  Evaluation DoEvaluate(std::span<const double> x) const override { return inner_->Evaluate(x); }
+
+ private:
+  std::unique_ptr<Objective> inner_;
+};
+
+struct Score {
+  Summary summary;
+  double f = NAN;  // re-evaluated at x_best
+  double f_star = NAN;
+  double relative_error = NAN;  // |f − f*| / max(1, |f*|)
+  double violation = NAN;       // max over g > 0, |h|, bounds
+};
+
+inline Score Run(const std::string& optimiser, const std::string& problem, bool exact) {
+  std::unique_ptr<Objective> objective = problems::MakeProblem(problem);
+  if (!exact) objective = std::make_unique<WithoutGradient>(std::move(objective));
+  Harness harness(*objective, HarnessOptions{});
+  Score score;
+  score.summary = MakeOptimiser(optimiser)->Minimise(harness, 0);
+  const std::vector<double>& x = score.summary.x_best;
+  if (x.size() != objective->dimension()) return score;
+  const Evaluation e = objective->Evaluate(x);
+  score.f = e.value;
+  score.f_star = objective->known_optimum()->f;
+  score.relative_error = std::abs(score.f - score.f_star) / std::max(1.0, std::abs(score.f_star));
+  double v = 0.0;
+  for (std::size_t j = 0; j < e.constraints.size(); ++j) {
+    const double c = e.constraints[j];
+    v = std::max(v,
+                 objective->constraints()[j].kind == ConstraintKind::kEquality ? std::abs(c) : c);
+  }
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    v = std::max(
+        {v, objective->variables()[i].lower - x[i], x[i] - objective->variables()[i].upper});
+  }
+  score.violation = v;
+  return score;
+}
+
+}  // namespace vsopt::optimisers::testing
