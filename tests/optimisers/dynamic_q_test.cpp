@@ -54,3 +54,22 @@ INSTANTIATE_TEST_SUITE_P(Table, DynamicQProblems, ::testing::ValuesIn(AllCases()
 
 }  // namespace
 }  // namespace vsopt::optimisers
+
+namespace vsopt::optimisers {
+namespace {
+
+// The same run twice gives identical histories (no randomness, no dependence on threads).
+TEST(Determinism, SameRunTwiceGivesIdenticalHistories) {
+  for (const char* name : {"lfopc", "dynamic-q"}) {
+    const testing::Score a = testing::Run(name, "hs071", false);
+    const testing::Score b = testing::Run(name, "hs071", false);
+    ASSERT_EQ(a.summary.history.rows.size(), b.summary.history.rows.size()) << name;
+    for (std::size_t r = 0; r < a.summary.history.rows.size(); ++r) {
+      ASSERT_EQ(a.summary.history.rows[r].x, b.summary.history.rows[r].x) << name << " row " << r;
+      ASSERT_EQ(a.summary.history.rows[r].f, b.summary.history.rows[r].f) << name << " row " << r;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace vsopt::optimisers
