@@ -2,6 +2,8 @@
 
 #include <functional>
 
+#include "optimisers/dynamic_q/dynamic_q.hpp"
+#include "optimisers/lfopc/lfopc.hpp"
 #include "optimisers/library_adapters.hpp"
 #include "optimisers/nlopt/nlopt_optimiser.hpp"
 
@@ -24,6 +26,9 @@ struct Entry {
 //   {"nlopt:", [](std::string_view n) { return MakeNlopt(n); }, NloptNames},
 const std::vector<Entry>& Table() {
   static const std::vector<Entry> table = {
+      {"lfopc", [](std::string_view) { return std::make_unique<lfopc::Lfopc>(); }, nullptr},
+      {"dynamic-q", [](std::string_view) { return std::make_unique<dynamic_q::DynamicQ>(); },
+       nullptr},
       // Library adapters (optimisers/library_adapters.hpp).
       {"nlopt:", [](std::string_view n) { return MakeLibraryOptimiser(n); }, NloptOptimiserNames},
       {"ipopt", [](std::string_view n) { return MakeLibraryOptimiser(n); }, nullptr},
