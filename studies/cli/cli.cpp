@@ -3,12 +3,22 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 
 #include "model/input_error.hpp"
 #include "studies/cli/commands.hpp"
 
 namespace vsopt::cli {
+
+namespace {
+bool IsNumber(const std::string& text) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() || text == "-";
+}
+}  // namespace
 
 void Table::Print(std::ostream& out) const {
   std::vector<std::size_t> width;
@@ -21,7 +31,10 @@ void Table::Print(std::ostream& out) const {
     std::string line;
     for (std::size_t c = 0; c < row.size(); ++c) {
       const std::string pad(width[c] - row[c].size(), ' ');
-      line += c == 0 ? row[c] + pad : "  " + pad + row[c];
+      // Numbers right-aligned, text left-aligned; the last column is not padded.
+      const bool last = c + 1 == row.size();
+      if (c > 0) line += "  ";
+      line += IsNumber(row[c]) ? pad + row[c] : row[c] + (last ? "" : pad);
     }
     while (!line.empty() && line.back() == ' ') line.pop_back();
     out << line << '\n';
@@ -67,6 +80,8 @@ int Run(int argc, char** argv) {
   app.require_subcommand(0, 1);
   int status = 0;
   AddSimulate(app, status);
+  AddEvaluate(app, status);
+  AddOptimise(app, status);
   AddList(app, status);
 
   try {

@@ -7,12 +7,18 @@
 #include <string>
 #include <vector>
 
+#include "optimisers/objective.hpp"
 #include "results/metadata.hpp"
 
 namespace vsopt::cli {
 
 void AddSimulate(CLI::App& app, int& status);
 void AddList(CLI::App& app, int& status);
+void AddEvaluate(CLI::App& app, int& status);
+void AddOptimise(CLI::App& app, int& status);
+
+// "damper_bump, damper_rebound"
+std::string VariableList(const std::vector<optimisers::Variable>& variables);
 
 // A table for people: columns padded to their widest cell, the first left-aligned and the others
 // right-aligned (numbers).

@@ -4,8 +4,10 @@
 #include <string>
 
 #include "model/criteria.hpp"
+#include "optimisers/problems/problems.hpp"
 #include "optimisers/registry.hpp"
 #include "studies/cli/commands.hpp"
+#include "studies/targets.hpp"
 
 namespace vsopt::cli {
 namespace {
@@ -35,6 +37,29 @@ int ListCriteria() {
   return 0;
 }
 
+int ListProblems() {
+  Table table({"problem", "n", "constraints", "f*", "description"});
+  for (const auto& info : optimisers::problems::ListProblems()) {
+    const auto problem = optimisers::problems::MakeProblem(info.name);
+    const auto known = problem->known_optimum();
+    table.Add({info.name, std::to_string(problem->dimension()),
+               std::to_string(problem->constraints().size()), known ? FormatNumber(known->f) : "-",
+               info.description});
+  }
+  table.Print(std::cout);
+  return 0;
+}
+
+int ListTargets() {
+  Table table({"target", "unit", "description"});
+  for (const auto& info : studies::TargetCatalogue()) {
+    table.Add({info.pattern, info.unit, info.description});
+  }
+  table.Print(std::cout);
+  std::cout << "\n[*] is every axle; [k] one axle, 1-based from the front.\n";
+  return 0;
+}
+
 }  // namespace
 
 void AddList(CLI::App& app, int& status) {
@@ -47,6 +72,8 @@ void AddList(CLI::App& app, int& status) {
   sub->callback([what, &status] {
     if (*what == "optimisers") status = ListOptimisers();
     if (*what == "criteria") status = ListCriteria();
+    if (*what == "problems") status = ListProblems();
+    if (*what == "targets") status = ListTargets();
   });
 }
 

@@ -1,0 +1,117 @@
+// vsopt evaluate: the objective, the constraints and every criterion per case at one design.
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "studies/cli/commands.hpp"
+#include "studies/study.hpp"
+#include "studies/study_objective.hpp"
+
+namespace vsopt::cli {
+namespace {
+
+struct EvaluateArgs {
+  std::string study;
+  std::vector<double> x;
+  bool json = false;
+};
+
+int RunEvaluate(const EvaluateArgs& args) {
+  const studies::StudyObjective objective(studies::LoadStudy(args.study));
+  const auto& variables = objective.variables();
+  std::vector<double> x = args.x.empty() ? objective.initial() : args.x;
+  if (x.size() != variables.size()) {
+    throw std::invalid_argument("evaluate: --x has " + std::to_string(x.size()) +
+                                " values; the study has " + std::to_string(variables.size()) +
+                                " variables (" + VariableList(variables) + ")");
+  }
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    if (x[i] < variables[i].lower || x[i] > variables[i].upper) {
+      std::cerr << "vsopt: warning: " << variables[i].name << " = " << x[i]
+                << " is outside its bounds [" << variables[i].lower << ", " << variables[i].upper
+                << "]\n";
+    }
+  }
+  const studies::StudyEvaluation e = objective.EvaluateStudy(x);
+
+  if (args.json) {
+    nlohmann::ordered_json j;
+    j["study"] = objective.name();
+    j["status"] = e.ok ? "ok" : "failed";
+    if (!e.ok) j["failure_reason"] = e.failure_reason;
+    j["variables"] = nlohmann::ordered_json::array();
+    for (const auto& v : variables) j["variables"].push_back(v.name);
+    j["x"] = x;
+    j["objective"] = e.objective;
+    j["constraints"] = nlohmann::ordered_json::object();
+    for (std::size_t k = 0; k < e.constraint_names.size(); ++k) {
+      j["constraints"][e.constraint_names[k]] = e.constraints[k];
+    }
+    j["cases"] = nlohmann::ordered_json::object();
+    for (const auto& c : e.cases) {
+      auto& criteria = j["cases"][c.name] = nlohmann::ordered_json::object();
+      for (std::size_t k = 0; k < c.criteria.names.size(); ++k) {
+        criteria[c.criteria.names[k]] = c.criteria.values[k];
+      }
+    }
+    std::cout << j.dump(2) << '\n';
+    return e.ok ? 0 : 1;
+  }
+
+  std::cout << "study " << objective.name() << " (" << args.study << ")\n  design:";
+  for (std::size_t i = 0; i < x.size(); ++i) {
+    std::cout << (i ? ", " : " ") << variables[i].name << " = " << FormatNumber(x[i]);
+  }
+  std::cout << '\n';
+  if (!e.ok) {
+    std::cout << "  status: failed: " << e.failure_reason << '\n';
+    return 1;
+  }
+  std::cout << "  objective: " << FormatNumber(e.objective) << '\n';
+  for (std::size_t k = 0; k < e.constraint_names.size(); ++k) {
+    std::cout << "  constraint " << e.constraint_names[k] << ": " << FormatNumber(e.constraints[k])
+              << (e.constraints[k] <= 0.0 ? " (satisfied)" : " (VIOLATED)") << '\n';
+  }
+  std::cout << '\n';
+  std::vector<std::string> header{"criterion"};
+  for (const auto& c : e.cases) header.push_back(c.name);
+  Table table(header);
+  if (!e.cases.empty()) {
+    for (std::size_t k = 0; k < e.cases.front().criteria.names.size(); ++k) {
+      std::vector<std::string> row{e.cases.front().criteria.names[k]};
+      for (const auto& c : e.cases) row.push_back(FormatNumber(c.criteria.values[k]));
+      table.Add(std::move(row));
+    }
+  }
+  table.Print(std::cout);
+  return 0;
+}
+
+}  // namespace
+
+std::string VariableList(const std::vector<optimisers::Variable>& variables) {
+  std::string list;
+  for (const auto& v : variables) list += (list.empty() ? "" : ", ") + v.name;
+  return list;
+}
+
+void AddEvaluate(CLI::App& app, int& status) {
+  auto args = std::make_shared<EvaluateArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "evaluate",
+      "Evaluate a study at one design: the objective, the constraints and every criterion per "
+      "case");
+  sub->add_option("--study", args->study,
+                  "study file (TOML), e.g. studies/thesis/damper_dirt_road.toml")
+      ->required();
+  sub->add_option("--x", args->x,
+                  "the design, one value per variable in study order (default: the initial design)")
+      ->delimiter(',');
+  sub->add_flag("--json", args->json,
+                "print one JSON object (objective, constraints, cases, status)");
+  sub->callback([args, &status] { status = RunEvaluate(*args); });
+}
+
+}  // namespace vsopt::cli

@@ -1,0 +1,320 @@
+// vsopt optimise: one optimisation run of a study or a built-in analytic problem (INTERFACE §1).
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "optimisers/harness.hpp"
+#include "optimisers/library_versions.hpp"
+#include "optimisers/options.hpp"
+#include "optimisers/problems/problems.hpp"
+#include "optimisers/registry.hpp"
+#include "results/run_file.hpp"
+#include "studies/cli/commands.hpp"
+#include "studies/study.hpp"
+#include "studies/study_objective.hpp"
+
+namespace vsopt::cli {
+namespace {
+
+using optimisers::Objective;
+
+struct OptimiseArgs {
+  std::string study;
+  std::string problem;
+  std::string optimiser;
+  long budget = 0;  // 0: the default for studies or problems
+  std::uint64_t seed = 1;
+  std::vector<std::string> settings;
+  std::string out;
+  bool json = false;
+  bool quiet = false;
+};
+
+// Budgets when --budget is not given: a study evaluation is a simulation (tens of ms), a problem
+// evaluation is microseconds.
+constexpr long kDefaultStudyBudget = 500;
+constexpr long kDefaultProblemBudget = 20000;
+
+std::string PreciseNumber(double value) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.10g", value);
+  return buffer;
+}
+
+// Forwards every evaluation and prints a progress line on stderr at most every two seconds, so
+// that a long study run shows that it is alive and how far it is. Thread-safe like the objective
+// it wraps (the harness runs probes in parallel only for kConcurrent objectives).
+class ProgressObjective final : public Objective {
+ public:
+  ProgressObjective(const Objective& inner, long budget, bool enabled)
+      : inner_(inner), budget_(budget), enabled_(enabled), start_(Clock::now()), last_(start_) {}
+
+  std::string name() const override { return inner_.name(); }
+  const std::vector<optimisers::Variable>& variables() const override { return inner_.variables(); }
+  const std::vector<optimisers::ConstraintInfo>& constraints() const override {
+    return inner_.constraints();
+  }
+  const std::vector<std::string>& criterion_names() const override {
+    return inner_.criterion_names();
+  }
+  optimisers::ThreadSafety thread_safety() const override { return inner_.thread_safety(); }
+  bool has_gradient() const override { return inner_.has_gradient(); }
+  std::optional<optimisers::KnownOptimum> known_optimum() const override {
+    return inner_.known_optimum();
+  }
+  std::size_t n_residuals() const override { return inner_.n_residuals(); }
+
+ protected:
+  optimisers::Evaluation DoEvaluate(std::span<const double> x) const override {
+    optimisers::Evaluation e = inner_.Evaluate(x);
+    if (enabled_) Report(e);
+    return e;
+  }
+  optimisers::Gradient DoEvaluateGradient(std::span<const double> x) const override {
+    return inner_.EvaluateGradient(x);
+  }
+
+ private:
+  using Clock = std::chrono::steady_clock;
+  void Report(const optimisers::Evaluation& e) const {
+    const std::lock_guard lock(mutex_);
+    ++count_;
+    if (e.ok && std::isfinite(e.value) && !(e.value >= best_)) best_ = e.value;
+    const auto now = Clock::now();
+    if (now - last_ < std::chrono::seconds(2)) return;
+    last_ = now;
+    std::cerr << "  [" << FormatNumber(std::chrono::duration<double>(now - start_).count())
+              << " s] " << count_ << (budget_ > 0 ? " of " + std::to_string(budget_) : "")
+              << " evaluations, lowest f " << FormatNumber(best_) << '\n';
+  }
+  const Objective& inner_;
+  long budget_;
+  bool enabled_;
+  Clock::time_point start_;
+  mutable std::mutex mutex_;
+  mutable Clock::time_point last_;
+  mutable long count_ = 0;
+  mutable double best_ = std::numeric_limits<double>::infinity();
+};
+
+// The settings of the harness and of the shared stopping criteria, by key ("harness.threads=1",
+// "stop.max_time_s=60"); the optimiser's own are "<family>.<key>".
+const optimisers::OptionTable<optimisers::HarnessOptions>& HarnessTable() {
+  using optimisers::FailurePolicy;
+  using optimisers::FiniteDifferenceScheme;
+  using optimisers::HarnessOptions;
+  using optimisers::Range;
+  static const auto table =
+      optimisers::OptionTable<HarnessOptions>("harness")
+          .AddEnum("fd_scheme", &HarnessOptions::fd_scheme, "finite differences",
+                   {{"forward", FiniteDifferenceScheme::kForward},
+                    {"central", FiniteDifferenceScheme::kCentral}})
+          .AddEnum("failure_policy", &HarnessOptions::failure_policy,
+                   "what a failed evaluation does",
+                   {{"penalty", FailurePolicy::kPenalty}, {"abort", FailurePolicy::kAbort}})
+          .Add("failure_penalty", &HarnessOptions::failure_penalty,
+               "f returned for a failed evaluation under the penalty policy")
+          .Add("feasibility_tolerance", &HarnessOptions::feasibility_tolerance,
+               "largest constraint value counted as feasible", Range::NonNegative())
+          .Add("threads", &HarnessOptions::threads,
+               "threads for parallel finite-difference probes (0: every core)", Range::AtLeast(0))
+          .Add("cache", &HarnessOptions::cache, "serve repeated points from the cache");
+  return table;
+}
+
+const optimisers::OptionTable<optimisers::StoppingCriteria>& StoppingTable() {
+  using optimisers::Range;
+  using optimisers::StoppingCriteria;
+  static const auto table =
+      optimisers::OptionTable<StoppingCriteria>("stop")
+          .Add("max_iterations", &StoppingCriteria::max_iterations, "iterations (0: no limit)",
+               Range::AtLeast(0))
+          .Add("max_time_s", &StoppingCriteria::max_time_s, "s of wall time (0: no limit)",
+               Range::NonNegative())
+          .Add("f_target", &StoppingCriteria::f_target, "stop when f <= f_target")
+          .Add("f_tolerance_rel", &StoppingCriteria::f_tolerance_rel,
+               "relative change of f between iterations", Range::NonNegative())
+          .Add("x_tolerance_rel", &StoppingCriteria::x_tolerance_rel,
+               "relative change of x between iterations", Range::NonNegative())
+          .Add("gradient_tolerance", &StoppingCriteria::gradient_tolerance,
+               "norm of the (projected) gradient", Range::NonNegative());
+  return table;
+}
+
+// "nlopt:LN_BOBYQA" -> "nlopt", "ceres:lm" -> "ceres", "dynamic-q" -> "dynamic-q".
+std::string Family(const std::string& optimiser) {
+  return optimiser.substr(0, optimiser.find(':'));
+}
+
+void ApplySetting(const std::string& setting, const std::string& family,
+                  optimisers::Optimiser& optimiser, optimisers::HarnessOptions& harness) {
+  const auto eq = setting.find('=');
+  const auto dot = setting.find('.');
+  if (eq == std::string::npos || dot == std::string::npos || dot > eq) {
+    throw std::invalid_argument("optimise: --set " + setting +
+                                ": expected PREFIX.KEY=VALUE (e.g. lfopc.delta=0.5)");
+  }
+  const std::string prefix = setting.substr(0, dot);
+  const std::string key = setting.substr(dot + 1, eq - dot - 1);
+  const std::string value = setting.substr(eq + 1);
+  if (prefix == "harness") {
+    HarnessTable().Set(harness, key, value);
+  } else if (prefix == "stop") {
+    StoppingTable().Set(harness.stopping, key, value);
+  } else if (prefix == family) {
+    optimiser.SetOption(key, value);
+  } else {
+    throw std::invalid_argument("optimise: --set " + setting + ": prefix '" + prefix +
+                                "' is neither the optimiser's ('" + family +
+                                "') nor 'harness' or 'stop'");
+  }
+}
+
+nlohmann::ordered_json SummaryJson(const optimisers::Summary& s, const std::string& source_key,
+                                   const std::string& source, long budget,
+                                   const std::optional<optimisers::KnownOptimum>& known) {
+  nlohmann::ordered_json j;
+  j[source_key] = source;
+  j["optimiser"] = s.optimiser;
+  j["status"] = std::string(optimisers::ToString(s.termination));
+  j["message"] = s.message;
+  j["seed"] = s.seed;
+  j["budget"] = budget;
+  j["f_initial"] = s.f_initial;
+  j["f_best"] = s.f_best;
+  j["x_best"] = s.x_best;
+  j["variables"] = s.variable_names;
+  j["n_evaluations"] = s.n_evaluations;
+  j["n_iterations"] = s.n_iterations;
+  j["n_gradient_evaluations"] = s.n_gradient_evaluations;
+  j["n_failed_evaluations"] = s.n_failed_evaluations;
+  j["budget_overshoot"] = s.budget_overshoot;
+  j["max_constraint_violation"] = s.constraint_violation_best;
+  j["wall_time_s"] = s.wall_time_s;
+  if (known) {
+    j["f_known_optimum"] = known->f;
+    j["relative_error"] = std::fabs(s.f_best - known->f) / std::max(1.0, std::fabs(known->f));
+  }
+  j["options"] = nlohmann::ordered_json::object();
+  for (const auto& [key, value] : s.options) j["options"][key] = value;
+  return j;
+}
+
+int RunOptimise(const OptimiseArgs& args) {
+  if (args.study.empty() == args.problem.empty()) {
+    throw std::invalid_argument("optimise: give exactly one of --study and --problem");
+  }
+  // Everything is read and checked before the first evaluation.
+  auto optimiser = optimisers::MakeOptimiser(args.optimiser);
+  std::unique_ptr<Objective> objective;
+  optimisers::HarnessOptions harness_options;
+  std::string source;
+  if (!args.study.empty()) {
+    studies::Study study = studies::LoadStudy(args.study);
+    harness_options = studies::HarnessOptionsFor(study);
+    source = study.name;
+    objective = std::make_unique<studies::StudyObjective>(std::move(study));
+  } else {
+    objective = optimisers::problems::MakeProblem(args.problem);
+    source = args.problem;
+  }
+  const long budget = args.budget > 0
+                          ? args.budget
+                          : (args.study.empty() ? kDefaultProblemBudget : kDefaultStudyBudget);
+  harness_options.stopping.max_evaluations = budget;
+  for (const auto& setting : args.settings) {
+    ApplySetting(setting, Family(args.optimiser), *optimiser, harness_options);
+  }
+
+  const bool progress = !args.quiet && !args.json && !args.study.empty();
+  const ProgressObjective observed(*objective, budget, progress);
+  optimisers::Harness harness(observed, harness_options);
+  if (const auto refusal = optimiser->Refusal(harness)) {
+    std::cerr << "vsopt: " << args.optimiser << " refuses " << source << ": " << *refusal << '\n';
+    return 2;
+  }
+  if (progress) {
+    std::cerr << "optimising " << source << " with " << args.optimiser << " (budget " << budget
+              << " evaluations)\n";
+  }
+  const optimisers::Summary summary = optimiser->Minimise(harness, args.seed);
+
+  if (!args.out.empty()) {
+    results::RunRecord record;
+    record.study = args.study.empty() ? "problem:" + args.problem : source;
+    record.optimiser = args.optimiser;
+    record.seed = args.seed;
+    record.run_id = results::MakeRunId(record.study, "", record.optimiser, record.seed);
+    record.summary = summary;
+    results::FileMetadata metadata = RunMetadata();
+    metadata.libraries = optimisers::LibraryVersions();
+    results::WriteRuns(args.out, metadata, std::span(&record, 1));
+    if (!args.json) std::cerr << "wrote " << args.out << '\n';
+  }
+
+  const auto known = objective->known_optimum();
+  if (args.json) {
+    std::cout << SummaryJson(summary, args.study.empty() ? "problem" : "study", source, budget,
+                             known)
+                     .dump(2)
+              << '\n';
+  } else {
+    std::cout << summary.FullReport();
+    if (known) {
+      std::cout << "known optimum f* = " << PreciseNumber(known->f) << " (" << known->source
+                << "); relative error "
+                << FormatNumber(std::fabs(summary.f_best - known->f) /
+                                std::max(1.0, std::fabs(known->f)))
+                << '\n';
+    }
+  }
+  return summary.termination == optimisers::Termination::kFailure ||
+                 summary.termination == optimisers::Termination::kEvaluationFailed
+             ? 1
+             : 0;
+}
+
+}  // namespace
+
+void AddOptimise(CLI::App& app, int& status) {
+  auto args = std::make_shared<OptimiseArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "optimise",
+      "Run one optimiser on a study or a built-in analytic problem.\n"
+      "Settings: --set <optimiser family>.KEY=VALUE (see `vsopt list optimisers` and each\n"
+      "optimiser's options in its summary), harness.KEY=VALUE (fd_scheme, threads,\n"
+      "failure_policy, failure_penalty, feasibility_tolerance, cache) and stop.KEY=VALUE\n"
+      "(max_iterations, max_time_s, f_target, f_tolerance_rel, x_tolerance_rel,\n"
+      "gradient_tolerance).");
+  sub->alias("optimize");
+  auto* source = sub->add_option_group("source", "what to optimise");
+  source->add_option("--study", args->study,
+                     "study file (TOML), e.g. studies/thesis/damper_dirt_road.toml");
+  source->add_option("--problem", args->problem,
+                     "built-in problem (vsopt list problems), e.g. hs071");
+  source->require_option(1);
+  sub->add_option(
+         "--optimiser,--optimizer", args->optimiser,
+         "lfopc, dynamic-q, nlopt:<ALGORITHM>, ipopt, ceres[:lm|:dogleg] (vsopt list optimisers)")
+      ->required();
+  sub->add_option("--budget", args->budget,
+                  "evaluations, finite-difference probes included (default: " +
+                      std::to_string(kDefaultStudyBudget) + " for studies, " +
+                      std::to_string(kDefaultProblemBudget) + " for problems)")
+      ->check(CLI::PositiveNumber);
+  sub->add_option("--seed", args->seed, "seed of stochastic optimisers")->capture_default_str();
+  sub->add_option("--set", args->settings, "PREFIX.KEY=VALUE, repeatable (e.g. lfopc.delta=0.5)");
+  sub->add_option("--out", args->out, "write the run (summary and full history) to this HDF5 file");
+  sub->add_flag("--json", args->json, "print one JSON object with the summary");
+  sub->add_flag("--quiet", args->quiet, "no progress lines on stderr");
+  sub->callback([args, &status] { status = RunOptimise(*args); });
+}
+
+}  // namespace vsopt::cli
