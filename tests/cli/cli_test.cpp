@@ -1,0 +1,256 @@
+// End-to-end tests of the vsopt binary: exit status, one-line errors, JSON and HDF5 outputs.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "results/run_file.hpp"
+#include "results/simulation_file.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+// Runs vsopt with the arguments (a shell word list) from the source tree, capturing both streams.
+Result Vsopt(const std::string& arguments) {
+  const fs::path err_file =
+      fs::temp_directory_path() / ("vsopt_cli_err_" + std::to_string(::getpid()));
+  const std::string command = std::string("cd '") + VSOPT_SOURCE_DIR + "' && '" + VSOPT_BINARY +
+                              "' " + arguments + " 2>'" + err_file.string() + "'";
+  Result r;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buffer{};
+  while (const std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe))
+    r.out.append(buffer.data(), n);
+  const int raw = ::pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  std::ifstream err(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(err), {});
+  fs::remove(err_file);
+  return r;
+}
+
+fs::path TempDir() {
+  const fs::path dir =
+      fs::temp_directory_path() / ("vsopt_cli_" + std::to_string(::getpid()) + "_" +
+                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  fs::create_directories(dir);
+  return dir;
+}
+
+void Write(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
+
+std::size_t Lines(const std::string& text) {
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+TEST(Cli, HelpListsEveryCommand) {
+  const Result r = Vsopt("--help");
+  EXPECT_EQ(r.status, 0);
+  for (const char* command : {"simulate", "evaluate", "optimise", "list"}) {
+    EXPECT_NE(r.out.find(command), std::string::npos) << command;
+  }
+  for (const char* command : {"simulate", "evaluate", "optimise", "list"}) {
+    EXPECT_EQ(Vsopt(std::string(command) + " --help").status, 0) << command;
+  }
+}
+
+TEST(Cli, SimulateJsonHoldsEveryInterfaceCriterion) {
+  const Result r = Vsopt(
+      "simulate --vehicle model/vehicles/apc6x6.toml --road model/roads/ditch_bump.toml --speed 20 "
+      "--json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);  // exactly one JSON object on stdout
+  for (const char* name :
+       {"rms_driver_acceleration", "wk_rms_driver_acceleration", "wb_rms_driver_acceleration",
+        "vdv_driver", "absorbed_power_driver", "max_abs_driver_acceleration",
+        "rms_pitch_acceleration", "max_tyre_force", "tyre_lift_off_fraction",
+        "max_suspension_compression", "bump_stop_contact_fraction"}) {
+    ASSERT_TRUE(j["criteria"].contains(name)) << name;
+    EXPECT_TRUE(j["criteria"][name].is_number()) << name;
+  }
+  // The ditch road is 20 m lead-in + 1.5 m ditch + 30 m run-out; the run lasts until the front
+  // axle reaches its end at 20 km/h, one sample per 1 ms step including t = 0.
+  const double duration_s = (20.0 + 1.5 + 30.0) / (20.0 / 3.6);
+  EXPECT_NEAR(static_cast<double>(j["samples"].get<long>()), duration_s / 1e-3 + 1.0, 2.0);
+  // The wheel loads of a 16.3 t vehicle over a 200 mm ditch exceed its static axle loads.
+  EXPECT_GT(j["criteria"]["max_tyre_force"].get<double>(), 49.0e3 + 900 * 9.81);
+}
+
+TEST(Cli, SimulateTableHasAColumnPerRoadCase) {
+  const Result r = Vsopt(
+      "simulate --vehicle model/vehicles/apc6x6.toml --road model/roads/ditch_bump.toml --speed 20 "
+      "--road model/roads/half_round_bump.toml --speed 20");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("ditch_bump @ 20 km/h"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("half_round_bump @ 20 km/h"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("wk_rms_driver_acceleration"), std::string::npos);
+}
+
+TEST(Cli, SimulateOutWritesTheTimeHistories) {
+  const fs::path file = TempDir() / "ditch.h5";
+  const Result r = Vsopt(
+      "simulate --vehicle model/vehicles/apc6x6.toml --road model/roads/ditch_bump.toml --speed 20 "
+      "--out '" +
+      file.string() + "' --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto read = vsopt::results::ReadSimulation(file);
+  EXPECT_EQ(read.response.samples(), j["samples"].get<std::size_t>());
+  ASSERT_EQ(read.response.axles.size(), 3u);
+  EXPECT_DOUBLE_EQ(read.criteria.Get("wk_rms_driver_acceleration"),
+                   j["criteria"]["wk_rms_driver_acceleration"].get<double>());
+  fs::remove_all(file.parent_path());
+}
+
+TEST(Cli, BadVehicleFileIsOneLineNamingFileAndKeyWithStatus2) {
+  const fs::path dir = TempDir();
+  std::ifstream in(std::string(VSOPT_SOURCE_DIR) + "/model/vehicles/apc6x6.toml");
+  std::string text((std::istreambuf_iterator<char>(in)), {});
+  const auto at = text.find("mass = 13600.0");
+  ASSERT_NE(at, std::string::npos);
+  text.replace(at, 14, "mass = -13600.0");
+  Write(dir / "bad.toml", text);
+  const Result r = Vsopt("simulate --vehicle '" + (dir / "bad.toml").string() +
+                         "' --road model/roads/ditch_bump.toml --speed 20");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(Lines(r.err), 1u) << r.err;
+  EXPECT_NE(r.err.find("bad.toml"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("body.mass"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty());
+  fs::remove_all(dir);
+}
+
+TEST(Cli, MissingRoadFileAndBadSpeedAreRefused) {
+  Result r =
+      Vsopt("simulate --vehicle model/vehicles/apc6x6.toml --road no_such_road.toml --speed 20");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("no_such_road.toml"), std::string::npos) << r.err;
+  r = Vsopt(
+      "simulate --vehicle model/vehicles/apc6x6.toml --road model/roads/ditch_bump.toml --speed "
+      "-5");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("--speed"), std::string::npos) << r.err;
+}
+
+TEST(Cli, EvaluateJsonAtTheInitialDesignAndAtAGivenOne) {
+  Result r = Vsopt("evaluate --study studies/thesis/damper_ditch_bump.toml --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["status"], "ok");
+  ASSERT_TRUE(j["cases"].is_object());
+  ASSERT_EQ(j["cases"].size(), 1u);
+  const auto& criteria = j["cases"].begin().value();
+  // The study's objective is the Wk-weighted RMS driver acceleration (weight 1, not normalised).
+  EXPECT_DOUBLE_EQ(j["objective"].get<double>(),
+                   criteria["wk_rms_driver_acceleration"].get<double>());
+  EXPECT_TRUE(j["constraints"].is_object());
+
+  r = Vsopt("evaluate --study studies/thesis/damper_ditch_bump.toml --x 2,0.5 --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(nlohmann::json::parse(r.out)["objective"].get<double>(), j["objective"].get<double>());
+
+  r = Vsopt("evaluate --study studies/thesis/damper_ditch_bump.toml --x 1");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("damper_bump"), std::string::npos) << r.err;
+}
+
+TEST(Cli, BadStudyFileNamesFileAndKey) {
+  const fs::path dir = TempDir();
+  Write(dir / "study.toml",
+        std::string("name = \"s\"\nvehicle = \"") + VSOPT_SOURCE_DIR +
+            "/model/vehicles/apc6x6.toml\"\n[[cases]]\nname = \"c\"\nroad = \"" + VSOPT_SOURCE_DIR +
+            "/model/roads/ditch_bump.toml\"\nspeed_kmh = 20.0\nweight = 1.0\n"
+            "[[variables]]\nname = \"v\"\ntarget = \"axles[*].damper.no_such\"\n"
+            "lower = 0.1\nupper = 3.0\ninitial = 1.0\n[[objective]]\n"
+            "criterion = \"wk_rms_driver_acceleration\"\nweight = 1.0\n");
+  const Result r = Vsopt("evaluate --study '" + (dir / "study.toml").string() + "'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(Lines(r.err), 1u) << r.err;
+  EXPECT_NE(r.err.find("study.toml"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("target"), std::string::npos) << r.err;
+  fs::remove_all(dir);
+}
+
+TEST(Cli, OptimiseProblemJsonMeetsTheInterface) {
+  const Result r = Vsopt("optimise --problem hs071 --optimiser ipopt --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"problem", "optimiser", "status", "f_initial", "f_best", "x_best",
+                          "variables", "n_evaluations", "n_iterations", "n_gradient_evaluations",
+                          "max_constraint_violation", "wall_time_s"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  // Hock and Schittkowski (1981), problem 71: f* = 17.0140173.
+  EXPECT_NEAR(j["f_best"].get<double>(), 17.0140173, 1e-6 * 17.0140173);
+  EXPECT_EQ(j["x_best"].size(), 4u);
+  EXPECT_LE(j["max_constraint_violation"].get<double>(), 1e-6);
+}
+
+TEST(Cli, OptimiseOutHistoryHasOneRowPerEvaluation) {
+  const fs::path file = TempDir() / "run.h5";
+  const Result r = Vsopt(
+      "optimise --problem hs035 --optimiser lfopc --budget 300 --set "
+      "harness.fd_scheme=central --out '" +
+      file.string() + "' --json");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto runs = vsopt::results::ReadRuns(file);
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_EQ(runs[0].summary.n_evaluations, j["n_evaluations"].get<long>());
+  EXPECT_EQ(static_cast<long>(runs[0].summary.history.rows.size()), j["n_evaluations"].get<long>());
+  EXPECT_LE(j["n_evaluations"].get<long>(), 300);
+  fs::remove_all(file.parent_path());
+}
+
+TEST(Cli, OptimiseRefusesBadSettingsAndUnfitOptimisers) {
+  Result r = Vsopt("optimise --problem hs071 --optimiser lfopc --set lfopc.no_such_option=1");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("no_such_option"), std::string::npos) << r.err;
+  r = Vsopt("optimise --problem hs071 --optimiser lfopc --set ipopt.tol=1e-6");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("ipopt"), std::string::npos) << r.err;
+  r = Vsopt("optimise --problem hs071 --optimiser ceres");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("refuses"), std::string::npos) << r.err;
+  r = Vsopt("optimise --problem no_such_problem --optimiser lfopc");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("hs071"), std::string::npos) << "lists the known problems: " << r.err;
+  r = Vsopt("optimise --problem hs071 --optimiser no_such_optimiser");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("dynamic-q"), std::string::npos) << "lists the known optimisers: " << r.err;
+}
+
+TEST(Cli, ListsNameEveryOptimiserCriterionProblemAndTarget) {
+  Result r = Vsopt("list optimisers");
+  ASSERT_EQ(r.status, 0);
+  for (const char* name :
+       {"lfopc", "dynamic-q", "nlopt:LN_BOBYQA", "nlopt:LD_SLSQP", "ipopt", "ceres"}) {
+    EXPECT_NE(r.out.find(name), std::string::npos) << name;
+  }
+  r = Vsopt("list criteria");
+  ASSERT_EQ(r.status, 0);
+  EXPECT_NE(r.out.find("wk_rms_driver_acceleration"), std::string::npos);
+  EXPECT_NE(r.out.find("ISO 2631"), std::string::npos);
+  r = Vsopt("list problems");
+  ASSERT_EQ(r.status, 0);
+  EXPECT_NE(r.out.find("hs071"), std::string::npos);
+  r = Vsopt("list targets");
+  ASSERT_EQ(r.status, 0);
+  EXPECT_NE(r.out.find("axles[*].damper.bump_scale"), std::string::npos);
+  EXPECT_EQ(Vsopt("list nothing").status, 2);
+}
+
+}  // namespace
