@@ -1,12 +1,19 @@
-// ComputeCriteria over a synthetic 90 s run at 1 kHz (90 001 samples, 3 axles): the criteria
-// must cost less than the simulation that produced the run (~5 ms target).
+// ComputeCriteria over a synthetic 90 s run at 1 kHz (90 001 samples, 3 axles), and against the
+// simulation that produced a real run: "computing all criteria must cost less than the
+// simulation itself" (issue 3). The real case is apc6x6 over 1000 m of dirt road (ISO 8608
+// Gd(n0) = 2048e-6 m^3, w = 2, seed 1) at 40 km/h, dt = 1 ms, output every step.
 #include <benchmark/benchmark.h>
+#include <time.h>
 
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <string>
 
 #include "model/criteria.hpp"
+#include "model/road_generators.hpp"
+#include "model/simulation.hpp"
+#include "model/vehicle_file.hpp"
 
 namespace {
 
@@ -67,5 +74,87 @@ void BM_ComputeCriteria90sRun(benchmark::State& state) {
   state.counters["samples"] = static_cast<double>(run.samples());
 }
 BENCHMARK(BM_ComputeCriteria90sRun)->Unit(benchmark::kMillisecond);
+
+// The real run: apc6x6, 1000 m of dirt road at 40 km/h (90 s, 90 001 samples).
+struct DirtRun {
+  vsopt::model::Vehicle vehicle;
+  vsopt::model::PreparedRoad road;
+  double speed_mps;
+};
+
+DirtRun MakeDirtRun() {
+  using namespace vsopt::model;
+  Vehicle vehicle = LoadVehicle(std::string(VSOPT_SOURCE_DIR) + "/model/vehicles/apc6x6.toml");
+  DirtRoadSpec spec;
+  spec.length_m = 1000.0;
+  spec.seed = 1;
+  PreparedRoad road(MakeDirtRoad(spec), vehicle);
+  return {std::move(vehicle), std::move(road), KmhToMps(40.0)};
+}
+
+void CheckDirtRun(benchmark::State& state, const Response& r, const vsopt::model::Criteria& c) {
+  // 90 s at 1 kHz; the dirt road gives the driver a few m/s^2 (a_w below the unweighted RMS).
+  const double wk = c.Get("wk_rms_driver_acceleration");
+  if (r.samples() != 90001 || !(wk > 0.1 && wk < c.Get("rms_driver_acceleration"))) {
+    state.SkipWithError("dirt-road run or its criteria are wrong");
+  }
+}
+
+// The simulation, reusing one Response (SimulateInto, the studies' path and the cheaper of the
+// two, so the ratio below is the strict one).
+void BM_CriteriaCaseSimulate(benchmark::State& state) {
+  const DirtRun run = MakeDirtRun();
+  Response r;
+  for (auto _ : state) {
+    vsopt::model::SimulateInto(run.vehicle, run.road, run.speed_mps, {}, r);
+    benchmark::DoNotOptimize(r.driver_acceleration.data());
+  }
+  CheckDirtRun(state, r, vsopt::model::ComputeCriteria(r));
+}
+BENCHMARK(BM_CriteriaCaseSimulate)->Unit(benchmark::kMillisecond);
+
+// Every criterion of that run.
+void BM_CriteriaCaseComputeCriteria(benchmark::State& state) {
+  const DirtRun run = MakeDirtRun();
+  const Response r = vsopt::model::Simulate(run.vehicle, run.road, run.speed_mps);
+  vsopt::model::Criteria c = vsopt::model::ComputeCriteria(r);  // warm the filter cache
+  for (auto _ : state) {
+    c = vsopt::model::ComputeCriteria(r);
+    benchmark::DoNotOptimize(c.values.data());
+  }
+  CheckDirtRun(state, r, c);
+}
+BENCHMARK(BM_CriteriaCaseComputeCriteria)->Unit(benchmark::kMillisecond);
+
+double ThreadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
+// Both, interleaved in each iteration, so that the ratio criteria / simulation (counter
+// "criteria_over_simulation", thread CPU time) is measured under the same machine load.
+void BM_CriteriaCaseRatio(benchmark::State& state) {
+  const DirtRun run = MakeDirtRun();
+  Response r;
+  vsopt::model::Criteria c;
+  double simulate_s = 0.0, criteria_s = 0.0;
+  for (auto _ : state) {
+    const double t0 = ThreadCpuSeconds();
+    vsopt::model::SimulateInto(run.vehicle, run.road, run.speed_mps, {}, r);
+    const double t1 = ThreadCpuSeconds();
+    c = vsopt::model::ComputeCriteria(r);
+    const double t2 = ThreadCpuSeconds();
+    simulate_s += t1 - t0;
+    criteria_s += t2 - t1;
+    benchmark::DoNotOptimize(c.values.data());
+  }
+  CheckDirtRun(state, r, c);
+  const auto n = static_cast<double>(state.iterations());
+  state.counters["simulate_ms"] = 1e3 * simulate_s / n;
+  state.counters["criteria_ms"] = 1e3 * criteria_s / n;
+  state.counters["criteria_over_simulation"] = criteria_s / simulate_s;
+}
+BENCHMARK(BM_CriteriaCaseRatio)->Unit(benchmark::kMillisecond);
 
 }  // namespace
