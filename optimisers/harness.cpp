@@ -262,7 +262,12 @@ PointValues Harness::Record(const Eigen::VectorXd& x, std::string key, Evaluatio
   row.index = n_evaluations_;
   row.x.assign(x.data(), x.data() + x.size());
   row.f = pv.f;
-  row.constraint_violation = pv.constraint_violation;
+  // The bounds count in the row's violation (and so in the best point), not in pv.
+  double violation = pv.constraint_violation;
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    violation = std::max({violation, lower_(i) - x(i), x(i) - upper_(i)});
+  }
+  row.constraint_violation = violation;
   row.criteria = e.criteria;
   if (row.criteria.empty() && !objective_.criterion_names().empty()) {
     row.criteria.assign(objective_.criterion_names().size(),

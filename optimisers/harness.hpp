@@ -68,8 +68,11 @@ class EvaluationAborted : public std::runtime_error {
 struct HistoryRow {
   long index = -1;  // 0-based, in the order evaluations were counted
   std::vector<double> x;
-  double f = 0.0;                     // as returned to the optimiser (the penalty when failed)
-  double constraint_violation = 0.0;  // max(0, max g, max |h|)
+  double f = 0.0;  // as returned to the optimiser (the penalty when failed)
+  // max(0, max g, max |h|, max_i (lower_i - x_i), max_i (x_i - upper_i)): the bounds count, so
+  // that a point outside the box (the thesis bound rule lets LFOPC and Dynamic-Q go 2 fd-steps
+  // past a bound, ALGORITHMS.md) is never a feasible best point.
+  double constraint_violation = 0.0;
   std::vector<double> criteria;
   EvaluationKind kind = EvaluationKind::kValue;
   long iteration = 0;   // the optimiser's iteration when the evaluation was made
@@ -88,6 +91,8 @@ struct PointValues {
   Eigen::VectorXd h;          // equalities, feasible == 0
   Eigen::VectorXd residuals;  // the objective's least-squares residuals (empty when none)
   bool ok = true;
+  // max(0, max g, max |h|): the constraints only; the bounds are the optimiser's business (each
+  // treats them its own way), so they are left out here but not in HistoryRow.
   double constraint_violation = 0.0;
 };
 struct PointGradients {
@@ -147,9 +152,9 @@ class Harness {
   long budget_overshoot() const;
   double elapsed_s() const;
   double evaluation_time_s() const { return evaluation_time_s_; }
-  // The best point seen: feasible (violation <= feasibility_tolerance) beats infeasible; among
-  // feasible points the lowest f, among infeasible ones the lowest violation. Failed
-  // evaluations never are the best.
+  // The best point seen: feasible (HistoryRow::constraint_violation, bounds included, <=
+  // feasibility_tolerance) beats infeasible; among feasible points the lowest f, among
+  // infeasible ones the lowest violation. Failed evaluations never are the best.
   bool has_best() const { return best_index_ >= 0; }
   const HistoryRow& best() const;
   const History& history() const { return history_; }

@@ -172,6 +172,48 @@ TEST(Harness, BestPointRule) {
   EXPECT_EQ(h.best().index, 5);
 }
 
+TEST(Harness, BoundViolationCountsInTheBestPointRule) {
+  // f = exp(0.1 x) + sin(x) on [-1, 1]: f'(-1) = 0.1 exp(-0.1) + cos(1) = 0.63 > 0, so points
+  // just below the lower bound have lower f than the bound itself (the thesis bound rule lets
+  // LFOPC step there).
+  TestObjective obj({.n = 1, .lower = -1.0, .upper = 1.0, .initial = 0.0});
+  Harness h(obj, {});
+  h.Evaluate(X({-1.0}));    // feasible, on the bound
+  h.Evaluate(X({-1.001}));  // 1e-3 below the bound, f lower: must not be the best
+  h.Evaluate(X({-1.01}));   // further out, f lower still
+  ASSERT_LT(TestObjective::F(std::vector<double>{-1.01}),
+            TestObjective::F(std::vector<double>{-1.0}));
+  const auto& rows = h.history().rows;
+  EXPECT_EQ(rows[0].constraint_violation, 0.0);
+  EXPECT_NEAR(rows[1].constraint_violation, 1e-3, 1e-15);
+  EXPECT_NEAR(rows[2].constraint_violation, 1e-2, 1e-15);
+  EXPECT_EQ(h.best().index, 0);
+  EXPECT_FALSE(h.ShouldStop());
+
+  // Among infeasible points the smaller bound violation wins although f is higher; the upper
+  // bound counts the same way.
+  TestObjective obj2({.n = 1, .lower = -1.0, .upper = 1.0, .initial = 0.0});
+  Harness h2(obj2, {});
+  h2.Evaluate(X({-1.01}));   // violation 1e-2
+  h2.Evaluate(X({-1.002}));  // violation 2e-3, f higher: better (both infeasible)
+  EXPECT_EQ(h2.best().index, 1);
+  h2.Evaluate(X({1.05}));  // above the upper bound: violation 5e-2, worse
+  EXPECT_NEAR(h2.history().rows[2].constraint_violation, 5e-2, 1e-15);
+  EXPECT_EQ(h2.best().index, 1);
+  h2.Evaluate(X({0.9}));  // inside: beats them all
+  EXPECT_EQ(h2.best().index, 3);
+
+  // Bound and constraint violations combine by max; PointValues keeps the constraints only.
+  TestObjective obj3({.n = 2, .lower = -1.0, .upper = 1.0, .initial = 0.0, .constraints = true});
+  Harness h3(obj3, {});
+  const PointValues a = h3.Evaluate(X({-1.5, -1.5}));  // g = -0.25, h = 0; 0.5 below the bound
+  EXPECT_EQ(a.constraint_violation, 0.0);
+  EXPECT_DOUBLE_EQ(h3.history().rows[0].constraint_violation, 0.5);
+  const PointValues b = h3.Evaluate(X({1.2, 1.2}));  // g = 1.64, h = 0; 0.2 above the bound
+  EXPECT_DOUBLE_EQ(b.constraint_violation, 1.64);
+  EXPECT_DOUBLE_EQ(h3.history().rows[1].constraint_violation, 1.64);
+}
+
 TEST(Harness, PenaltyPolicyRecordsTheFailureAndGoesOn) {
   TestObjective obj({.n = 2, .constraints = true, .fail_above = 1.0});
   HarnessOptions o;

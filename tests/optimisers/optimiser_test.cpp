@@ -89,6 +89,24 @@ TEST(Optimiser, RefusesConstraintsItDoesNotTakeWithoutEvaluating) {
   EXPECT_NE(s2.message.find("inequality"), std::string::npos) << s2.message;
 }
 
+TEST(Optimiser, SummaryBestPointIsInsideTheBounds) {
+  // f = exp(0.1 x) + sin(x) on [-1, 1] from x0 = -0.9: f'(x0) = 0.71, so one step of 0.5 f'
+  // lands at -1.26, outside the box, where f = -0.07 < f(x0) = 0.13. The descent does not
+  // project; the best point must still be the feasible x0.
+  TestObjective obj({.n = 1, .lower = -1.0, .upper = 1.0, .initial = -0.9});
+  Descent d;
+  d.SetOption("step", "0.5");
+  d.SetOption("max_steps", "2");
+  Harness h(obj, {});
+  const Summary s = d.Minimise(h, 0);
+  double f_min = kInfinity;
+  for (const auto& r : s.history.rows) f_min = std::min(f_min, r.f);
+  ASSERT_LT(f_min, s.f_initial);  // a lower f was seen, outside the box
+  EXPECT_EQ(s.x_best, (std::vector<double>{-0.9}));
+  EXPECT_EQ(s.f_best, s.f_initial);
+  EXPECT_EQ(s.constraint_violation_best, 0.0);
+}
+
 TEST(Optimiser, RefusesInfiniteBoundsWhenFiniteOnesAreNeeded) {
   const auto p = problems::MakeProblem("rosenbrock2");
   Descent d;
