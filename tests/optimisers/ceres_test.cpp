@@ -7,12 +7,12 @@
 namespace vsopt::optimisers {
 namespace {
 
-using testing::MakeTestProblem;
+using problems::MakeProblem;
 using testing::OptionsWithBudget;
 using testing::RecordingObjective;
 
 TEST(Ceres, WithoutResidualsAndNegativeFItAsksForALowerBound) {
-  const std::unique_ptr<Objective> p = MakeTestProblem("hs005");  // f(x0) = 1 > 0, f* < 0
+  const std::unique_ptr<Objective> p = MakeProblem("hs005");  // f(x0) = 1 > 0, f* < 0
   Harness h(*p, OptionsWithBudget(1000));
   try {
     MakeOptimiser("ceres")->Minimise(h, 1);
@@ -25,7 +25,7 @@ TEST(Ceres, WithoutResidualsAndNegativeFItAsksForALowerBound) {
 TEST(Ceres, StaysInsideTheBoundsWithTheOptimumOnACorner) {
   // hs004: f >= 0 on the box, no residuals (r = sqrt(f)); the optimum is the corner (1, 0).
   for (const char* name : {"ceres:lm", "ceres:dogleg"}) {
-    const std::unique_ptr<Objective> p = MakeTestProblem("hs004");
+    const std::unique_ptr<Objective> p = MakeProblem("hs004");
     RecordingObjective recorder(*p, 0, /*hide_gradient=*/true);
     Harness h(recorder, OptionsWithBudget(1000));
     const Summary s = MakeOptimiser(name)->Minimise(h, 1);
@@ -44,7 +44,7 @@ TEST(Ceres, OptionsAreValidated) {
 }
 
 TEST(Ceres, MaxIterationsIsReported) {
-  const std::unique_ptr<Objective> p = MakeTestProblem("hs038");
+  const std::unique_ptr<Objective> p = MakeProblem("hs038");
   Harness h(*p, OptionsWithBudget(0));
   const std::unique_ptr<Optimiser> o = MakeOptimiser("ceres");
   o->SetOption("max_num_iterations", "3");

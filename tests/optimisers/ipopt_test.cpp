@@ -10,7 +10,7 @@
 namespace vsopt::optimisers {
 namespace {
 
-using testing::MakeTestProblem;
+using problems::MakeProblem;
 using testing::OptionsWithBudget;
 using testing::RecordingObjective;
 
@@ -30,7 +30,7 @@ TEST(Ipopt, EveryIpoptOptionIsPassedThroughAndValidatedByIpopt) {
 }
 
 TEST(Ipopt, MaxIterOptionStopsIt) {
-  const std::unique_ptr<Objective> p = MakeTestProblem("hs071");
+  const std::unique_ptr<Objective> p = MakeProblem("hs071");
   Harness h(*p, OptionsWithBudget(0));
   const std::unique_ptr<Optimiser> o = MakeOptimiser("ipopt");
   o->SetOption("max_iter", "2");
@@ -41,7 +41,7 @@ TEST(Ipopt, MaxIterOptionStopsIt) {
 TEST(Ipopt, NeverEvaluatesOutsideTheBoundsFromAStartOnThem) {
   // hs071 starts at (1, 5, 5, 1), every coordinate on a bound; hs004's optimum is a corner.
   for (const char* name : {"hs071", "hs004"}) {
-    const std::unique_ptr<Objective> p = MakeTestProblem(name);
+    const std::unique_ptr<Objective> p = MakeProblem(name);
     RecordingObjective recorder(*p, 0, /*hide_gradient=*/true);
     Harness h(recorder, OptionsWithBudget(2000));
     const Summary s = MakeOptimiser("ipopt")->Minimise(h, 1);
@@ -69,7 +69,7 @@ class FailingRegion final : public Objective {
 };
 
 TEST(Ipopt, FailedEvaluationsAreEvaluationErrorsNotCrashes) {
-  const std::unique_ptr<Objective> p = MakeTestProblem("hs005");
+  const std::unique_ptr<Objective> p = MakeProblem("hs005");
   FailingRegion failing(*p);
   HarnessOptions options = OptionsWithBudget(2000);
   Harness h(failing, options);
@@ -81,7 +81,7 @@ TEST(Ipopt, FailedEvaluationsAreEvaluationErrorsNotCrashes) {
 }
 
 TEST(Ipopt, ConcurrentSolvesAreSerialisedAndAgree) {
-  const std::unique_ptr<Objective> p = MakeTestProblem("hs071");
+  const std::unique_ptr<Objective> p = MakeProblem("hs071");
   Summary a, b;
   auto run = [&](Summary* out) {
     Harness h(*p, OptionsWithBudget(2000));

@@ -1,9 +1,10 @@
-// Every library adapter (NLopt, Ipopt, Ceres) on the Hock-Schittkowski rows its capabilities
-// allow, scored as TEST_PROBLEMS.md says: f re-evaluated at Summary.x_best, relative error
-// |f - f*| / max(1, |f*|), largest constraint violation. Then, for every adapter: the harness's
-// count equals an independent counter in the objective, the budget holds (overshoot recorded for
-// the optimisers stopped at iteration boundaries), exceptions from the objective propagate with
-// their message, and constrained problems are refused where they must be.
+// Every library adapter (NLopt, Ipopt, Ceres) on the Hock-Schittkowski rows of
+// optimisers/problems/ (exact gradients and residual Jacobians) its capabilities allow, scored as
+// TEST_PROBLEMS.md says: f re-evaluated at Summary.x_best, relative error |f - f*| / max(1, |f*|),
+// largest constraint violation. Then, for every adapter: the harness's count equals an independent
+// counter in the objective, the budget holds (overshoot recorded for the optimisers stopped at
+// iteration boundaries), exceptions from the objective propagate with their message, and
+// constrained problems are refused where they must be.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -16,7 +17,7 @@
 namespace vsopt::optimisers {
 namespace {
 
-using testing::MakeTestProblem;
+using problems::MakeProblem;
 using testing::OptionsWithBudget;
 using testing::RecordingObjective;
 using testing::ScoreAt;
@@ -27,7 +28,8 @@ struct Case {
   long budget;
   double f_tolerance;          // on the relative error of f
   double violation_tolerance;  // on the largest constraint violation
-  // Empty: must solve. Otherwise an expected failure and its reason (then only checked to run).
+  // Empty: must solve. Otherwise an expected failure and its reason, checked to run and to fail
+  // (a listed case that starts to pass fails, so the list stays true).
   std::string expected_failure = {};
   std::vector<std::pair<std::string, std::string>> options = {};
 };
@@ -49,18 +51,16 @@ std::string CaseName(const ::testing::TestParamInfo<Case>& info) {
 std::vector<Case> Cases() {
   std::vector<Case> c;
   const std::vector<std::string> bound_only = {"hs001", "hs004", "hs005", "hs038"};
-  // Rosenbrock-like valleys (hs001, hs038) defeat the conservative separable approximations of
-  // MMA/CCSAQ and the linear models of COBYLA within the budget: they crawl along the valley
-  // (relative error 3e-4 .. 3e-2 after 5000 evaluations), a property of the methods.
+  // Rosenbrock-like valleys (hs001, hs038) defeat the linear models of COBYLA within the budget:
+  // it crawls along the valley (relative error 5.6e-4, 6.9e-4 after 5000 evaluations), a
+  // property of the method. MMA and CCSAQ crawl too but get there (1e-8 .. 3e-10 in 4750-5000).
   const std::string crawl =
       "crawls along the curved valley of Rosenbrock's function: not solved in 5000 evaluations";
   for (const char* o : {"nlopt:LD_SLSQP", "nlopt:LD_LBFGS", "nlopt:LD_TNEWTON_PRECOND_RESTART",
                         "ipopt", "ceres", "ceres:dogleg", "nlopt:LD_MMA", "nlopt:LD_CCSAQ"}) {
     const std::string name = o;
-    const bool slow = name == "nlopt:LD_MMA" || name == "nlopt:LD_CCSAQ";
     for (const std::string& p : bound_only) {
       Case k{o, p, 5000, 1e-6, 1e-6};
-      if (slow && (p == "hs001" || p == "hs038")) k.expected_failure = crawl;
       // hs005 has no residuals and f < 0: Ceres minimises r = sqrt(f - f_lower) with the a-priori
       // bound f >= -1 - 1.5*4 - 2.5*3 + 1 = -13.5 over the box (sin >= -1, square >= 0).
       if (name.starts_with("ceres") && p == "hs005") k.options = {{"f_lower", "-13.5"}};
@@ -75,18 +75,15 @@ std::vector<Case> Cases() {
       if (name == "nlopt:LN_COBYLA" && (p == "hs001" || p == "hs038")) {
         k.expected_failure = crawl;
       }
-      if (name == "nlopt:LN_PRAXIS" && p == "hs004") {
-        // NLopt gives PRAXIS bounds by returning +inf outside them: it stalls at hs004's corner.
-        k.expected_failure = "PRAXIS stalls at the bound corner (relative error 1e-4)";
-      }
+      // NLopt gives PRAXIS bounds by returning +inf outside them; at hs004's corner optimum it
+      // stops with a relative error of 9.8e-5, just inside the tolerance.
       if (name == "nlopt:LN_SBPLX" && p == "hs038") {
         k.expected_failure = "Subplex stalls on Wood's function (f = 0.147 at the budget)";
       }
       c.push_back(k);
     }
   }
-  c.push_back({"nlopt:GN_DIRECT_L", "hs038", 3000, 1e-2, 1e-5,
-               "DIRECT's boxes cannot resolve Wood's narrow valley in 3000 evaluations"});
+  c.push_back({"nlopt:GN_DIRECT_L", "hs038", 3000, 1e-2, 1e-5});  // relative error 1.2e-4
   for (const char* o :
        {"nlopt:GN_DIRECT_L", "nlopt:GN_CRS2_LM", "nlopt:GN_ISRES", "nlopt:GN_ESCH"}) {
     c.push_back({o, "hs005", 3000, 1e-2, 1e-5});
@@ -114,18 +111,20 @@ class TestProblemTable : public ::testing::TestWithParam<Case> {};
 
 TEST_P(TestProblemTable, SolvesWithinTolerance) {
   const Case& k = GetParam();
-  const std::unique_ptr<Objective> problem = MakeTestProblem(k.problem);
+  const std::unique_ptr<Objective> problem = MakeProblem(k.problem);
   Harness harness(*problem, OptionsWithBudget(k.budget));
   const std::unique_ptr<Optimiser> optimiser = MakeOptimiser(k.optimiser);
   for (const auto& [key, value] : k.options) optimiser->SetOption(key, value);
   const Summary s = optimiser->Minimise(harness, /*seed=*/1);
   ASSERT_NE(s.termination, Termination::kRefused) << s.message;
   ASSERT_FALSE(s.x_best.empty()) << s.BriefReport();
-  const testing::Score score = ScoreAt(*problem, s.x_best);
+  const testing::PointScore score = ScoreAt(*problem, s.x_best);
   std::printf("[table] %-32s %-6s f=%-14.10g relerr=%-9.2e viol=%-9.2e evals=%-6ld %s\n",
               k.optimiser.c_str(), k.problem.c_str(), score.f, score.relative_error,
               score.violation, s.n_evaluations, std::string(ToString(s.termination)).c_str());
   if (!k.expected_failure.empty()) {
+    ASSERT_FALSE(score.relative_error <= k.f_tolerance && score.violation <= k.violation_tolerance)
+        << "expected failure now solved: remove it from the table";
     GTEST_SKIP() << "expected failure: " << k.expected_failure;
   }
   EXPECT_LE(score.relative_error, k.f_tolerance) << s.BriefReport() << " " << s.message;
@@ -147,7 +146,7 @@ class EveryAdapter : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryAdapter, HarnessCountEqualsObjectiveCountAndNoPointLeavesTheBounds) {
   const std::unique_ptr<Optimiser> optimiser = MakeOptimiser(GetParam());
-  const std::unique_ptr<Objective> problem = MakeTestProblem(ProblemFor(*optimiser));
+  const std::unique_ptr<Objective> problem = MakeProblem(ProblemFor(*optimiser));
   // No exact gradient: every finite-difference probe is an evaluation of the objective.
   RecordingObjective recorder(*problem, 0, /*hide_gradient=*/true);
   Harness harness(recorder, OptionsWithBudget(400));
@@ -164,7 +163,7 @@ TEST_P(EveryAdapter, HarnessCountEqualsObjectiveCountAndNoPointLeavesTheBounds) 
 
 TEST_P(EveryAdapter, BudgetHoldsOrOvershootIsRecorded) {
   const std::unique_ptr<Optimiser> optimiser = MakeOptimiser(GetParam());
-  const std::unique_ptr<Objective> problem = MakeTestProblem(ProblemFor(*optimiser));
+  const std::unique_ptr<Objective> problem = MakeProblem(ProblemFor(*optimiser));
   RecordingObjective recorder(*problem, 0, /*hide_gradient=*/true);
   constexpr long kBudget = 23;  // far too few for any of them to converge
   Harness harness(recorder, OptionsWithBudget(kBudget));
@@ -187,7 +186,7 @@ TEST_P(EveryAdapter, BudgetHoldsOrOvershootIsRecorded) {
 
 TEST_P(EveryAdapter, ExceptionInTheObjectivePropagatesWithItsMessage) {
   const std::unique_ptr<Optimiser> optimiser = MakeOptimiser(GetParam());
-  const std::unique_ptr<Objective> problem = MakeTestProblem(ProblemFor(*optimiser));
+  const std::unique_ptr<Objective> problem = MakeProblem(ProblemFor(*optimiser));
   RecordingObjective recorder(*problem, /*throw_at=*/6, /*hide_gradient=*/true);
   Harness harness(recorder, OptionsWithBudget(1000));
   try {
@@ -226,7 +225,7 @@ INSTANTIATE_TEST_SUITE_P(Adapters, EveryAdapter, ::testing::ValuesIn(LibraryOpti
 
 TEST(LibraryAdapters, RefuseConstrainedProblemsTheyCannotTake) {
   for (const char* name : {"ceres", "ceres:dogleg", "nlopt:LN_BOBYQA", "nlopt:LD_LBFGS"}) {
-    const std::unique_ptr<Objective> problem = MakeTestProblem("hs071");
+    const std::unique_ptr<Objective> problem = MakeProblem("hs071");
     RecordingObjective recorder(*problem);
     Harness harness(recorder, OptionsWithBudget(100));
     const Summary s = MakeOptimiser(name)->Minimise(harness, 1);
@@ -236,7 +235,7 @@ TEST(LibraryAdapters, RefuseConstrainedProblemsTheyCannotTake) {
     EXPECT_EQ(recorder.calls(), 0) << name;
   }
   // MMA takes inequalities only: hs071 has an equality.
-  const std::unique_ptr<Objective> problem = MakeTestProblem("hs071");
+  const std::unique_ptr<Objective> problem = MakeProblem("hs071");
   Harness harness(*problem, OptionsWithBudget(100));
   const Summary s = MakeOptimiser("nlopt:LD_MMA")->Minimise(harness, 1);
   EXPECT_EQ(s.termination, Termination::kRefused);
@@ -244,13 +243,13 @@ TEST(LibraryAdapters, RefuseConstrainedProblemsTheyCannotTake) {
 }
 
 TEST(LibraryAdapters, GlobalMethodsRefuseInfiniteBoundsAndMissingBudgets) {
-  const std::unique_ptr<Objective> hs001 = MakeTestProblem("hs001");  // x1 free
+  const std::unique_ptr<Objective> hs001 = MakeProblem("hs001");  // x1 free
   Harness h1(*hs001, OptionsWithBudget(100));
   const Summary s1 = MakeOptimiser("nlopt:GN_DIRECT_L")->Minimise(h1, 1);
   EXPECT_EQ(s1.termination, Termination::kRefused);
   EXPECT_NE(s1.message.find("finite bounds"), std::string::npos) << s1.message;
 
-  const std::unique_ptr<Objective> hs005 = MakeTestProblem("hs005");
+  const std::unique_ptr<Objective> hs005 = MakeProblem("hs005");
   Harness h2(*hs005, OptionsWithBudget(0));  // no budget, no time limit
   const Summary s2 = MakeOptimiser("nlopt:GN_ESCH")->Minimise(h2, 1);
   EXPECT_EQ(s2.termination, Termination::kRefused);
@@ -274,7 +273,7 @@ TEST(LibraryAdapters, StochasticMethodsAreDeterministicForOneSeed) {
        {"nlopt:GN_CRS2_LM", "nlopt:GN_ISRES", "nlopt:GN_ESCH", "nlopt:LN_PRAXIS"}) {
     const std::unique_ptr<Optimiser> optimiser = MakeOptimiser(name);
     EXPECT_TRUE(optimiser->capabilities().stochastic) << name;
-    const std::unique_ptr<Objective> problem = MakeTestProblem("hs005");
+    const std::unique_ptr<Objective> problem = MakeProblem("hs005");
     Harness a(*problem, OptionsWithBudget(200)), b(*problem, OptionsWithBudget(200)),
         c(*problem, OptionsWithBudget(200));
     const Summary sa = optimiser->Minimise(a, 11);

@@ -7,7 +7,7 @@
 namespace vsopt::optimisers {
 namespace {
 
-using testing::MakeTestProblem;
+using problems::MakeProblem;
 using testing::OptionsWithBudget;
 
 TEST(Nlopt, AuglagLocalMethodSetsNameAndCapabilities) {
@@ -34,7 +34,7 @@ TEST(Nlopt, OptionValuesAreValidatedAndListed) {
 }
 
 TEST(Nlopt, FTargetStopsTheRunAsStopval) {
-  const std::unique_ptr<Objective> p = MakeTestProblem("hs038");
+  const std::unique_ptr<Objective> p = MakeProblem("hs038");
   HarnessOptions options = OptionsWithBudget(5000);
   options.stopping.f_target = 1.0;  // f(x0) = 19192; f* = 0
   Harness h(*p, options);
@@ -45,7 +45,7 @@ TEST(Nlopt, FTargetStopsTheRunAsStopval) {
 }
 
 TEST(Nlopt, MaxIterationsLimitsObjectiveCalls) {
-  const std::unique_ptr<Objective> p = MakeTestProblem("hs038");
+  const std::unique_ptr<Objective> p = MakeProblem("hs038");
   HarnessOptions options = OptionsWithBudget(0);
   options.stopping.max_iterations = 40;  // NLopt's maxeval: objective calls
   Harness h(*p, options);
