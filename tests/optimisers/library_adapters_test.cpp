@@ -7,7 +7,9 @@
 // constrained problems are refused where they must be.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <cstdio>
+#include <ostream>
 
 #include "optimisers/library_adapters.hpp"
 #include "optimisers/library_versions.hpp"
@@ -34,12 +36,18 @@ struct Case {
   std::vector<std::pair<std::string, std::string>> options = {};
 };
 
+// "nlopt:LN_BOBYQA" on hs038 -> "nlopt_LN_BOBYQA__hs038" (gtest names take [A-Za-z0-9_]).
 std::string CaseName(const ::testing::TestParamInfo<Case>& info) {
-  std::string s = info.param.optimiser + "_" + info.param.problem;
+  std::string s = info.param.optimiser + "__" + info.param.problem;
   for (char& c : s) {
     if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
   }
   return s;
+}
+
+// What gtest prints for GetParam() (in failures and --gtest_list_tests) instead of a byte dump.
+void PrintTo(const Case& k, std::ostream* os) {
+  *os << k.optimiser << " on " << k.problem << ", budget " << k.budget;
 }
 
 // Tolerances (relative error of f, violation) and why:
