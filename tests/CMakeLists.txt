@@ -12,7 +12,7 @@ function(vsopt_test_executable folder)
   target_compile_options(${target} PRIVATE ${VSOPT_WARNINGS})
   target_compile_definitions(${target} PRIVATE VSOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              VSOPT_BINARY="$<TARGET_FILE:vsopt>")
-  gtest_discover_tests(${target} TEST_PREFIX "${folder}." DISCOVERY_TIMEOUT 60
+  gtest_discover_tests(${target} TEST_PREFIX "${folder}." DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
                        WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()
 
