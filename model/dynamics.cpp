@@ -2,17 +2,25 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "model/simulation.hpp"
 
 namespace vsopt::model {
 
-SegmentCursor::SegmentCursor(const Characteristic& c)
-    : x_(c.x().data()), y_(c.y().data()), last_(static_cast<int>(c.size()) - 2) {
-  slope_.resize(c.size() - 1);
-  for (std::size_t i = 0; i + 1 < c.size(); ++i) {
-    slope_[i] = (y_[i + 1] - y_[i]) / (x_[i + 1] - x_[i]);
+SegmentCursor::SegmentCursor(const Characteristic& c) {
+  const std::vector<double>& x = c.x();
+  const std::vector<double>& y = c.y();
+  const std::size_t n = c.size();
+  segments_.resize(n - 1);
+  for (std::size_t i = 0; i + 1 < n; ++i) {
+    Segment& s = segments_[i];
+    s.lo = i == 0 ? -std::numeric_limits<double>::infinity() : x[i];
+    s.hi = i + 2 == n ? std::numeric_limits<double>::infinity() : x[i + 1];
+    s.x = x[i];
+    s.y = y[i];
+    s.slope = (y[i + 1] - y[i]) / (x[i + 1] - x[i]);
   }
 }
 
@@ -38,12 +46,12 @@ Dynamics::Dynamics(const Vehicle& vehicle, const PreparedRoad& road, double spee
       d.bump_stop = SegmentCursor(*a.bump_stop);
       d.bump_stop_start = a.bump_stop->x().front();
     }
-    d.road = &road.ForTyre(a.tyre.model, a.tyre.radius_m);
-    d.road_heights = d.road->heights_m().data();
-    d.road_samples = d.road->heights_m().size();
+    const RoadProfile& profile = road.ForTyre(a.tyre.model, a.tyre.radius_m);
+    d.road_heights = profile.heights_m().data();
+    d.road_samples = profile.heights_m().size();
     d.road_last = static_cast<double>(d.road_samples - 1);
-    d.road_start = d.road->start_m();
-    d.road_inverse_spacing = 1.0 / d.road->spacing_m();
+    d.road_start = profile.start_m();
+    d.road_inverse_spacing = 1.0 / profile.spacing_m();
     d.disc = a.tyre.model == TyreModel::kDisc;
     d.x0 = a.x_m;
     d.s0 = equilibrium_.suspension_compression[k];
@@ -53,56 +61,69 @@ Dynamics::Dynamics(const Vehicle& vehicle, const PreparedRoad& road, double spee
     d.has_arm = a.arm.has_value();
     if (d.has_arm) {
       d.arm_length = a.arm->length_m;
+      d.inverse_arm_length = 1.0 / a.arm->length_m;
       d.sin_beta0 = a.arm->pivot_height_m / a.arm->length_m;
       d.cos_beta0 = std::sqrt(1.0 - d.sin_beta0 * d.sin_beta0);
     }
   }
 }
 
-void Dynamics::Accelerations(double t, const DynamicState& state, std::array<double, kMaxDofs>& a,
-                             std::array<AxleState, kMaxAxles>* axle_states) {
+template <int N, bool kRecord>
+void Dynamics::Evaluate(double t, const DynamicState& state, std::array<double, kMaxDofs>& a,
+                        std::array<AxleState, kMaxAxles>* axle_states) {
   const double z = state.q[0], theta = state.q[1];
   const double z_dot = state.v[0], theta_dot = state.v[1];
+  const double travelled = speed_ * t - front_x0_;  // road position of the CG's x = 0, m
   double body_force = 0.0, body_moment = 0.0;
-  for (int k = 0; k < n_; ++k) {
+  double wheel_acceleration[N];
+  for (int k = 0; k < N; ++k) {
     AxleData& d = axle_[k];
     const double w = state.q[2 + k], w_dot = state.v[2 + k];
     const double base = d.s0 + w - z;  // s without the pitch term
-    double x = d.x0, tan_beta = 0.0;
-    double s = base - x * theta;
+    const double relative_rate = w_dot - z_dot;
+    double x = d.x0, tan_beta = 0.0, s, s_dot;
     if (d.has_arm) {
       // x_k(s) at s evaluated with x_k0 in the pitch term: x and tan(beta) then differ from the
       // exact fixed point by tan(beta) (x - x0) theta, about 1e-6 m, far below the small-angle
       // model's own error (ours). sin(beta) is clamped short of +-1: the arm cannot pass
       // vertical (a runaway state anyway).
-      const double sin_beta = std::clamp(d.sin_beta0 - (s - d.s0) / d.arm_length, -0.999, 0.999);
+      const double s_static_pitch = base - x * theta;
+      const double sin_beta =
+          std::clamp(d.sin_beta0 - (s_static_pitch - d.s0) * d.inverse_arm_length, -0.999, 0.999);
       const double cos_beta = std::sqrt(1.0 - sin_beta * sin_beta);
       x = d.x0 - d.arm_length * (cos_beta - d.cos_beta0);
-      tan_beta = sin_beta / cos_beta;
       s = base - x * theta;
+      // s = s0 + w - z - x(s) theta  =>  s_dot (1 - tan(beta) theta) = w_dot - z_dot - x
+      // theta_dot. One division for tan(beta) = sin/cos and 1 / (1 - tan(beta) theta) =
+      // cos / (cos - sin theta): r = 1 / (cos (cos - sin theta)).
+      const double denominator = cos_beta - sin_beta * theta;
+      const double r = 1.0 / (cos_beta * denominator);
+      tan_beta = sin_beta * denominator * r;
+      s_dot = (relative_rate - x * theta_dot) * (cos_beta * cos_beta * r);
+    } else {
+      s = base - x * theta;
+      s_dot = relative_rate - x * theta_dot;
     }
-    // s = s0 + w - z - x(s) theta  =>  s_dot (1 - tan(beta) theta) = w_dot - z_dot - x theta_dot.
-    const double s_dot = (w_dot - z_dot - x * theta_dot) / (1.0 - tan_beta * theta);
     const double x_dot = -tan_beta * s_dot;
-    const double position = speed_ * t + (x - front_x0_);
+    const double position = travelled + x;
     // The road (or envelope) height and slope in one look-up, as RoadProfile::Height/Slope.
-    double r, slope;
+    double road, slope;
     {
       const double u = (position - d.road_start) * d.road_inverse_spacing;
       if (u <= 0.0) {
-        r = d.road_heights[0];
+        road = d.road_heights[0];
         slope = 0.0;
       } else if (u >= d.road_last) {
-        r = d.road_heights[d.road_samples - 1];
+        road = d.road_heights[d.road_samples - 1];
         slope = 0.0;
       } else {
         const auto i = static_cast<std::size_t>(u);
         const double h0 = d.road_heights[i], h1 = d.road_heights[i + 1];
         slope = (h1 - h0) * d.road_inverse_spacing;
-        r = h0 + (u - static_cast<double>(i)) * (h1 - h0);
+        road = h0 + (u - static_cast<double>(i)) * (h1 - h0);
       }
     }
-    const double deflection = d.d0 + r - w;
+    const double deflection = d.d0 + road - w;
     double tyre_force = 0.0;
     if (deflection > 0.0) {
       const double deflection_dot = slope * (speed_ + x_dot) - w_dot;
@@ -116,8 +137,8 @@ void Dynamics::Accelerations(double t, const DynamicState& state, std::array<dou
     const double transmitted = suspension + horizontal * tan_beta;
     body_force += transmitted;
     body_moment += x * transmitted;
-    a[2 + k] = (tyre_force - transmitted) * d.inverse_mass - g_;
-    if (axle_states != nullptr) {
+    wheel_acceleration[k] = (tyre_force - transmitted) * d.inverse_mass - g_;
+    if constexpr (kRecord) {
       AxleState& out = (*axle_states)[k];
       out.compression = s;
       out.compression_rate = s_dot;
@@ -128,45 +149,90 @@ void Dynamics::Accelerations(double t, const DynamicState& state, std::array<dou
       out.transmitted_force = transmitted;
       out.tyre_deflection = deflection;
       out.tyre_force = tyre_force;
-      out.road_height = r;
+      out.road_height = road;
       out.road_position = position;
       out.x = x;
     }
   }
   a[0] = body_force * inverse_body_mass_ - g_;
   a[1] = body_moment * inverse_inertia_;
+  for (int k = 0; k < N; ++k) a[2 + k] = wheel_acceleration[k];
 }
 
-void Dynamics::Step(double t, double dt, DynamicState& state, std::array<double, kMaxDofs>* a0,
-                    std::array<AxleState, kMaxAxles>* axle_states) {
-  const int m = dofs();
-  std::array<double, kMaxDofs> k1{}, k2{}, k3{}, k4{};
-  DynamicState y;
-  Accelerations(t, state, k1, axle_states);
+void Dynamics::Accelerations(double t, const DynamicState& state, std::array<double, kMaxDofs>& a,
+                             std::array<AxleState, kMaxAxles>* axle_states) {
+  static_assert(kMaxAxles == 4, "Accelerations dispatches on 1 to 4 axles");
+  if (axle_states != nullptr) {
+    switch (n_) {
+      case 1:
+        return Evaluate<1, true>(t, state, a, axle_states);
+      case 2:
+        return Evaluate<2, true>(t, state, a, axle_states);
+      case 3:
+        return Evaluate<3, true>(t, state, a, axle_states);
+      default:
+        return Evaluate<4, true>(t, state, a, axle_states);
+    }
+  }
+  switch (n_) {
+    case 1:
+      return Evaluate<1, false>(t, state, a, nullptr);
+    case 2:
+      return Evaluate<2, false>(t, state, a, nullptr);
+    case 3:
+      return Evaluate<3, false>(t, state, a, nullptr);
+    default:
+      return Evaluate<4, false>(t, state, a, nullptr);
+  }
+}
+
+template <int N>
+void Dynamics::StepN(double t, double dt, DynamicState& state, std::array<double, kMaxDofs>* a0,
+                     std::array<AxleState, kMaxAxles>* axle_states) {
+  constexpr int m = 2 + N;
+  std::array<double, kMaxDofs> k1, k2, k3, k4;
+  DynamicState y, y2, y3;
+  if (axle_states != nullptr) {
+    Evaluate<N, true>(t, state, k1, axle_states);
+  } else {
+    Evaluate<N, false>(t, state, k1, nullptr);
+  }
   if (a0 != nullptr) *a0 = k1;
   const double h = 0.5 * dt;
   for (int i = 0; i < m; ++i) {
     y.q[i] = state.q[i] + h * state.v[i];
     y.v[i] = state.v[i] + h * k1[i];
   }
-  Accelerations(t + h, y, k2, nullptr);
-  DynamicState y2;
+  Evaluate<N, false>(t + h, y, k2, nullptr);
   for (int i = 0; i < m; ++i) {
     y2.q[i] = state.q[i] + h * y.v[i];
     y2.v[i] = state.v[i] + h * k2[i];
   }
-  Accelerations(t + h, y2, k3, nullptr);
-  DynamicState y3;
+  Evaluate<N, false>(t + h, y2, k3, nullptr);
   for (int i = 0; i < m; ++i) {
     y3.q[i] = state.q[i] + dt * y2.v[i];
     y3.v[i] = state.v[i] + dt * k3[i];
   }
-  Accelerations(t + dt, y3, k4, nullptr);
+  Evaluate<N, false>(t + dt, y3, k4, nullptr);
   const double sixth = dt / 6.0;
   for (int i = 0; i < m; ++i) {
     // Position rates are the stage velocities: v, y.v, y2.v, y3.v.
     state.q[i] += sixth * (state.v[i] + 2.0 * y.v[i] + 2.0 * y2.v[i] + y3.v[i]);
     state.v[i] += sixth * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+  }
+}
+
+void Dynamics::Step(double t, double dt, DynamicState& state, std::array<double, kMaxDofs>* a0,
+                    std::array<AxleState, kMaxAxles>* axle_states) {
+  switch (n_) {
+    case 1:
+      return StepN<1>(t, dt, state, a0, axle_states);
+    case 2:
+      return StepN<2>(t, dt, state, a0, axle_states);
+    case 3:
+      return StepN<3>(t, dt, state, a0, axle_states);
+    default:
+      return StepN<4>(t, dt, state, a0, axle_states);
   }
 }
 

@@ -27,6 +27,7 @@
 // (ours) x_k and s_k depend on each other through theta; x_k is evaluated at the compression
 // with x_k0 in the pitch term (error about tan(beta) (x - x0) theta, 1e-6 m).
 #include <array>
+#include <cstddef>
 #include <vector>
 
 #include "model/equilibrium.hpp"
@@ -61,25 +62,28 @@ struct AxleState {
 };
 
 // A piecewise-linear look-up that remembers its segment: O(1) when the argument moves little
-// between calls, as it does from one integration stage to the next.
+// between calls, as it does from one integration stage to the next. The first segment starts at
+// -inf and the last ends at +inf, so the search needs no index bounds; the value is computed as
+// Characteristic::operator() does (y_i + slope_i (v - x_i)), bit for bit.
 class SegmentCursor {
  public:
   SegmentCursor() = default;
   explicit SegmentCursor(const Characteristic& c);
   double operator()(double v) {
-    int i = segment_;
-    while (i > 0 && v < x_[i]) --i;
-    while (i < last_ && v >= x_[i + 1]) ++i;
-    segment_ = i;
-    return y_[i] + slope_[i] * (v - x_[i]);
+    const Segment* s = segments_.data() + segment_;
+    while (v < s->lo) --s;
+    while (v >= s->hi) ++s;
+    segment_ = s - segments_.data();
+    return s->y + s->slope * (v - s->x);
   }
 
  private:
-  const double* x_ = nullptr;
-  const double* y_ = nullptr;
-  std::vector<double> slope_;
-  int last_ = 0;  // index of the last segment
-  int segment_ = 0;
+  struct Segment {
+    double lo, hi;  // where it serves: [x_i, x_{i+1}), the ends open to -inf and +inf
+    double x, y, slope;
+  };
+  std::vector<Segment> segments_;
+  std::ptrdiff_t segment_ = 0;
 };
 
 class Dynamics {
@@ -100,18 +104,25 @@ class Dynamics {
             std::array<AxleState, kMaxAxles>* axle_states);
 
  private:
+  // The right-hand side for N axles; kRecord fills `axle_states`.
+  template <int N, bool kRecord>
+  void Evaluate(double t, const DynamicState& state, std::array<double, kMaxDofs>& a,
+                std::array<AxleState, kMaxAxles>* axle_states);
+  template <int N>
+  void StepN(double t, double dt, DynamicState& state, std::array<double, kMaxDofs>* a0,
+             std::array<AxleState, kMaxAxles>* axle_states);
+
   struct AxleData {
     SegmentCursor spring, damper, bump_stop, tyre;
     bool has_bump_stop = false;
     double bump_stop_start = 0.0;
-    const RoadProfile* road = nullptr;
     const double* road_heights = nullptr;
     std::size_t road_samples = 0;
     double road_last = 0.0, road_start = 0.0, road_inverse_spacing = 0.0;
     bool disc = false;
     double x0 = 0.0, s0 = 0.0, d0 = 0.0, inverse_mass = 0.0, tyre_damping = 0.0;
     bool has_arm = false;
-    double arm_length = 0.0, sin_beta0 = 0.0, cos_beta0 = 1.0;
+    double arm_length = 0.0, inverse_arm_length = 0.0, sin_beta0 = 0.0, cos_beta0 = 1.0;
   };
   int n_ = 0;
   double speed_ = 0.0, g_ = 0.0, inverse_body_mass_ = 0.0, inverse_inertia_ = 0.0;
