@@ -22,6 +22,7 @@ SegmentCursor::SegmentCursor(const Characteristic& c) {
     s.y = y[i];
     s.slope = (y[i + 1] - y[i]) / (x[i + 1] - x[i]);
   }
+  current_ = segments_.data();
 }
 
 Dynamics::Dynamics(const Vehicle& vehicle, const PreparedRoad& road, double speed_mps)

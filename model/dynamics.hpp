@@ -69,11 +69,22 @@ class SegmentCursor {
  public:
   SegmentCursor() = default;
   explicit SegmentCursor(const Characteristic& c);
+  // Copies remember their own segment (the position, not a pointer into the other's table).
+  SegmentCursor(const SegmentCursor& other) { *this = other; }
+  SegmentCursor& operator=(const SegmentCursor& other) {
+    if (this != &other) {
+      segments_ = other.segments_;
+      current_ = other.current_ == nullptr
+                     ? nullptr
+                     : segments_.data() + (other.current_ - other.segments_.data());
+    }
+    return *this;
+  }
   double operator()(double v) {
-    const Segment* s = segments_.data() + segment_;
+    const Segment* s = current_;
     while (v < s->lo) --s;
     while (v >= s->hi) ++s;
-    segment_ = s - segments_.data();
+    current_ = s;
     return s->y + s->slope * (v - s->x);
   }
 
@@ -83,7 +94,7 @@ class SegmentCursor {
     double x, y, slope;
   };
   std::vector<Segment> segments_;
-  std::ptrdiff_t segment_ = 0;
+  const Segment* current_ = nullptr;  // the segment of the last call, in segments_
 };
 
 class Dynamics {
