@@ -65,6 +65,9 @@ Dynamics::Dynamics(const Vehicle& vehicle, const PreparedRoad& road, double spee
       d.inverse_arm_length = 1.0 / a.arm->length_m;
       d.sin_beta0 = a.arm->pivot_height_m / a.arm->length_m;
       d.cos_beta0 = std::sqrt(1.0 - d.sin_beta0 * d.sin_beta0);
+      d.x_pivot = d.x0 + d.arm_length * d.cos_beta0;
+      d.x_pivot_in_samples = d.x_pivot * d.road_inverse_spacing;
+      d.arm_length_in_samples = d.arm_length * d.road_inverse_spacing;
     }
   }
 }
@@ -80,37 +83,42 @@ void Dynamics::Evaluate(double t, const DynamicState& state, std::array<double, 
   for (int k = 0; k < N; ++k) {
     AxleData& d = axle_[k];
     const double w = state.q[2 + k], w_dot = state.v[2 + k];
-    const double base = d.s0 + w - z;  // s without the pitch term
-    const double relative_rate = w_dot - z_dot;
-    double x = d.x0, tan_beta = 0.0, s, s_dot;
+    // The sums below are arranged for a short dependency chain (the stages of RK4 are serial,
+    // so latency, not instruction count, bounds the loop): everything that does not depend on
+    // the arm angle is formed alongside the square root.
+    const double relative = w - z, relative_rate = w_dot - z_dot;
+    double x, s, s_dot, tan_beta = 0.0;
+    double x_in_samples;  // x / road spacing
     if (d.has_arm) {
       // x_k(s) at s evaluated with x_k0 in the pitch term: x and tan(beta) then differ from the
       // exact fixed point by tan(beta) (x - x0) theta, about 1e-6 m, far below the small-angle
       // model's own error (ours). sin(beta) is clamped short of +-1: the arm cannot pass
       // vertical (a runaway state anyway).
-      const double s_static_pitch = base - x * theta;
       const double sin_beta =
-          std::clamp(d.sin_beta0 - (s_static_pitch - d.s0) * d.inverse_arm_length, -0.999, 0.999);
+          std::clamp(d.sin_beta0 - (relative - d.x0 * theta) * d.inverse_arm_length, -0.999, 0.999);
       const double cos_beta = std::sqrt(1.0 - sin_beta * sin_beta);
-      x = d.x0 - d.arm_length * (cos_beta - d.cos_beta0);
-      s = base - x * theta;
+      // x = x0 - l (cos - cos0) = x_pivot - l cos, x_pivot = x0 + l cos0.
+      x = d.x_pivot - d.arm_length * cos_beta;
+      x_in_samples = d.x_pivot_in_samples - d.arm_length_in_samples * cos_beta;
+      s = (d.s0 + relative - d.x_pivot * theta) + (d.arm_length * theta) * cos_beta;
       // s = s0 + w - z - x(s) theta  =>  s_dot (1 - tan(beta) theta) = w_dot - z_dot - x
-      // theta_dot. One division for tan(beta) = sin/cos and 1 / (1 - tan(beta) theta) =
-      // cos / (cos - sin theta): r = 1 / (cos (cos - sin theta)).
-      const double denominator = cos_beta - sin_beta * theta;
-      const double r = 1.0 / (cos_beta * denominator);
-      tan_beta = sin_beta * denominator * r;
-      s_dot = (relative_rate - x * theta_dot) * (cos_beta * cos_beta * r);
+      // theta_dot, i.e. s_dot = (w_dot - z_dot - x theta_dot) cos / (cos - sin theta).
+      const double rate = (relative_rate - d.x_pivot * theta_dot) +
+                          (d.arm_length * theta_dot) * cos_beta;  // w_dot - z_dot - x theta_dot
+      s_dot = rate * cos_beta / (cos_beta - sin_beta * theta);
+      tan_beta = sin_beta / cos_beta;
     } else {
-      s = base - x * theta;
+      x = d.x0;
+      x_in_samples = d.x0 * d.road_inverse_spacing;
+      s = d.s0 + relative - x * theta;
       s_dot = relative_rate - x * theta_dot;
     }
     const double x_dot = -tan_beta * s_dot;
-    const double position = travelled + x;
-    // The road (or envelope) height and slope in one look-up, as RoadProfile::Height/Slope.
+    // The road (or envelope) height and slope in one look-up, as RoadProfile::Height/Slope, at
+    // the road position travelled + x.
     double road, slope;
     {
-      const double u = (position - d.road_start) * d.road_inverse_spacing;
+      const double u = (travelled - d.road_start) * d.road_inverse_spacing + x_in_samples;
       if (u <= 0.0) {
         road = d.road_heights[0];
         slope = 0.0;
@@ -124,21 +132,28 @@ void Dynamics::Evaluate(double t, const DynamicState& state, std::array<double, 
         road = h0 + (u - static_cast<double>(i)) * (h1 - h0);
       }
     }
-    const double deflection = d.d0 + road - w;
+    const double deflection = (d.d0 - w) + road;
     double tyre_force = 0.0;
     if (deflection > 0.0) {
-      const double deflection_dot = slope * (speed_ + x_dot) - w_dot;
-      tyre_force = std::max(0.0, d.tyre(deflection) + d.tyre_damping * deflection_dot);
+      double force = d.tyre(deflection);
+      // Skipped when zero (the usual case): keeps s_dot, through x_dot, off the tyre's chain.
+      if (d.tyre_damping != 0.0) {
+        const double deflection_dot = slope * (speed_ + x_dot) - w_dot;
+        force += d.tyre_damping * deflection_dot;
+      }
+      tyre_force = std::max(0.0, force);
     }
     const double spring = d.spring(s);
-    const double damper = d.damper(s_dot);
     const double bump = (d.has_bump_stop && s > d.bump_stop_start) ? d.bump_stop(s) : 0.0;
-    const double suspension = spring + damper + bump;
-    const double horizontal = d.disc ? -tyre_force * slope : 0.0;
-    const double transmitted = suspension + horizontal * tan_beta;
+    const double damper = d.damper(s_dot);
+    const double suspension = (spring + bump) + damper;  // the damper comes last in the chain
+    // The disc's horizontal force -F_t slope, transmitted through the arm with tan(beta).
+    const double horizontal_gain = d.disc ? slope * tan_beta : 0.0;
+    const double transmitted = suspension - tyre_force * horizontal_gain;
     body_force += transmitted;
     body_moment += x * transmitted;
-    wheel_acceleration[k] = (tyre_force - transmitted) * d.inverse_mass - g_;
+    wheel_acceleration[k] =
+        (tyre_force * (1.0 + horizontal_gain) - suspension) * d.inverse_mass - g_;
     if constexpr (kRecord) {
       AxleState& out = (*axle_states)[k];
       out.compression = s;
@@ -151,7 +166,7 @@ void Dynamics::Evaluate(double t, const DynamicState& state, std::array<double, 
       out.tyre_deflection = deflection;
       out.tyre_force = tyre_force;
       out.road_height = road;
-      out.road_position = position;
+      out.road_position = travelled + x;
       out.x = x;
     }
   }

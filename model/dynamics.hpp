@@ -134,6 +134,8 @@ class Dynamics {
     double x0 = 0.0, s0 = 0.0, d0 = 0.0, inverse_mass = 0.0, tyre_damping = 0.0;
     bool has_arm = false;
     double arm_length = 0.0, inverse_arm_length = 0.0, sin_beta0 = 0.0, cos_beta0 = 1.0;
+    double x_pivot_in_samples = 0.0, arm_length_in_samples = 0.0;  // divided by the road spacing
+    double x_pivot = 0.0;  // m, x0 + l cos(beta0): the wheel centre is at x_pivot - l cos(beta)
   };
   int n_ = 0;
   double speed_ = 0.0, g_ = 0.0, inverse_body_mass_ = 0.0, inverse_inertia_ = 0.0;
