@@ -72,9 +72,12 @@ Dynamics::Dynamics(const Vehicle& vehicle, const PreparedRoad& road, double spee
   }
 }
 
+// Inlined into StepN: the stages then pass state and accelerations in registers, not through
+// memory (store-to-load forwarding is on the critical path).
 template <int N, bool kRecord>
-void Dynamics::Evaluate(double t, const DynamicState& state, std::array<double, kMaxDofs>& a,
-                        std::array<AxleState, kMaxAxles>* axle_states) {
+[[gnu::always_inline]] inline void Dynamics::Evaluate(
+    double t, const DynamicState& state, std::array<double, kMaxDofs>& a,
+    std::array<AxleState, kMaxAxles>* axle_states) {
   const double z = state.q[0], theta = state.q[1];
   const double z_dot = state.v[0], theta_dot = state.v[1];
   const double travelled = speed_ * t - front_x0_;  // road position of the CG's x = 0, m
