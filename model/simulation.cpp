@@ -1,6 +1,7 @@
 #include "model/simulation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -134,46 +135,67 @@ void SimulateInto(const Vehicle& vehicle, const PreparedRoad& road, double speed
   r.static_tyre_force = eq.tyre_force;
   r.static_suspension_deflection = eq.suspension_compression;
   r.static_suspension_force = eq.suspension_force;
-  for (auto* v : {&r.time, &r.driver_acceleration, &r.body_displacement, &r.body_pitch,
-                  &r.body_acceleration, &r.pitch_acceleration}) {
-    v->clear();
-    v->reserve(samples);
-  }
+  // Every channel is sized once and written by index: a reused Response (same length) is not
+  // touched before the loop, and the loop does no capacity checks. A run that diverges is cut
+  // back to the samples it wrote.
+  std::vector<double>* const body_channels[] = {
+      &r.time,       &r.driver_acceleration, &r.body_displacement,
+      &r.body_pitch, &r.body_acceleration,   &r.pitch_acceleration};
   r.axles.resize(static_cast<std::size_t>(n));
-  for (AxleResponse& a : r.axles) {
-    for (auto* v :
-         {&a.tyre_force, &a.tyre_deflection, &a.suspension_deflection, &a.suspension_velocity,
-          &a.suspension_force, &a.bump_stop_force, &a.wheel_travel, &a.road_height}) {
-      v->clear();
-      v->reserve(samples);
+  constexpr int kAxleChannels = 8;
+  auto axle_channels = [&](AxleResponse& a) {
+    return std::array<std::vector<double>*, kAxleChannels>{
+        &a.tyre_force,       &a.tyre_deflection, &a.suspension_deflection, &a.suspension_velocity,
+        &a.suspension_force, &a.bump_stop_force, &a.wheel_travel,          &a.road_height};
+  };
+  std::array<double*, 6> body{};
+  for (std::size_t c = 0; c < body.size(); ++c) {
+    body_channels[c]->resize(samples);
+    body[c] = body_channels[c]->data();
+  }
+  std::array<std::array<double*, kAxleChannels>, kMaxAxles> axle{};
+  for (int k = 0; k < n; ++k) {
+    const auto channels = axle_channels(r.axles[static_cast<std::size_t>(k)]);
+    for (int c = 0; c < kAxleChannels; ++c) {
+      channels[c]->resize(samples);
+      axle[k][c] = channels[c]->data();
     }
   }
+  std::size_t written = 0;
+  auto cut_back = [&] {
+    for (std::vector<double>* v : body_channels) v->resize(written);
+    for (AxleResponse& a : r.axles) {
+      for (std::vector<double>* v : axle_channels(a)) v->resize(written);
+    }
+  };
 
-  // The time loop: no allocation (everything reserved above), no virtual calls.
+  // The time loop: no allocation (everything sized above), no virtual calls.
   const double driver_x = vehicle.driver_x_m;
   DynamicState state;  // static equilibrium: all zero
   std::array<double, kMaxDofs> a{};
   std::array<AxleState, kMaxAxles> axle_states{};
   auto record = [&](double t, const DynamicState& at) {
-    r.time.push_back(t);
-    r.driver_acceleration.push_back(a[0] + driver_x * a[1]);
-    r.body_displacement.push_back(at.q[0]);
-    r.body_pitch.push_back(at.q[1]);
-    r.body_acceleration.push_back(a[0]);
-    r.pitch_acceleration.push_back(a[1]);
+    const std::size_t i = written++;
+    body[0][i] = t;
+    body[1][i] = a[0] + driver_x * a[1];
+    body[2][i] = at.q[0];
+    body[3][i] = at.q[1];
+    body[4][i] = a[0];
+    body[5][i] = a[1];
     for (int k = 0; k < n; ++k) {
-      AxleResponse& out = r.axles[static_cast<std::size_t>(k)];
       const AxleState& s = axle_states[static_cast<std::size_t>(k)];
-      out.tyre_force.push_back(s.tyre_force);
-      out.tyre_deflection.push_back(s.tyre_deflection);
-      out.suspension_deflection.push_back(s.compression);
-      out.suspension_velocity.push_back(s.compression_rate);
-      out.suspension_force.push_back(s.suspension_force);
-      out.bump_stop_force.push_back(s.bump_stop_force);
-      out.wheel_travel.push_back(at.q[2 + k]);
-      out.road_height.push_back(s.road_height);
+      double* const* out = axle[k].data();
+      out[0][i] = s.tyre_force;
+      out[1][i] = s.tyre_deflection;
+      out[2][i] = s.compression;
+      out[3][i] = s.compression_rate;
+      out[4][i] = s.suspension_force;
+      out[5][i] = s.bump_stop_force;
+      out[6][i] = at.q[2 + k];
+      out[7][i] = s.road_height;
     }
   };
+  const int dofs = dynamics.dofs();
   for (long i = 0;; ++i) {
     const double t = static_cast<double>(i) * dt;
     const bool output = i % every == 0;
@@ -192,14 +214,24 @@ void SimulateInto(const Vehicle& vehicle, const PreparedRoad& road, double speed
     } else {
       dynamics.Step(t, dt, state, nullptr, nullptr);
     }
-    for (int j = 0; j < dynamics.dofs(); ++j) {
+    // One test for the usual case (NaN fails every comparison); the detailed one names the
+    // failure.
+    bool ok = true;
+    for (int j = 0; j < dofs; ++j) {
+      ok &= std::abs(state.q[j]) <= (j == 1 ? kMaxPitch : kMaxTravel);
+      ok &= std::abs(state.v[j]) <= std::numeric_limits<double>::max();
+    }
+    if (ok) continue;
+    for (int j = 0; j < dofs; ++j) {
       const double q = state.q[j], v = state.v[j];
       if (!std::isfinite(q) || !std::isfinite(v)) {
+        cut_back();
         throw SimulationDiverged("simulation diverged at t = " + std::to_string(t + dt) +
                                  " s: a state is not finite");
       }
       const double bound = j == 1 ? kMaxPitch : kMaxTravel;
       if (std::abs(q) > bound) {
+        cut_back();
         throw SimulationDiverged("simulation diverged at t = " + std::to_string(t + dt) + " s: " +
                                  (j == 0   ? std::string("body bounce")
                                   : j == 1 ? std::string("body pitch")
@@ -208,6 +240,7 @@ void SimulateInto(const Vehicle& vehicle, const PreparedRoad& road, double speed
       }
     }
   }
+  if (written != samples) throw std::logic_error("Simulate: sample count mismatch");
 }
 
 Response Simulate(const Vehicle& vehicle, const RoadProfile& road, double speed_mps,
