@@ -40,13 +40,43 @@ RoadProfile DiscEnvelope(const RoadProfile& road, double radius_m) {
   std::vector<double> envelope(static_cast<std::size_t>(m),
                                -std::numeric_limits<double>::infinity());
   double* e = envelope.data();
+  std::vector<double> lift(static_cast<std::size_t>(2 * w + 1));
   for (long j = -w; j <= w; ++j) {
     const double u = static_cast<double>(j) * dx;
-    const double lift = std::sqrt(std::max(0.0, radius_m * radius_m - u * u)) - radius_m;
-    const double* row = padded.data() + (w + j);
-    for (long i = 0; i < m; ++i) {
-      const double candidate = row[i] + lift;
-      e[i] = candidate > e[i] ? candidate : e[i];
+    lift[static_cast<std::size_t>(j + w)] =
+        std::sqrt(std::max(0.0, radius_m * radius_m - u * u)) - radius_m;
+  }
+  // In blocks of output points: e[i] >= road[i] (offset 0, lift 0), so an offset whose best
+  // candidate over the block (the highest road sample its row reaches there, plus the lift) is
+  // below the block's lowest road[i] cannot be the maximum anywhere in it and is skipped. Exact
+  // (the same maxima). The highest sample of a row segment is bounded by the maxima of the (at
+  // most two) aligned blocks of the padded road it spans.
+  constexpr long kBlock = 64;
+  const long padded_size = m + 2 * w;
+  std::vector<double> block_max(static_cast<std::size_t>(padded_size / kBlock + 1),
+                                -std::numeric_limits<double>::infinity());
+  for (long p = 0; p < padded_size; ++p) {
+    double& top = block_max[static_cast<std::size_t>(p / kBlock)];
+    top = std::max(top, padded[static_cast<std::size_t>(p)]);
+  }
+  for (long b0 = 0; b0 < m; b0 += kBlock) {
+    const long b1 = std::min(m, b0 + kBlock);
+    double lowest = std::numeric_limits<double>::infinity();
+    for (long i = b0; i < b1; ++i) {
+      lowest = std::min(lowest, padded[static_cast<std::size_t>(i + w)]);
+    }
+    for (long j = -w; j <= w; ++j) {
+      const double l = lift[static_cast<std::size_t>(j + w)];
+      // The row covers padded[b0 + w + j .. b1 - 1 + w + j], fewer than kBlock samples.
+      const auto first = static_cast<std::size_t>((b0 + w + j) / kBlock);
+      const auto last = static_cast<std::size_t>((b1 - 1 + w + j) / kBlock);
+      const double highest = std::max(block_max[first], block_max[last]);
+      if (j != 0 && highest + l < lowest) continue;
+      const double* row = padded.data() + (w + j);
+      for (long i = b0; i < b1; ++i) {
+        const double candidate = row[i] + l;
+        e[i] = candidate > e[i] ? candidate : e[i];
+      }
     }
   }
   for (long j = 0; j + 1 < n; ++j) {
