@@ -61,7 +61,8 @@ void BM_DiscEnvelope(benchmark::State& state) {
 }
 BENCHMARK(BM_DiscEnvelope)->Unit(benchmark::kMillisecond);
 
-// The time loop alone: the road and its envelope are prepared once, outside.
+// One simulation into a fresh Response (as `vsopt simulate` does); the road and its envelope are
+// prepared once, outside. Dominated by the first touch of the 22 MB of output.
 void BM_SimulateApc6x6DirtRoad40kmh(benchmark::State& state) {
   const Vehicle vehicle = Apc();
   const PreparedRoad road(MakeIso8608(DirtRoad()), vehicle);
