@@ -16,8 +16,8 @@ SegmentCursor::SegmentCursor(const Characteristic& c) {
   segments_.resize(n - 1);
   for (std::size_t i = 0; i + 1 < n; ++i) {
     Segment& s = segments_[i];
-    s.lo = i == 0 ? -std::numeric_limits<double>::infinity() : x[i];
-    s.hi = i + 2 == n ? std::numeric_limits<double>::infinity() : x[i + 1];
+    s.lo = i == 0 ? std::numeric_limits<double>::quiet_NaN() : x[i];
+    s.hi = i + 2 == n ? std::numeric_limits<double>::quiet_NaN() : x[i + 1];
     s.x = x[i];
     s.y = y[i];
     s.slope = (y[i + 1] - y[i]) / (x[i + 1] - x[i]);

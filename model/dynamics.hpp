@@ -62,9 +62,10 @@ struct AxleState {
 };
 
 // A piecewise-linear look-up that remembers its segment: O(1) when the argument moves little
-// between calls, as it does from one integration stage to the next. The first segment starts at
-// -inf and the last ends at +inf, so the search needs no index bounds; the value is computed as
-// Characteristic::operator() does (y_i + slope_i (v - x_i)), bit for bit.
+// between calls, as it does from one integration stage to the next. The first segment's lower
+// bound and the last one's upper bound are NaN: every comparison with them is false, so the
+// search stops at the ends without index checks, also for an infinite or NaN argument. The
+// value is computed as Characteristic::operator() does (y_i + slope_i (v - x_i)), bit for bit.
 class SegmentCursor {
  public:
   SegmentCursor() = default;
@@ -90,7 +91,7 @@ class SegmentCursor {
 
  private:
   struct Segment {
-    double lo, hi;  // where it serves: [x_i, x_{i+1}), the ends open to -inf and +inf
+    double lo, hi;  // where it serves: [x_i, x_{i+1}); NaN at the two open ends
     double x, y, slope;
   };
   std::vector<Segment> segments_;
