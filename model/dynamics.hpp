@@ -27,6 +27,7 @@
 // (ours) x_k and s_k depend on each other through theta; x_k is evaluated at the compression
 // with x_k0 in the pitch term (error about tan(beta) (x - x0) theta, 1e-6 m).
 #include <array>
+#include <cstddef>
 #include <vector>
 
 #include "model/equilibrium.hpp"
@@ -61,25 +62,40 @@ struct AxleState {
 };
 
 // A piecewise-linear look-up that remembers its segment: O(1) when the argument moves little
-// between calls, as it does from one integration stage to the next.
+// between calls, as it does from one integration stage to the next. The first segment's lower
+// bound and the last one's upper bound are NaN: every comparison with them is false, so the
+// search stops at the ends without index checks, also for an infinite or NaN argument. The
+// value is computed as Characteristic::operator() does (y_i + slope_i (v - x_i)), bit for bit.
 class SegmentCursor {
  public:
   SegmentCursor() = default;
   explicit SegmentCursor(const Characteristic& c);
+  // Copies remember their own segment (the position, not a pointer into the other's table).
+  SegmentCursor(const SegmentCursor& other) { *this = other; }
+  SegmentCursor& operator=(const SegmentCursor& other) {
+    if (this != &other) {
+      segments_ = other.segments_;
+      current_ = other.current_ == nullptr
+                     ? nullptr
+                     : segments_.data() + (other.current_ - other.segments_.data());
+    }
+    return *this;
+  }
   double operator()(double v) {
-    int i = segment_;
-    while (i > 0 && v < x_[i]) --i;
-    while (i < last_ && v >= x_[i + 1]) ++i;
-    segment_ = i;
-    return y_[i] + slope_[i] * (v - x_[i]);
+    const Segment* s = current_;
+    while (v < s->lo) --s;
+    while (v >= s->hi) ++s;
+    current_ = s;
+    return s->y + s->slope * (v - s->x);
   }
 
  private:
-  const double* x_ = nullptr;
-  const double* y_ = nullptr;
-  std::vector<double> slope_;
-  int last_ = 0;  // index of the last segment
-  int segment_ = 0;
+  struct Segment {
+    double lo, hi;  // where it serves: [x_i, x_{i+1}); NaN at the two open ends
+    double x, y, slope;
+  };
+  std::vector<Segment> segments_;
+  const Segment* current_ = nullptr;  // the segment of the last call, in segments_
 };
 
 class Dynamics {
@@ -100,18 +116,27 @@ class Dynamics {
             std::array<AxleState, kMaxAxles>* axle_states);
 
  private:
+  // The right-hand side for N axles; kRecord fills `axle_states`.
+  template <int N, bool kRecord>
+  void Evaluate(double t, const DynamicState& state, std::array<double, kMaxDofs>& a,
+                std::array<AxleState, kMaxAxles>* axle_states);
+  template <int N>
+  void StepN(double t, double dt, DynamicState& state, std::array<double, kMaxDofs>* a0,
+             std::array<AxleState, kMaxAxles>* axle_states);
+
   struct AxleData {
     SegmentCursor spring, damper, bump_stop, tyre;
     bool has_bump_stop = false;
     double bump_stop_start = 0.0;
-    const RoadProfile* road = nullptr;
     const double* road_heights = nullptr;
     std::size_t road_samples = 0;
     double road_last = 0.0, road_start = 0.0, road_inverse_spacing = 0.0;
     bool disc = false;
     double x0 = 0.0, s0 = 0.0, d0 = 0.0, inverse_mass = 0.0, tyre_damping = 0.0;
     bool has_arm = false;
-    double arm_length = 0.0, sin_beta0 = 0.0, cos_beta0 = 1.0;
+    double arm_length = 0.0, inverse_arm_length = 0.0, sin_beta0 = 0.0, cos_beta0 = 1.0;
+    double x_pivot_in_samples = 0.0, arm_length_in_samples = 0.0;  // divided by the road spacing
+    double x_pivot = 0.0;  // m, x0 + l cos(beta0): the wheel centre is at x_pivot - l cos(beta)
   };
   int n_ = 0;
   double speed_ = 0.0, g_ = 0.0, inverse_body_mass_ = 0.0, inverse_inertia_ = 0.0;

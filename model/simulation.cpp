@@ -1,6 +1,7 @@
 #include "model/simulation.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -39,13 +40,43 @@ RoadProfile DiscEnvelope(const RoadProfile& road, double radius_m) {
   std::vector<double> envelope(static_cast<std::size_t>(m),
                                -std::numeric_limits<double>::infinity());
   double* e = envelope.data();
+  std::vector<double> lift(static_cast<std::size_t>(2 * w + 1));
   for (long j = -w; j <= w; ++j) {
     const double u = static_cast<double>(j) * dx;
-    const double lift = std::sqrt(std::max(0.0, radius_m * radius_m - u * u)) - radius_m;
-    const double* row = padded.data() + (w + j);
-    for (long i = 0; i < m; ++i) {
-      const double candidate = row[i] + lift;
-      e[i] = candidate > e[i] ? candidate : e[i];
+    lift[static_cast<std::size_t>(j + w)] =
+        std::sqrt(std::max(0.0, radius_m * radius_m - u * u)) - radius_m;
+  }
+  // In blocks of output points: e[i] >= road[i] (offset 0, lift 0), so an offset whose best
+  // candidate over the block (the highest road sample its row reaches there, plus the lift) is
+  // below the block's lowest road[i] cannot be the maximum anywhere in it and is skipped. Exact
+  // (the same maxima). The highest sample of a row segment is bounded by the maxima of the (at
+  // most two) aligned blocks of the padded road it spans.
+  constexpr long kBlock = 64;
+  const long padded_size = m + 2 * w;
+  std::vector<double> block_max(static_cast<std::size_t>(padded_size / kBlock + 1),
+                                -std::numeric_limits<double>::infinity());
+  for (long p = 0; p < padded_size; ++p) {
+    double& top = block_max[static_cast<std::size_t>(p / kBlock)];
+    top = std::max(top, padded[static_cast<std::size_t>(p)]);
+  }
+  for (long b0 = 0; b0 < m; b0 += kBlock) {
+    const long b1 = std::min(m, b0 + kBlock);
+    double lowest = std::numeric_limits<double>::infinity();
+    for (long i = b0; i < b1; ++i) {
+      lowest = std::min(lowest, padded[static_cast<std::size_t>(i + w)]);
+    }
+    for (long j = -w; j <= w; ++j) {
+      const double l = lift[static_cast<std::size_t>(j + w)];
+      // The row covers padded[b0 + w + j .. b1 - 1 + w + j], fewer than kBlock samples.
+      const auto first = static_cast<std::size_t>((b0 + w + j) / kBlock);
+      const auto last = static_cast<std::size_t>((b1 - 1 + w + j) / kBlock);
+      const double highest = std::max(block_max[first], block_max[last]);
+      if (j != 0 && highest + l < lowest) continue;
+      const double* row = padded.data() + (w + j);
+      for (long i = b0; i < b1; ++i) {
+        const double candidate = row[i] + l;
+        e[i] = candidate > e[i] ? candidate : e[i];
+      }
     }
   }
   for (long j = 0; j + 1 < n; ++j) {
@@ -134,46 +165,67 @@ void SimulateInto(const Vehicle& vehicle, const PreparedRoad& road, double speed
   r.static_tyre_force = eq.tyre_force;
   r.static_suspension_deflection = eq.suspension_compression;
   r.static_suspension_force = eq.suspension_force;
-  for (auto* v : {&r.time, &r.driver_acceleration, &r.body_displacement, &r.body_pitch,
-                  &r.body_acceleration, &r.pitch_acceleration}) {
-    v->clear();
-    v->reserve(samples);
-  }
+  // Every channel is sized once and written by index: a reused Response (same length) is not
+  // touched before the loop, and the loop does no capacity checks. A run that diverges is cut
+  // back to the samples it wrote.
+  std::vector<double>* const body_channels[] = {
+      &r.time,       &r.driver_acceleration, &r.body_displacement,
+      &r.body_pitch, &r.body_acceleration,   &r.pitch_acceleration};
   r.axles.resize(static_cast<std::size_t>(n));
-  for (AxleResponse& a : r.axles) {
-    for (auto* v :
-         {&a.tyre_force, &a.tyre_deflection, &a.suspension_deflection, &a.suspension_velocity,
-          &a.suspension_force, &a.bump_stop_force, &a.wheel_travel, &a.road_height}) {
-      v->clear();
-      v->reserve(samples);
+  constexpr int kAxleChannels = 8;
+  auto axle_channels = [&](AxleResponse& a) {
+    return std::array<std::vector<double>*, kAxleChannels>{
+        &a.tyre_force,       &a.tyre_deflection, &a.suspension_deflection, &a.suspension_velocity,
+        &a.suspension_force, &a.bump_stop_force, &a.wheel_travel,          &a.road_height};
+  };
+  std::array<double*, 6> body{};
+  for (std::size_t c = 0; c < body.size(); ++c) {
+    body_channels[c]->resize(samples);
+    body[c] = body_channels[c]->data();
+  }
+  std::array<std::array<double*, kAxleChannels>, kMaxAxles> axle{};
+  for (int k = 0; k < n; ++k) {
+    const auto channels = axle_channels(r.axles[static_cast<std::size_t>(k)]);
+    for (int c = 0; c < kAxleChannels; ++c) {
+      channels[c]->resize(samples);
+      axle[k][c] = channels[c]->data();
     }
   }
+  std::size_t written = 0;
+  auto cut_back = [&] {
+    for (std::vector<double>* v : body_channels) v->resize(written);
+    for (AxleResponse& a : r.axles) {
+      for (std::vector<double>* v : axle_channels(a)) v->resize(written);
+    }
+  };
 
-  // The time loop: no allocation (everything reserved above), no virtual calls.
+  // The time loop: no allocation (everything sized above), no virtual calls.
   const double driver_x = vehicle.driver_x_m;
   DynamicState state;  // static equilibrium: all zero
   std::array<double, kMaxDofs> a{};
   std::array<AxleState, kMaxAxles> axle_states{};
   auto record = [&](double t, const DynamicState& at) {
-    r.time.push_back(t);
-    r.driver_acceleration.push_back(a[0] + driver_x * a[1]);
-    r.body_displacement.push_back(at.q[0]);
-    r.body_pitch.push_back(at.q[1]);
-    r.body_acceleration.push_back(a[0]);
-    r.pitch_acceleration.push_back(a[1]);
+    const std::size_t i = written++;
+    body[0][i] = t;
+    body[1][i] = a[0] + driver_x * a[1];
+    body[2][i] = at.q[0];
+    body[3][i] = at.q[1];
+    body[4][i] = a[0];
+    body[5][i] = a[1];
     for (int k = 0; k < n; ++k) {
-      AxleResponse& out = r.axles[static_cast<std::size_t>(k)];
       const AxleState& s = axle_states[static_cast<std::size_t>(k)];
-      out.tyre_force.push_back(s.tyre_force);
-      out.tyre_deflection.push_back(s.tyre_deflection);
-      out.suspension_deflection.push_back(s.compression);
-      out.suspension_velocity.push_back(s.compression_rate);
-      out.suspension_force.push_back(s.suspension_force);
-      out.bump_stop_force.push_back(s.bump_stop_force);
-      out.wheel_travel.push_back(at.q[2 + k]);
-      out.road_height.push_back(s.road_height);
+      double* const* out = axle[k].data();
+      out[0][i] = s.tyre_force;
+      out[1][i] = s.tyre_deflection;
+      out[2][i] = s.compression;
+      out[3][i] = s.compression_rate;
+      out[4][i] = s.suspension_force;
+      out[5][i] = s.bump_stop_force;
+      out[6][i] = at.q[2 + k];
+      out[7][i] = s.road_height;
     }
   };
+  const int dofs = dynamics.dofs();
   for (long i = 0;; ++i) {
     const double t = static_cast<double>(i) * dt;
     const bool output = i % every == 0;
@@ -192,14 +244,24 @@ void SimulateInto(const Vehicle& vehicle, const PreparedRoad& road, double speed
     } else {
       dynamics.Step(t, dt, state, nullptr, nullptr);
     }
-    for (int j = 0; j < dynamics.dofs(); ++j) {
+    // One test for the usual case (NaN fails every comparison); the detailed one names the
+    // failure.
+    bool ok = true;
+    for (int j = 0; j < dofs; ++j) {
+      ok &= std::abs(state.q[j]) <= (j == 1 ? kMaxPitch : kMaxTravel);
+      ok &= std::abs(state.v[j]) <= std::numeric_limits<double>::max();
+    }
+    if (ok) continue;
+    for (int j = 0; j < dofs; ++j) {
       const double q = state.q[j], v = state.v[j];
       if (!std::isfinite(q) || !std::isfinite(v)) {
+        cut_back();
         throw SimulationDiverged("simulation diverged at t = " + std::to_string(t + dt) +
                                  " s: a state is not finite");
       }
       const double bound = j == 1 ? kMaxPitch : kMaxTravel;
       if (std::abs(q) > bound) {
+        cut_back();
         throw SimulationDiverged("simulation diverged at t = " + std::to_string(t + dt) + " s: " +
                                  (j == 0   ? std::string("body bounce")
                                   : j == 1 ? std::string("body pitch")
@@ -208,6 +270,7 @@ void SimulateInto(const Vehicle& vehicle, const PreparedRoad& road, double speed
       }
     }
   }
+  if (written != samples) throw std::logic_error("Simulate: sample count mismatch");
 }
 
 Response Simulate(const Vehicle& vehicle, const RoadProfile& road, double speed_mps,
