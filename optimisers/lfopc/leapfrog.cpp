@@ -99,6 +99,32 @@ void Hold(const HoldRegion& hold, Eigen::VectorXd* x, Eigen::VectorXd* v) {
   }
 }
 
+// Drops the outward velocity of every variable held at the edge of the region. Applied to the
+// new velocity too: an outward component there is never a motion, and left in it would count as
+// kinetic energy in the interference test (step 6), so a held particle would never be damped.
+void DropOutward(const HoldRegion& hold, const Eigen::VectorXd& x, Eigen::VectorXd* v) {
+  if (hold.empty()) return;
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    if (x[i] <= hold.lower[i] && (*v)[i] < 0.0) (*v)[i] = 0.0;
+    if (x[i] >= hold.upper[i] && (*v)[i] > 0.0) (*v)[i] = 0.0;
+  }
+}
+
+// ‖a‖ without the components that push a held variable further out: at the edge of the hold
+// region those are balanced by the hold, not by the potential (a KKT point of the held problem),
+// so the gradient test is on the projected gradient. Without this a phase whose penalty minimum
+// lies beyond the hold never meets ε and runs to max_steps.
+double FreeNorm(const HoldRegion& hold, const Eigen::VectorXd& x, const Eigen::VectorXd& a) {
+  if (hold.empty()) return a.norm();
+  double sum = 0.0;
+  for (Eigen::Index i = 0; i < x.size(); ++i) {
+    if (x[i] <= hold.lower[i] && a[i] < 0.0) continue;
+    if (x[i] >= hold.upper[i] && a[i] > 0.0) continue;
+    sum += a[i] * a[i];
+  }
+  return std::sqrt(sum);
+}
+
 }  // namespace
 
 // The numbered steps follow Snyman (2005), section 6.2 (LFOP1(b)); see ALGORITHMS.md.
@@ -129,7 +155,9 @@ LeapFrogResult MinimiseLeapFrog(const GradientFunction& gradient, const Eigen::V
     result.stop = stop;
     return result;
   };
-  if (a.norm() <= options.gradient_tolerance) return finish(x, a, LeapFrogStop::kGradient);
+  if (FreeNorm(hold, x, a) <= options.gradient_tolerance) {
+    return finish(x, a, LeapFrogStop::kGradient);
+  }
   double dt = options.time_step;
   v = 0.5 * a * dt;
   x_prev = x;
@@ -161,6 +189,7 @@ LeapFrogResult MinimiseLeapFrog(const GradientFunction& gradient, const Eigen::V
     a_new = -a_new;
     ++result.steps;
     v_new = v + a_new * dt;
+    DropOutward(hold, x_new, &v_new);
 
     // Steps 4-6, repeated at the midpoint after an energy interference.
     while (true) {
@@ -174,7 +203,7 @@ LeapFrogResult MinimiseLeapFrog(const GradientFunction& gradient, const Eigen::V
       if (observer && !observer(x_new, step_norm)) {
         return finish(x_new, a_new, LeapFrogStop::kObserver);
       }
-      if (a_new.norm() <= options.gradient_tolerance) {
+      if (FreeNorm(hold, x_new, a_new) <= options.gradient_tolerance) {
         return finish(x_new, a_new, LeapFrogStop::kGradient);
       }
       if (step_norm < options.step_tolerance) return finish(x_new, a_new, LeapFrogStop::kStep);
@@ -212,6 +241,7 @@ LeapFrogResult MinimiseLeapFrog(const GradientFunction& gradient, const Eigen::V
       a_new = -a_new;
       ++result.steps;
       v_new = v + a_new * dt;
+      DropOutward(hold, x_new, &v_new);
     }
   }
 }
