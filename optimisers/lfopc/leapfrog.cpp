@@ -76,6 +76,11 @@ bool LeapFrogOptions::IsValid(std::string* why) const {
 
 bool PenaltyOptions::IsValid(std::string* why) const {
   if (!leap_frog.IsValid(why)) return false;
+  if (!(phase1_step_factor > 0.0 && phase1_step_factor <= 1.0 && phase2_step_factor > 0.0 &&
+        phase2_step_factor <= 1.0)) {
+    if (why) *why = "phase step factors must be in (0, 1]";
+    return false;
+  }
   if (!(mu0 > 0.0 && mu1 >= mu0 && std::isfinite(mu1))) {
     if (why) *why = "need 0 < mu0 <= mu1 < inf";
     return false;
@@ -303,9 +308,13 @@ PenaltyResult MinimisePenalty(const ConstrainedFunction& function, const Eigen::
         return observer(phase, x, step);
       };
     }
+    // Phases 1 and 2 start next to their minimum (README.md): a smaller step limit.
+    LeapFrogOptions lf = options.leap_frog;
+    if (phase == 1) lf.max_step *= options.phase1_step_factor;
+    if (phase == 2) lf.max_step *= options.phase2_step_factor;
     LeapFrogResult r = MinimiseLeapFrog(
         [&penalty](const Eigen::VectorXd& x, Eigen::VectorXd* g) { penalty.Gradient(x, g); }, start,
-        options.leap_frog, hold, step_observer);
+        lf, hold, step_observer);
     result.steps[phase] = r.steps;
     result.last_phase = phase;
     result.stop = r.stop;

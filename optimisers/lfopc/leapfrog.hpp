@@ -95,6 +95,14 @@ struct PenaltyOptions {
   double mu0 = 1e2;  // penalty parameter of phase 0
   double mu1 = 1e4;  // of phases 1 and 2
   Phase2Rule phase2 = Phase2Rule::kWhenActive;
+  // Step limits of phases 1 and 2 as fractions of δ (ours, not published; README.md): phase 1
+  // starts O(λ/μ0) from its minimum on a 100× stiffer penalty, and a full-δ first step there
+  // throws the particle across the design space, after which it crawls back at the stability
+  // limit of the stiff wall (hs010: 20000 steps). Phase 2 corrects only the O(λ/μ1) offset
+  // normal to the active constraints; a large step lets it slide to another point of their
+  // intersection (hs023: from (1, 1) to (0, 0)).
+  double phase1_step_factor = 1e-2;
+  double phase2_step_factor = 1e-3;
   bool IsValid(std::string* why) const;
 };
 

@@ -34,6 +34,10 @@ void AddPenaltyOptions(const std::string& prefix, PenaltyOptions* o, OptionSet* 
                  &lf->halve_on_unstable_reversal);
   table->AddDouble(prefix + "mu0", "penalty parameter of phase 0 (Snyman: 1e2)", &o->mu0);
   table->AddDouble(prefix + "mu1", "penalty parameter of phases 1 and 2 (Snyman: 1e4)", &o->mu1);
+  table->AddDouble(prefix + "phase1_step_factor", "phase-1 step limit / δ (in (0, 1]; ours: 1e-2)",
+                   &o->phase1_step_factor);
+  table->AddDouble(prefix + "phase2_step_factor", "phase-2 step limit / δ (in (0, 1]; ours: 1e-3)",
+                   &o->phase2_step_factor);
   table->Add(
       prefix + "phase2", "when phase 2 runs: never, when_active, when_active_at_least_n",
       [o] { return std::string(ToString(o->phase2)); },

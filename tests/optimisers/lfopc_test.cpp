@@ -158,11 +158,12 @@ TEST_P(LfopcProblems, ReachesThePublishedOptimum) {
               c.problem.c_str(), c.exact ? "exact" : "fd", s.summary.n_evaluations,
               s.summary.n_iterations, s.f, s.relative_error, s.violation,
               s.summary.message.c_str());
-  // Known failures with the published defaults (README.md of the optimiser): reported as
-  // skipped with the measured error; a listed case that starts to pass fails, so the list stays
-  // true.
-  const std::set<std::string> known = {"hs002", "hs010", "hs012_exact", "hs023_exact",
-                                       "hs065", "hs071", "hs100"};
+  // Known failure (README.md of the optimiser), reported as skipped with the measured error; a
+  // listed case that starts to pass fails, so the list stays true. hs002: from the published start
+  // (−2, 1), projected onto x2 >= 1.5, LFOPC lands on the other KKT point (−1.2210, 1.5), f =
+  // 4.9412292 (a KKT point with multiplier 1.8), separated from x* = (1.2244, 1.5) by a ridge
+  // of f = 226 at x1 = 0 on the bound; relative error 4.9.
+  const std::set<std::string> known = {"hs002"};
   const bool ok = s.relative_error <= (c.exact ? 1e-4 : 1e-3) && s.violation <= 1e-4;
   if (known.count(c.problem) || known.count(c.problem + (c.exact ? "_exact" : "_fd"))) {
     ASSERT_FALSE(ok) << "known failure now passes: remove it from the list";
