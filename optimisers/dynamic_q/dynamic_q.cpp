@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <deque>
 
 #include "optimisers/lfopc/lfopc.hpp"
 #include "optimisers/lfopc/scaled_problem.hpp"
@@ -36,6 +37,8 @@ bool DynamicQOptions::IsValid(std::string* why) const {
   if (!(move_limit > 0.0 && std::isfinite(move_limit))) return fail("move_limit must be > 0");
   if (!(free_width_factor > 0.0)) return fail("free_width_factor must be > 0");
   if (!(reduction > 0.0 && reduction < 1.0)) return fail("reduction must be in (0, 1)");
+  if (memory < 1) return fail("memory must be >= 1");
+  if (!(growth >= 1.0 && std::isfinite(growth))) return fail("growth must be >= 1");
   if (!(merit_factor >= 1.0)) return fail("merit_factor must be >= 1");
   if (!(step_tolerance >= 0.0 && f_tolerance_rel >= 0.0)) return fail("tolerances must be >= 0");
   if (max_iterations < 1) return fail("max_iterations must be >= 1");
@@ -50,6 +53,9 @@ DynamicQ::DynamicQ() : table_("dynamic-q") {
                    "box width of an unbounded variable, in units of max(1, |x0_i|) (> 0)",
                    &o.free_width_factor);
   table_.AddDouble("reduction", "ρ factor after a rejected step (in (0, 1))", &o.reduction);
+  table_.AddDouble("growth", "ρ factor after an accepted step on the move limit (>= 1; ours: 2)",
+                   &o.growth);
+  table_.AddInt("memory", "accepted merits a step is compared with (>= 1; 1: monotone)", &o.memory);
   table_.Add(
       "negative_curvature", "negative curvature estimates: keep (logged), zero or abs",
       [&o] { return std::string(ToString(o.negative_curvature)); },
@@ -205,6 +211,10 @@ Optimiser::Outcome DynamicQ::DoMinimise(Harness& harness, std::uint64_t /*seed*/
   const long max_iterations = harness.stopping().max_iterations > 0
                                   ? std::min(o.max_iterations, harness.stopping().max_iterations)
                                   : o.max_iterations;
+  // The non-monotone rule only without general constraints (with them it let hs023 wander off to
+  // another local minimum); bounds are exact in the subproblem.
+  const int memory = n_true_g == 0 && n_h == 0 ? o.memory : 1;
+  std::deque<double> recent;  // merits of the accepted iterates before the current one
   for (long iteration = 0; iteration < max_iterations; ++iteration) {
     lfopc::PenaltyOptions sub = o.subproblem;
     sub.leap_frog.max_step = o.subproblem.leap_frog.max_step * rho;
@@ -222,7 +232,9 @@ Optimiser::Outcome DynamicQ::DoMinimise(Harness& harness, std::uint64_t /*seed*/
     problem.Evaluate(z_trial, &trial);
     const double trial_violation = problem.last().constraint_violation;
     const double step = dz.norm();
-    const bool accepted = merit(trial) <= merit(current);
+    double reference = merit(current);
+    for (double m : recent) reference = std::max(reference, m);
+    const bool accepted = merit(trial) <= reference;
 
     IterationRecord record;
     record.iteration = harness.iteration();
@@ -233,11 +245,14 @@ Optimiser::Outcome DynamicQ::DoMinimise(Harness& harness, std::uint64_t /*seed*/
       const double f_change = std::abs(trial.f - current.f) / std::max(1.0, std::abs(current.f));
       // The curvatures at the new iterate, from the previous one (Snyman & Hay 2002).
       negative = UpdateCurvatures(trial, current, -dz, n_true_g, o, &curvature);
+      recent.push_back(merit(current));
+      while (static_cast<int>(recent.size()) > memory - 1) recent.pop_front();
       std::swap(current, trial);
       z = z_trial;
       current_violation = trial_violation;
       record.note += ", accepted";
       converged = step <= o.step_tolerance && f_change <= o.f_tolerance_rel;
+      if (step >= 0.99 * rho) rho *= o.growth;
     } else {
       record.note += ", rejected";
       if (o.curvature_from_rejected) {

@@ -23,6 +23,15 @@ struct DynamicQOptions {
   double move_limit = 0.1;
   double free_width_factor = 10.0;
   double reduction = 0.5;  // ρ ← reduction * ρ when a step makes the merit function worse
+  // ρ ← growth * ρ after an accepted step that used the whole move limit (ours, not published:
+  // a trust-region rule; with reduction only, ρ ratchets down in a curved valley and the
+  // spherical model crawls along it, README.md). 1: the published rule.
+  double growth = 2.0;
+  // A step is accepted when its merit is not above the largest of the last `memory` accepted
+  // merits (ours, not published: the non-monotone rule of Grippo, Lampariello and Lucidi 1986 as
+  // Raydan 1997 uses it for Barzilai-Borwein steps, which the spherical model's steps are on an
+  // unconstrained problem). Used only without general constraints; 1: the monotone rule.
+  int memory = 10;
   NegativeCurvature negative_curvature = NegativeCurvature::kKeep;
   bool diagonal = false;  // one curvature per variable (Groenwold, Etman, Snyman, Rooda 2007)
   bool curvature_from_rejected = true;  // a rejected trial point updates the curvatures at x^k
