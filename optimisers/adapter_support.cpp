@@ -70,11 +70,4 @@ const PointGradients& PointCache::Gradients(const double* x) {
   return gradients_;
 }
 
-Termination StopReason(const Harness& harness) {
-  const StoppingCriteria& s = harness.stopping();
-  if (s.max_evaluations > 0 && harness.evaluations_left() <= 0) return Termination::kMaxEvaluations;
-  if (s.max_time_s > 0.0 && harness.elapsed_s() >= s.max_time_s) return Termination::kMaxTime;
-  return Termination::kFTargetReached;
-}
-
 }  // namespace vsopt::optimisers::adapters

@@ -59,9 +59,6 @@ class BudgetModeScope {
   BudgetMode previous_;
 };
 
-// Why the harness says stop (for optimisers stopped at an iteration boundary).
-Termination StopReason(const Harness& harness);
-
 // The first exception thrown inside a C library's callback, kept until the library returns.
 class CallbackError {
  public:

@@ -157,17 +157,21 @@ double Harness::elapsed_s() const {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
 }
 
-bool Harness::ShouldStop() const {
+Termination Harness::StopReason() const {
   const StoppingCriteria& s = options_.stopping;
-  if (s.max_evaluations > 0 && n_evaluations_ >= s.max_evaluations) return true;
+  if (s.max_evaluations > 0 && n_evaluations_ >= s.max_evaluations) {
+    return Termination::kMaxEvaluations;
+  }
   if (s.max_time_s > 0.0 && std::isfinite(s.max_time_s) && elapsed_s() >= s.max_time_s) {
-    return true;
+    return Termination::kMaxTime;
   }
   if (has_best()) {
     const HistoryRow& b = best();
-    if (b.constraint_violation <= options_.feasibility_tolerance && b.f <= s.f_target) return true;
+    if (b.constraint_violation <= options_.feasibility_tolerance && b.f <= s.f_target) {
+      return Termination::kFTargetReached;
+    }
   }
-  return false;
+  return Termination::kNotRun;
 }
 
 void Harness::EndIteration(IterationRecord record) {

@@ -139,8 +139,11 @@ class Harness {
   void set_budget_mode(BudgetMode mode) { budget_mode_ = mode; }
   BudgetMode budget_mode() const { return budget_mode_; }
   long evaluations_left() const;  // LONG_MAX without a budget
-  // True when the budget, the time limit or the f target says stop (for kIterationBoundary).
-  bool ShouldStop() const;
+  // Why the run should stop now: kMaxEvaluations (the budget is used up), kMaxTime, or
+  // kFTargetReached (a feasible point with f <= f_target); kNotRun while it may go on. Optimisers
+  // that poll it at their iteration boundaries report this reason.
+  Termination StopReason() const;
+  bool ShouldStop() const { return StopReason() != Termination::kNotRun; }
   void EndIteration(IterationRecord record);  // increments the iteration counter
   long iteration() const { return iteration_; }
 

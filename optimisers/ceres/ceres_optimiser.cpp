@@ -308,7 +308,7 @@ Optimiser::Outcome CeresOptimiser::DoMinimise(Harness& problem, std::uint64_t) {
               message};
     case ceres::USER_SUCCESS:
       if (callback.stopped_by_harness()) {
-        return {adapters::StopReason(problem), message + " (harness: stop at iteration boundary)"};
+        return {problem.StopReason(), message + " (harness: stop at iteration boundary)"};
       }
       return {Termination::kConverged, message};
     default:

@@ -280,11 +280,7 @@ Optimiser::Outcome DynamicQ::DoMinimise(Harness& harness, std::uint64_t /*seed*/
                                             std::to_string(iteration + 1) + " iterations"};
     }
     if (harness.ShouldStop()) {
-      return {
-          harness.stopping().max_time_s > 0 && harness.elapsed_s() >= harness.stopping().max_time_s
-              ? Termination::kMaxTime
-              : Termination::kFTargetReached,
-          "stopped by the harness"};
+      return {harness.StopReason(), "stopped by the harness"};
     }
   }
   return {Termination::kMaxIterations, std::to_string(max_iterations) + " iterations"};

@@ -376,7 +376,7 @@ Optimiser::Outcome IpoptOptimiser::DoMinimise(Harness& problem, std::uint64_t) {
       return {Termination::kXTolerance, message};
     case Ipopt::User_Requested_Stop:
       if (tnlp->stopped_by_harness()) {
-        return {adapters::StopReason(problem), message + " (harness: stop at iteration boundary)"};
+        return {problem.StopReason(), message + " (harness: stop at iteration boundary)"};
       }
       return {Termination::kFailure, message};
     case Ipopt::Maximum_Iterations_Exceeded:

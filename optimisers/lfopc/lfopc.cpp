@@ -107,11 +107,7 @@ Optimiser::Outcome Lfopc::DoMinimise(Harness& harness, std::uint64_t /*seed*/) {
                         std::string(ToString(r.stop));
   if (iteration_limit) return {Termination::kMaxIterations, message};
   if (harness_stop) {
-    return {
-        harness.elapsed_s() >= harness.stopping().max_time_s && harness.stopping().max_time_s > 0
-            ? Termination::kMaxTime
-            : Termination::kFTargetReached,
-        message};
+    return {harness.StopReason(), message};
   }
   switch (r.stop) {
     case LeapFrogStop::kGradient:

@@ -110,6 +110,7 @@ TEST(Harness, StrictBudgetIsNeverExceeded) {
   EXPECT_EQ(h.evaluations_left(), 0);
   EXPECT_EQ(h.budget_overshoot(), 0);
   EXPECT_TRUE(h.ShouldStop());
+  EXPECT_EQ(h.StopReason(), Termination::kMaxEvaluations);
   // A cached point is still available: it costs nothing.
   EXPECT_NO_THROW(h.Evaluate(X({0.1, 0.0, 0.0})));
   EXPECT_EQ(obj.count(), 4);
@@ -137,6 +138,7 @@ TEST(Harness, StrictTimeLimitThrowsTimeLimitReached) {
   EXPECT_THROW(h.Evaluate(X({0.0, 0.0, 0.0})), TimeLimitReached);
   EXPECT_EQ(obj.count(), 0);
   EXPECT_TRUE(h.ShouldStop());
+  EXPECT_EQ(h.StopReason(), Termination::kMaxTime);
 }
 
 TEST(Harness, FTargetStops) {
@@ -147,8 +149,10 @@ TEST(Harness, FTargetStops) {
   Harness h(obj, o);
   h.Evaluate(X({1.0, 0.0, 0.0}));
   EXPECT_FALSE(h.ShouldStop());
+  EXPECT_EQ(h.StopReason(), Termination::kNotRun);
   h.Evaluate(x);
   EXPECT_TRUE(h.ShouldStop());
+  EXPECT_EQ(h.StopReason(), Termination::kFTargetReached);
 }
 
 TEST(Harness, BestPointRule) {

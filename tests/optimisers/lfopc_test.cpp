@@ -182,6 +182,25 @@ std::vector<Case> AllCases() {
   return cases;
 }
 
+// A run stopped by the budget says so (it once reported the f target, whatever stopped it).
+class StoppedByTheBudget : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(StoppedByTheBudget, ReportsMaxEvaluations) {
+  const auto problem = problems::MakeProblem("rosenbrock10");
+  HarnessOptions options;
+  options.stopping.max_evaluations = 15;
+  Harness harness(*problem, options);
+  const Summary s = MakeOptimiser(GetParam())->Minimise(harness, 0);
+  EXPECT_EQ(s.termination, Termination::kMaxEvaluations) << s.BriefReport();
+  EXPECT_LE(s.n_evaluations, 15);
+}
+
+INSTANTIATE_TEST_SUITE_P(Both, StoppedByTheBudget, ::testing::Values("lfopc", "dynamic-q"),
+                         [](const ::testing::TestParamInfo<std::string>& p) {
+                           return p.param == "lfopc" ? std::string("lfopc")
+                                                     : std::string("dynamic_q");
+                         });
+
 INSTANTIATE_TEST_SUITE_P(Table, LfopcProblems, ::testing::ValuesIn(AllCases()),
                          [](const ::testing::TestParamInfo<Case>& p) {
                            return p.param.problem + (p.param.exact ? "_exact" : "_fd");
