@@ -82,6 +82,10 @@ int Run(int argc, char** argv) {
   AddSimulate(app, status);
   AddEvaluate(app, status);
   AddOptimise(app, status);
+  AddSuite(app, status);
+  AddMerge(app, status);
+  AddCompare(app, status);
+  AddReport(app, status);
   AddList(app, status);
 
   try {

@@ -7,7 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "optimisers/harness.hpp"
 #include "optimisers/objective.hpp"
+#include "optimisers/optimiser.hpp"
 #include "results/metadata.hpp"
 
 namespace vsopt::cli {
@@ -16,6 +18,17 @@ void AddSimulate(CLI::App& app, int& status);
 void AddList(CLI::App& app, int& status);
 void AddEvaluate(CLI::App& app, int& status);
 void AddOptimise(CLI::App& app, int& status);
+void AddSuite(CLI::App& app, int& status);
+void AddMerge(CLI::App& app, int& status);
+void AddCompare(CLI::App& app, int& status);
+void AddReport(CLI::App& app, int& status);
+
+// The settings of `optimise --set` (optimise_command.cpp): "<family>.KEY=VALUE" to the optimiser,
+// "harness.KEY=VALUE" and "stop.KEY=VALUE" to the harness options; std::invalid_argument (or
+// the optimiser's OptionError) for a bad one. Family("nlopt:LN_BOBYQA") is "nlopt".
+std::string Family(const std::string& optimiser);
+void ApplySetting(const std::string& setting, const std::string& family,
+                  optimisers::Optimiser& optimiser, optimisers::HarnessOptions& harness);
 
 // "damper_bump, damper_rebound"
 std::string VariableList(const std::vector<optimisers::Variable>& variables);

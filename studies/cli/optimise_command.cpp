@@ -35,6 +35,7 @@ struct OptimiseArgs {
   std::string out;
   bool json = false;
   bool quiet = false;
+  bool record_refusal = false;  // a refused run is a result (suites): write it, exit 0
 };
 
 // Budgets when --budget is not given: a study evaluation is a simulation (tens of ms), a problem
@@ -148,6 +149,8 @@ const optimisers::OptionTable<optimisers::StoppingCriteria>& StoppingTable() {
   return table;
 }
 
+}  // namespace
+
 // "nlopt:LN_BOBYQA" -> "nlopt", "ceres:lm" -> "ceres", "dynamic-q" -> "dynamic-q".
 std::string Family(const std::string& optimiser) {
   return optimiser.substr(0, optimiser.find(':'));
@@ -176,6 +179,8 @@ void ApplySetting(const std::string& setting, const std::string& family,
                                 "') nor 'harness' or 'stop'");
   }
 }
+
+namespace {
 
 nlohmann::ordered_json SummaryJson(const optimisers::Summary& s, const std::string& source_key,
                                    const std::string& source, long budget,
@@ -236,7 +241,7 @@ int RunOptimise(const OptimiseArgs& args) {
   const bool progress = !args.quiet && !args.json && !args.study.empty();
   const ProgressObjective observed(*objective, budget, progress);
   optimisers::Harness harness(observed, harness_options);
-  if (const auto refusal = optimiser->Refusal(harness)) {
+  if (const auto refusal = optimiser->Refusal(harness); refusal && !args.record_refusal) {
     std::cerr << "vsopt: " << args.optimiser << " refuses " << source << ": " << *refusal << '\n';
     return 2;
   }
@@ -314,6 +319,9 @@ void AddOptimise(CLI::App& app, int& status) {
   sub->add_option("--out", args->out, "write the run (summary and full history) to this HDF5 file");
   sub->add_flag("--json", args->json, "print one JSON object with the summary");
   sub->add_flag("--quiet", args->quiet, "no progress lines on stderr");
+  sub->add_flag("--record-refusal", args->record_refusal,
+                "when the optimiser refuses the problem, write the refused run (status refused, "
+                "the reason as its message) and exit 0 instead of 2 (used by `vsopt suite`)");
   sub->callback([args, &status] { status = RunOptimise(*args); });
 }
 

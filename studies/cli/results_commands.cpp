@@ -1,0 +1,137 @@
+// vsopt merge, compare and report: the run files of suites (INTERFACE §1, §6, §7).
+#include <unistd.h>
+
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "results/compare.hpp"
+#include "results/run_file.hpp"
+#include "studies/cli/commands.hpp"
+
+namespace vsopt::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+// The run files of each argument (a file, or every *.h5 below a folder), in argument order.
+std::vector<fs::path> RunFiles(const std::vector<std::string>& arguments, const std::string& what,
+                               const fs::path& exclude = {}) {
+  std::vector<fs::path> files;
+  for (const std::string& a : arguments) {
+    if (!fs::exists(a)) throw std::invalid_argument(what + ": no file or folder '" + a + "'");
+    for (const fs::path& f : results::RunFilesIn(a)) {
+      std::error_code ec;
+      if (!exclude.empty() && fs::equivalent(f, exclude, ec)) continue;
+      files.push_back(f);
+    }
+  }
+  if (files.empty()) throw std::invalid_argument(what + ": no *.h5 run files found");
+  return files;
+}
+
+std::vector<results::RunRecord> ReadAll(const std::string& argument) {
+  std::vector<results::RunRecord> runs;
+  for (const fs::path& f : RunFiles({argument}, "compare")) {
+    auto more = results::ReadRuns(f, false);
+    runs.insert(runs.end(), std::make_move_iterator(more.begin()),
+                std::make_move_iterator(more.end()));
+  }
+  return runs;
+}
+
+}  // namespace
+
+void AddMerge(CLI::App& app, int& status) {
+  struct Args {
+    std::vector<std::string> inputs;
+    std::string out;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand(
+      "merge", "Merge run files (e.g. the folder of a suite) into one file of the §6 layout.");
+  sub->add_option("inputs", args->inputs, "run files or folders (every *.h5 below them)")
+      ->required();
+  sub->add_option("--out", args->out, "the merged file (HDF5)")->required();
+  sub->callback([args, &status] {
+    const std::vector<fs::path> files = RunFiles(args->inputs, "merge", args->out);
+    results::MergeRunFiles(files, args->out);
+    std::cerr << "merged " << files.size() << " file" << (files.size() == 1 ? "" : "s") << " into "
+              << args->out << '\n';
+    status = 0;
+  });
+}
+
+void AddCompare(CLI::App& app, int& status) {
+  struct Args {
+    std::string baseline, candidate;
+    results::CompareTolerances tolerances;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand(
+      "compare",
+      "Compare a candidate's runs with a baseline's, run by run id (the CI gate): prints a\n"
+      "markdown table; exit status 0 when there is no regression, 1 otherwise.");
+  sub->add_option("baseline", args->baseline, "run file or folder of the baseline")->required();
+  sub->add_option("candidate", args->candidate, "run file or folder of the candidate")->required();
+  sub->add_option("--f-relative", args->tolerances.f_relative,
+                  "f_best may exceed the baseline's by f_relative * |f_base| + f_absolute")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_option("--f-absolute", args->tolerances.f_absolute, "see --f-relative")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_option("--evaluations-factor", args->tolerances.evaluations_factor,
+                  "n_evaluations may be at most this times the baseline's")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--feasibility-tolerance", args->tolerances.feasibility_tolerance,
+                  "largest constraint violation of the best point counted as feasible")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->callback([args, &status] {
+    const results::Comparison c =
+        results::CompareRuns(ReadAll(args->baseline), ReadAll(args->candidate), args->tolerances);
+    std::cout << c.Table();
+    status = c.passed ? 0 : 1;
+  });
+}
+
+void AddReport(CLI::App& app, int& status) {
+  auto path = std::make_shared<std::string>();
+  CLI::App* sub =
+      app.add_subcommand("report",
+                         "Markdown tables of the runs of a file or of a suite's folder: one table "
+                         "per study, a row per run sorted by f_best.");
+  sub->add_option("file", *path, "run file, or folder of run files")->required();
+  sub->callback([path, &status] {
+    if (!fs::exists(*path))
+      throw std::invalid_argument("report: no file or folder '" + *path + "'");
+    if (!fs::is_directory(*path)) {
+      std::cout << results::ReportRuns(*path);
+      status = 0;
+      return;
+    }
+    // A folder: its files merged into a temporary file named after the folder.
+    const fs::path dir = fs::absolute(*path).lexically_normal();
+    const std::string name = (dir.has_filename() ? dir : dir.parent_path()).filename().string();
+    const fs::path tmp = fs::temp_directory_path() / ("vsopt_report_" + std::to_string(::getpid()));
+    fs::create_directories(tmp);
+    const fs::path merged = tmp / (name + ".h5");
+    try {
+      results::MergeRunFiles(RunFiles({*path}, "report"), merged);
+      std::cout << results::ReportRuns(merged);
+    } catch (...) {
+      fs::remove_all(tmp);
+      throw;
+    }
+    fs::remove_all(tmp);
+    status = 0;
+  });
+}
+
+}  // namespace vsopt::cli

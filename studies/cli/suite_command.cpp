@@ -1,0 +1,250 @@
+// vsopt suite: every task of a benchmark suite (INTERFACE §1, §7), each in its own
+// `vsopt optimise` process (ARCHITECTURE.md: Ipopt's MUMPS is not thread-safe, and a crash stays
+// in its task), J at a time. A task whose result file exists is done, so a rerun on the same
+// folder runs only what is missing; --shard I/N runs every N-th task for job arrays.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <system_error>
+#include <vector>
+
+#include "model/input_error.hpp"
+#include "optimisers/harness.hpp"
+#include "optimisers/registry.hpp"
+#include "studies/cli/commands.hpp"
+#include "studies/suite.hpp"
+
+extern char** environ;
+
+namespace vsopt::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+struct SuiteArgs {
+  std::string suite;
+  std::string out;
+  int jobs = 1;
+  std::string shard = "1/1";
+};
+
+struct Running {
+  studies::SuiteTask task;
+  fs::path result, stdout_log, stderr_log;
+  Clock::time_point start;
+};
+
+std::string ReadText(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Starts `exe optimise ...` with stdout and stderr to the task's log files.
+pid_t Spawn(const fs::path& exe, const std::vector<std::string>& arguments, const Running& r) {
+  std::vector<std::string> argv_text{exe.string()};
+  argv_text.insert(argv_text.end(), arguments.begin(), arguments.end());
+  std::vector<char*> argv;
+  for (std::string& a : argv_text) argv.push_back(a.data());
+  argv.push_back(nullptr);
+
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, r.stdout_log.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, r.stderr_log.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t pid = 0;
+  const int error = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (error != 0) {
+    throw std::system_error(error, std::generic_category(), "suite: cannot start " + exe.string());
+  }
+  return pid;
+}
+
+// Why a process ended, for people: "" when it exited 0.
+std::string ExitText(int wait_status) {
+  if (WIFEXITED(wait_status)) {
+    const int code = WEXITSTATUS(wait_status);
+    return code == 0 ? "" : "exit status " + std::to_string(code);
+  }
+  if (WIFSIGNALED(wait_status)) {
+    const int signal = WTERMSIG(wait_status);
+    return "killed by signal " + std::to_string(signal) + " (" + strsignal(signal) + ")";
+  }
+  return "ended abnormally";
+}
+
+int RunSuite(const SuiteArgs& args) {
+  const studies::Suite suite = studies::LoadSuite(args.suite);
+  // The harness./stop. values (and the rest once more) exactly as `optimise --set` takes them,
+  // so that a bad setting stops the suite before any task rather than failing every task.
+  for (const studies::SuiteTask& task : suite.tasks) {
+    auto optimiser = optimisers::MakeOptimiser(task.optimiser);
+    optimisers::HarnessOptions harness;
+    for (const std::string& setting : task.settings) {
+      try {
+        ApplySetting(setting, Family(task.optimiser), *optimiser, harness);
+      } catch (const std::exception& e) {
+        throw InputError(args.suite, "settings", e.what());
+      }
+    }
+  }
+  const studies::Shard shard = studies::ParseShard(args.shard);
+  if (args.jobs < 1) throw std::invalid_argument("suite: --jobs must be at least 1");
+  const std::vector<studies::SuiteTask> tasks = studies::TasksOfShard(suite.tasks, shard);
+
+  const fs::path out = fs::absolute(args.out);
+  const fs::path logs = out / ".logs";
+  fs::create_directories(logs);
+  // The running binary itself, so that every task runs the same build as the suite.
+  const fs::path exe = fs::read_symlink("/proc/self/exe");
+
+  std::vector<studies::SuiteTask> pending;
+  for (const studies::SuiteTask& task : tasks) {
+    if (!fs::exists(out / (task.run_id + ".h5"))) pending.push_back(task);
+  }
+  // J processes share the cores: one thread each for finite-difference probes unless the suite
+  // says otherwise (the results do not depend on the thread count).
+  bool threads_given = false;
+  for (const std::string& s : suite.settings) threads_given |= s.rfind("harness.threads=", 0) == 0;
+
+  std::size_t id_width = 0;
+  for (const auto& task : pending) id_width = std::max(id_width, task.run_id.size());
+  std::cerr << "suite " << suite.name << ": " << tasks.size() << " tasks"
+            << (shard.count > 1
+                    ? " in shard " + args.shard + " of " + std::to_string(suite.tasks.size())
+                    : "")
+            << ", " << tasks.size() - pending.size() << " already done, running " << pending.size()
+            << " with " << args.jobs << " job" << (args.jobs > 1 ? "s" : "") << " into "
+            << out.string() << '\n';
+
+  const auto t0 = Clock::now();
+  std::map<pid_t, Running> running;
+  std::size_t next = 0, finished = 0, refused = 0, failed = 0;
+  std::map<std::string, int> statuses;
+  while (next < pending.size() || !running.empty()) {
+    while (running.size() < static_cast<std::size_t>(args.jobs) && next < pending.size()) {
+      Running r;
+      r.task = pending[next++];
+      r.result = out / (r.task.run_id + ".h5");
+      r.stdout_log = logs / (r.task.run_id + ".json");
+      r.stderr_log = logs / (r.task.run_id + ".stderr");
+      // A temporary left by a killed run of this task (results/hdf5.cpp: "<file>.tmp<pid>").
+      const std::string stale = r.result.filename().string() + ".tmp";
+      for (const auto& entry : fs::directory_iterator(out)) {
+        if (entry.path().filename().string().rfind(stale, 0) == 0) fs::remove(entry.path());
+      }
+      if (args.jobs > 1 && !threads_given) r.task.settings.push_back("harness.threads=1");
+      r.start = Clock::now();
+      const pid_t pid = Spawn(exe, r.task.OptimiseArguments(r.result), r);
+      running.emplace(pid, std::move(r));
+    }
+    int wait_status = 0;
+    const pid_t pid = ::waitpid(-1, &wait_status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) continue;
+      throw std::system_error(errno, std::generic_category(), "suite: waitpid");
+    }
+    const auto it = running.find(pid);
+    if (it == running.end()) continue;  // not one of ours
+    const Running r = std::move(it->second);
+    running.erase(it);
+    ++finished;
+    const double seconds = std::chrono::duration<double>(Clock::now() - r.start).count();
+    const std::string why = ExitText(wait_status);
+    std::string line = "[" + std::to_string(finished) + "/" + std::to_string(pending.size()) +
+                       "] " + r.task.run_id + std::string(id_width - r.task.run_id.size(), ' ');
+
+    // A task is done when its result file exists: its status is data (a run that ended in
+    // failure, exit status 1, is recorded like any other). Anything else is a failed task.
+    nlohmann::json j;
+    bool parsed = false;
+    if (fs::exists(r.result)) {
+      try {
+        j = nlohmann::json::parse(ReadText(r.stdout_log));
+        parsed = j.is_object();
+      } catch (const nlohmann::json::exception&) {
+      }
+    }
+    if (parsed) {
+      const std::string status = j.value("status", "?");
+      ++statuses[status];
+      line += "  " + status;
+      if (status == "refused") {
+        ++refused;
+        line += ": " + j.value("message", std::string());
+      } else {
+        const auto& f = j["f_best"];
+        line += "  f_best " + (f.is_number() ? FormatNumber(f.get<double>()) : std::string("nan")) +
+                "  evaluations " + std::to_string(j.value("n_evaluations", -1L));
+      }
+      line += "  " + FormatNumber(seconds) + " s";
+      std::cerr << line << '\n';
+      fs::remove(r.stdout_log);
+      fs::remove(r.stderr_log);
+    } else {
+      ++failed;
+      line += "  FAILED (" + (why.empty() ? std::string("no result file written") : why) +
+              ") after " + FormatNumber(seconds) + " s; its output: " + r.stderr_log.string();
+      std::cerr << line << '\n';
+      std::istringstream err(ReadText(r.stderr_log));
+      for (std::string text; std::getline(err, text);) std::cerr << "    | " << text << '\n';
+    }
+  }
+
+  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+  std::string counts;
+  for (const auto& [status, n] : statuses) {
+    counts += (counts.empty() ? "" : ", ") + std::to_string(n) + " " + status;
+  }
+  std::cerr << "suite " << suite.name << ": " << finished - failed << " of " << pending.size()
+            << " tasks recorded" << (counts.empty() ? "" : " (" + counts + ")") << ", " << failed
+            << " failed, " << tasks.size() - pending.size() << " skipped (already done), "
+            << FormatNumber(wall) << " s\n";
+  std::error_code ignored;
+  fs::remove(logs, ignored);  // only when empty: the logs of failed tasks stay
+  return failed > 0 ? 1 : 0;
+}
+
+}  // namespace
+
+void AddSuite(CLI::App& app, int& status) {
+  auto args = std::make_shared<SuiteArgs>();
+  CLI::App* sub = app.add_subcommand(
+      "suite",
+      "Run a benchmark suite (INTERFACE §7): every study x optimiser x seed task, each in its own\n"
+      "`vsopt optimise` process writing DIR/<run_id>.h5. Rerunning on the same DIR runs only the\n"
+      "tasks without a result file. Pairs an optimiser cannot take are recorded as refused.\n"
+      "Exit status 1 when a task failed (crashed or wrote no result), 2 for a bad suite file.");
+  sub->add_option("--suite", args->suite, "suite file (TOML), e.g. bench/suites/ci.toml")
+      ->required();
+  sub->add_option("--out", args->out, "folder of the result files (created)")->required();
+  sub->add_option("--jobs,-j", args->jobs, "tasks run at once")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  sub->add_option("--shard", args->shard,
+                  "I/N: only every N-th task of the sorted list, from the I-th (1-based), e.g. "
+                  "$SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT")
+      ->capture_default_str();
+  sub->callback([args, &status] { status = RunSuite(*args); });
+}
+
+}  // namespace vsopt::cli

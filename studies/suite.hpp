@@ -1,0 +1,73 @@
+#pragma once
+// A benchmark suite file (INTERFACE §7) and its task list: study x optimiser x seed, one
+// `vsopt optimise` process per task (ARCHITECTURE.md: Ipopt's MUMPS is not thread-safe and a
+// crash stays in its task), each writing <out>/<run_id>.h5.
+//
+//   name = "ci"
+//   budget = 200                  # evaluations per run (integer >= 1)
+//   seeds = [1, 2, 3]             # optional, default [1]; stochastic optimisers run once per
+//                                 # seed, deterministic ones once with the first seed
+//   studies = ["../../studies/thesis/damper_ditch_bump.toml", "problem:hs071"]
+//                                 # study files relative to the suite file, or built-in problems
+//   optimisers = ["lfopc", "nlopt:LN_BOBYQA", "ipopt"]
+//   settings = ["lfopc.delta=0.5", "harness.threads=1"]
+//                                 # optional: "<family>.KEY=VALUE" go to the optimisers of that
+//                                 # family (lfopc, dynamic-q, nlopt, ipopt, ceres), "harness." and
+//                                 # "stop." ones to every task
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "model/input_error.hpp"
+
+namespace vsopt::studies {
+
+struct SuiteTask {
+  std::string run_id;                // results::MakeRunId(study, "", optimiser, seed)
+  std::string study;                 // the study's name, or "problem:<name>"
+  std::filesystem::path study_file;  // absolute; empty for a built-in problem
+  std::string problem;               // the built-in problem; empty for a study
+  std::string optimiser;
+  std::uint64_t seed = 1;
+  long budget = 0;
+  std::vector<std::string> settings;  // the suite's settings that apply to this optimiser
+
+  // The arguments of `vsopt optimise` (without the program name) that run this task and write
+  // its run, refused or not, to `out`.
+  std::vector<std::string> OptimiseArguments(const std::filesystem::path& out) const;
+};
+
+struct Suite {
+  std::filesystem::path file;
+  std::string name;
+  long budget = 0;
+  std::vector<std::uint64_t> seeds;
+  std::vector<std::string> studies;  // as written
+  std::vector<std::string> optimisers;
+  std::vector<std::string> settings;
+  std::vector<SuiteTask> tasks;  // sorted by run id
+};
+
+// Reads and checks a suite file and every study file it names (LoadStudy), before any task runs.
+// Throws InputError (file, key, reason) for a missing, mistyped or unknown key, a budget < 1, a
+// seed outside [0, 2^63), an empty or duplicate list entry, an unknown problem or optimiser, a
+// setting not of the form PREFIX.KEY=VALUE or whose prefix is neither harness, stop nor the
+// family of a listed optimiser, an optimiser option the optimiser refuses, and two tasks with
+// one run id (two study files with one name); a bad study file throws its own InputError.
+Suite LoadSuite(const std::filesystem::path& file);
+// The same from TOML text; `file` is used in messages and study paths start at base_dir.
+Suite ParseSuite(std::string_view toml_text, const std::filesystem::path& file,
+                 const std::filesystem::path& base_dir);
+
+// "I/N" (1 <= I <= N): the tasks whose 0-based index in the sorted list is I-1 modulo N, so that
+// N processes (a Slurm job array, GNU parallel) given 1/N ... N/N cover every task exactly once.
+struct Shard {
+  int index = 1;  // 1-based
+  int count = 1;
+};
+Shard ParseShard(std::string_view text);  // std::invalid_argument for a bad text
+std::vector<SuiteTask> TasksOfShard(const std::vector<SuiteTask>& tasks, Shard shard);
+
+}  // namespace vsopt::studies
