@@ -94,17 +94,18 @@ std::string ExitText(int wait_status) {
 
 int RunSuite(const SuiteArgs& args) {
   const studies::Suite suite = studies::LoadSuite(args.suite);
-  // The harness./stop. values (and the rest once more) exactly as `optimise --set` takes them,
-  // so that a bad setting stops the suite before any task rather than failing every task.
-  for (const studies::SuiteTask& task : suite.tasks) {
-    auto optimiser = optimisers::MakeOptimiser(task.optimiser);
+  // The harness./stop. values exactly as `optimise --set` takes them (LoadSuite checked the
+  // optimisers' own), so that a bad one stops the suite before any task rather than failing each.
+  for (std::size_t i = 0; i < suite.settings.size(); ++i) {
+    const std::string& setting = suite.settings[i];
+    const std::string prefix = setting.substr(0, setting.find('.'));
+    if (prefix != "harness" && prefix != "stop") continue;
+    auto optimiser = optimisers::MakeOptimiser(suite.optimisers.front());
     optimisers::HarnessOptions harness;
-    for (const std::string& setting : task.settings) {
-      try {
-        ApplySetting(setting, Family(task.optimiser), *optimiser, harness);
-      } catch (const std::exception& e) {
-        throw InputError(args.suite, "settings", e.what());
-      }
+    try {
+      ApplySetting(setting, Family(suite.optimisers.front()), *optimiser, harness);
+    } catch (const std::exception& e) {
+      throw InputError(args.suite, "settings[" + std::to_string(i) + "]", e.what());
     }
   }
   const studies::Shard shard = studies::ParseShard(args.shard);

@@ -1,0 +1,381 @@
+// The benchmark-suite commands end to end (INTERFACE §1, §7): `vsopt suite` (task list, one
+// process per task, resume, shards, refusals), `merge`, `compare` and `report`; and the task plan
+// of studies/suite.hpp.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+#include <algorithm>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "model/input_error.hpp"
+#include "results/compare.hpp"
+#include "results/run_file.hpp"
+#include "studies/suite.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status = -1;
+  std::string out;
+  std::string err;
+};
+
+// Runs vsopt with the arguments (a shell word list) from the source tree, capturing both streams.
+Result Vsopt(const std::string& arguments) {
+  const fs::path err_file =
+      fs::temp_directory_path() / ("vsopt_suite_err_" + std::to_string(::getpid()));
+  const std::string command = std::string("cd '") + VSOPT_SOURCE_DIR + "' && '" + VSOPT_BINARY +
+                              "' " + arguments + " 2>'" + err_file.string() + "'";
+  Result r;
+  FILE* pipe = ::popen(command.c_str(), "r");
+  if (pipe == nullptr) return r;
+  std::array<char, 4096> buffer{};
+  while (const std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe))
+    r.out.append(buffer.data(), n);
+  const int raw = ::pclose(pipe);
+  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
+  std::ifstream err(err_file);
+  r.err.assign(std::istreambuf_iterator<char>(err), {});
+  fs::remove(err_file);
+  return r;
+}
+
+fs::path TempDir() {
+  const fs::path dir =
+      fs::temp_directory_path() / ("vsopt_suite_" + std::to_string(::getpid()) + "_" +
+                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  return dir;
+}
+
+void Write(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
+
+// The rows of the markdown tables that are runs (not headers or rules).
+std::size_t TableRows(const std::string& markdown) {
+  std::size_t n = 0;
+  std::istringstream in(markdown);
+  for (std::string line; std::getline(in, line);) {
+    n += line.rfind("| ", 0) == 0 && line.rfind("| optimiser |", 0) != 0;
+  }
+  return n;
+}
+
+std::string Quoted(const fs::path& p) { return "'" + p.string() + "'"; }
+
+// The run ids of the result files in a folder.
+std::set<std::string> RunIdsIn(const fs::path& dir) {
+  std::set<std::string> ids;
+  for (const fs::path& f : vsopt::results::RunFilesIn(dir)) ids.insert(f.stem().string());
+  return ids;
+}
+
+// Two problems x two optimisers. ceres takes no constraints: it refuses hs035 (one linear
+// inequality) and runs rosenbrock2 (unconstrained); lfopc takes both. Both are deterministic,
+// so the seeds list gives one run each, with its first seed.
+constexpr const char* kTinySuite = R"(
+name = "tiny"
+budget = 40
+seeds = [7, 8]
+studies = ["problem:rosenbrock2", "problem:hs035"]
+optimisers = ["lfopc", "ceres"]
+)";
+
+const std::set<std::string> kTinyRunIds = {"problem:hs035__ceres__s7", "problem:hs035__lfopc__s7",
+                                           "problem:rosenbrock2__ceres__s7",
+                                           "problem:rosenbrock2__lfopc__s7"};
+
+TEST(Suite, PlanRunsDeterministicOptimisersOnceAndStochasticOnesPerSeed) {
+  // LN_PRAXIS is seeded (random restarts); BOBYQA is not.
+  const auto suite = vsopt::studies::ParseSuite(R"(
+name = "plan"
+budget = 30
+seeds = [4, 9]
+studies = ["problem:hs071", "damper_ditch_bump.toml"]
+optimisers = ["nlopt:LN_PRAXIS", "nlopt:LN_BOBYQA", "lfopc"]
+settings = ["nlopt.xtol_rel=1e-3", "lfopc.delta=0.5", "stop.max_time_s=60"]
+)",
+                                                fs::path("plan.toml"),
+                                                fs::path(VSOPT_SOURCE_DIR) / "studies/thesis");
+  std::vector<std::string> ids;
+  for (const auto& t : suite.tasks) ids.push_back(t.run_id);
+  const std::vector<std::string> expected = {"damper-ditch-bump__lfopc__s4",
+                                             "damper-ditch-bump__nlopt:LN_BOBYQA__s4",
+                                             "damper-ditch-bump__nlopt:LN_PRAXIS__s4",
+                                             "damper-ditch-bump__nlopt:LN_PRAXIS__s9",
+                                             "problem:hs071__lfopc__s4",
+                                             "problem:hs071__nlopt:LN_BOBYQA__s4",
+                                             "problem:hs071__nlopt:LN_PRAXIS__s4",
+                                             "problem:hs071__nlopt:LN_PRAXIS__s9"};
+  EXPECT_EQ(ids, expected);
+  for (const auto& t : suite.tasks) {
+    EXPECT_EQ(t.budget, 30);
+    // The family's own settings and the shared ones, nothing of another family.
+    const std::string own = t.optimiser == "lfopc" ? "lfopc.delta=0.5" : "nlopt.xtol_rel=1e-3";
+    EXPECT_EQ(t.settings, (std::vector<std::string>{own, "stop.max_time_s=60"})) << t.run_id;
+    if (t.problem.empty()) {
+      EXPECT_TRUE(t.study_file.is_absolute());
+      EXPECT_TRUE(fs::exists(t.study_file));
+    } else {
+      EXPECT_EQ(t.problem, "hs071");
+    }
+  }
+}
+
+TEST(Suite, ShardsCoverEveryTaskExactlyOnce) {
+  std::vector<vsopt::studies::SuiteTask> tasks(11);
+  for (std::size_t i = 0; i < tasks.size(); ++i) tasks[i].run_id = "t" + std::to_string(i);
+  std::multiset<std::string> seen;
+  for (int i = 1; i <= 3; ++i) {
+    const auto shard = vsopt::studies::ParseShard(std::to_string(i) + "/3");
+    for (const auto& t : vsopt::studies::TasksOfShard(tasks, shard)) seen.insert(t.run_id);
+  }
+  EXPECT_EQ(seen.size(), tasks.size());
+  for (const auto& t : tasks) EXPECT_EQ(seen.count(t.run_id), 1u) << t.run_id;
+  for (const char* bad : {"0/2", "3/2", "2", "a/b", "1/0", "1/2x", "-1/2"}) {
+    EXPECT_THROW(vsopt::studies::ParseShard(bad), std::invalid_argument) << bad;
+  }
+}
+
+TEST(Suite, RunsOneFilePerTaskRecordsRefusalsAndResumes) {
+  const fs::path dir = TempDir();
+  Write(dir / "tiny.toml", kTinySuite);
+  const fs::path out = dir / "out";
+  Result r =
+      Vsopt("suite --suite " + Quoted(dir / "tiny.toml") + " --out " + Quoted(out) + " --jobs 2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(RunIdsIn(out), kTinyRunIds);
+  std::map<std::string, fs::file_time_type> written;
+  for (const std::string& id : kTinyRunIds) {
+    const fs::path file = out / (id + ".h5");
+    written[id] = fs::last_write_time(file);
+    const auto runs = vsopt::results::ReadRuns(file);
+    ASSERT_EQ(runs.size(), 1u) << id;
+    const auto& run = runs[0];
+    EXPECT_EQ(run.run_id, id);
+    EXPECT_EQ(run.seed, 7u) << "deterministic: the first seed";
+    EXPECT_EQ(static_cast<long>(run.summary.history.rows.size()), run.summary.n_evaluations);
+    EXPECT_NE(r.err.find(id), std::string::npos) << "a progress line per task: " << r.err;
+    if (id == "problem:hs035__ceres__s7") {
+      EXPECT_EQ(run.summary.termination, vsopt::optimisers::Termination::kRefused);
+      EXPECT_NE(run.summary.message.find("inequality"), std::string::npos) << run.summary.message;
+      EXPECT_EQ(run.summary.n_evaluations, 0);
+    } else {
+      EXPECT_NE(run.summary.termination, vsopt::optimisers::Termination::kRefused) << id;
+      EXPECT_GT(run.summary.n_evaluations, 0) << id;
+      // The budget of the suite reached the run (overshoot: optimisers stopped at a boundary).
+      EXPECT_LE(run.summary.n_evaluations, 40 + run.summary.budget_overshoot) << id;
+    }
+  }
+
+  // Everything is there: a second run starts no task and rewrites no file.
+  r = Vsopt("suite --suite " + Quoted(dir / "tiny.toml") + " --out " + Quoted(out) + " --jobs 2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("4 already done, running 0"), std::string::npos) << r.err;
+  for (const std::string& id : kTinyRunIds) {
+    EXPECT_EQ(fs::last_write_time(out / (id + ".h5")), written[id]) << id;
+    EXPECT_EQ(r.err.find(id), std::string::npos) << "no progress line for a done task";
+  }
+
+  // A missing file is the only task run again.
+  fs::remove(out / "problem:rosenbrock2__lfopc__s7.h5");
+  r = Vsopt("suite --suite " + Quoted(dir / "tiny.toml") + " --out " + Quoted(out));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(RunIdsIn(out), kTinyRunIds);
+  EXPECT_NE(r.err.find("[1/1] problem:rosenbrock2__lfopc__s7"), std::string::npos) << r.err;
+  EXPECT_EQ(fs::last_write_time(out / "problem:hs035__lfopc__s7.h5"),
+            written["problem:hs035__lfopc__s7"]);
+  fs::remove_all(dir);
+}
+
+TEST(Suite, ShardsMergeReportAndCompare) {
+  const fs::path dir = TempDir();
+  Write(dir / "tiny.toml", kTinySuite);
+  for (const char* shard : {"1/2", "2/2"}) {
+    const Result r =
+        Vsopt("suite --suite " + Quoted(dir / "tiny.toml") + " --out " +
+              Quoted(dir / ("shard" + std::string(1, shard[0]))) + " --shard " + shard);
+    ASSERT_EQ(r.status, 0) << r.err;
+  }
+  // The shards are disjoint and together the whole task list.
+  const auto a = RunIdsIn(dir / "shard1"), b = RunIdsIn(dir / "shard2");
+  EXPECT_EQ(a.size() + b.size(), kTinyRunIds.size());
+  std::set<std::string> both = a;
+  both.insert(b.begin(), b.end());
+  EXPECT_EQ(both, kTinyRunIds);
+
+  const fs::path merged = dir / "merged.h5";
+  Result r = Vsopt("merge " + Quoted(dir / "shard1") + " " + Quoted(dir / "shard2") + " --out " +
+                   Quoted(merged));
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto runs = vsopt::results::ReadRuns(merged);
+  std::set<std::string> merged_ids;
+  for (const auto& run : runs) merged_ids.insert(run.run_id);
+  EXPECT_EQ(merged_ids, kTinyRunIds);
+  EXPECT_EQ(runs.size(), kTinyRunIds.size());
+
+  // The report: a table per problem with a row per run (optimiser, seed, status).
+  r = Vsopt("report " + Quoted(merged));
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* text :
+       {"## problem:hs035", "## problem:rosenbrock2", "| ceres | 7 | refused", "| lfopc | 7 |"}) {
+    EXPECT_NE(r.out.find(text), std::string::npos) << text << " in\n" << r.out;
+  }
+  EXPECT_EQ(TableRows(r.out), kTinyRunIds.size()) << r.out;
+  // A folder is reported as one file named after it.
+  r = Vsopt("report " + Quoted(dir / "shard1"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("# shard1.h5"), std::string::npos) << r.out;
+  EXPECT_EQ(TableRows(r.out), a.size()) << r.out;
+
+  // A file against itself passes; a worse candidate fails.
+  r = Vsopt("compare " + Quoted(merged) + " " + Quoted(merged));
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("problem:hs035__lfopc__s7"), std::string::npos) << r.out;
+  std::vector<vsopt::results::RunRecord> worse = runs;
+  bool edited = false;
+  for (auto& run : worse) {
+    if (run.run_id == "problem:rosenbrock2__lfopc__s7") {
+      run.summary.f_best = run.summary.f_best + 1.0;  // far beyond 1e-6 relative
+      edited = true;
+    }
+  }
+  ASSERT_TRUE(edited);
+  const fs::path worse_file = dir / "worse.h5";
+  vsopt::results::WriteRuns(worse_file, vsopt::results::ReadRunsMetadata(merged), worse);
+  r = Vsopt("compare " + Quoted(merged) + " " + Quoted(worse_file));
+  EXPECT_EQ(r.status, 1) << r.out << r.err;
+  EXPECT_NE(r.out.find(vsopt::results::VerdictName(vsopt::results::Verdict::kWorseF)),
+            std::string::npos)
+      << r.out;
+  // ... unless the tolerance allows it.
+  r = Vsopt("compare " + Quoted(merged) + " " + Quoted(worse_file) + " --f-absolute 2");
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  fs::remove_all(dir);
+}
+
+TEST(Suite, BadSuiteFilesAreRefusedBeforeAnyTaskNamingFileAndKey) {
+  const fs::path dir = TempDir();
+  const std::string good_head = "name = \"bad\"\nbudget = 10\n";
+  struct Case {
+    std::string text;
+    std::string key;
+  };
+  const std::vector<Case> cases = {
+      {good_head + "studies = [\"problem:hs035\"]\noptimisers = [\"lfopc\", \"no_such\"]\n",
+       "optimisers[1]"},
+      {good_head + "studies = [\"missing.toml\"]\noptimisers = [\"lfopc\"]\n", "studies[0]"},
+      {good_head + "studies = [\"problem:hs035\", \"problem:nope\"]\noptimisers = [\"lfopc\"]\n",
+       "studies[1]"},
+      {"name = \"bad\"\nbudget = 0\nstudies = [\"problem:hs035\"]\noptimisers = [\"lfopc\"]\n",
+       "budget"},
+      {good_head + "studies = [\"problem:hs035\"]\noptimisers = [\"lfopc\"]\nseed = [1]\n", "seed"},
+      {good_head + "studies = [\"problem:hs035\"]\noptimisers = [\"lfopc\"]\n"
+                   "settings = [\"ipopt.tol=1e-6\"]\n",
+       "settings[0]"},
+      {good_head + "studies = [\"problem:hs035\"]\noptimisers = [\"lfopc\"]\n"
+                   "settings = [\"lfopc.no_such_option=1\"]\n",
+       "settings[0]"},
+      {good_head + "studies = [\"problem:hs035\"]\noptimisers = [\"lfopc\"]\n"
+                   "settings = [\"stop.max_time_s=1\", \"harness.threads=-3\"]\n",
+       "settings[1]"},
+      {good_head + "studies = \"problem:hs035\"\noptimisers = [\"lfopc\"]\n", "studies"},
+      {good_head + "optimisers = [\"lfopc\"]\n", "studies"},
+  };
+  for (const Case& c : cases) {
+    Write(dir / "bad.toml", c.text);
+    const Result r =
+        Vsopt("suite --suite " + Quoted(dir / "bad.toml") + " --out " + Quoted(dir / "out"));
+    EXPECT_EQ(r.status, 2) << c.text << r.err;
+    EXPECT_NE(r.err.find("bad.toml: " + c.key + ":"), std::string::npos) << c.text << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
+    EXPECT_FALSE(fs::exists(dir / "out")) << "nothing ran: " << c.text;
+  }
+  // A bad study file names itself, also when it is the last of the list.
+  Write(dir / "study.toml", "name = \"broken\"\n");
+  Write(dir / "bad.toml", good_head +
+                              "studies = [\"problem:hs035\", \"study.toml\"]\n"
+                              "optimisers = [\"lfopc\"]\n");
+  const Result r =
+      Vsopt("suite --suite " + Quoted(dir / "bad.toml") + " --out " + Quoted(dir / "out"));
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("study.toml: "), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  // Two entries giving one run id.
+  const std::string ditch =
+      std::string(VSOPT_SOURCE_DIR) + "/studies/thesis/damper_ditch_bump.toml";
+  const std::string same =
+      std::string(VSOPT_SOURCE_DIR) + "/studies/../studies/thesis/damper_ditch_bump.toml";
+  Write(dir / "bad.toml",
+        good_head + "studies = [\"" + ditch + "\", \"" + same + "\"]\noptimisers = [\"lfopc\"]\n");
+  const Result twice =
+      Vsopt("suite --suite " + Quoted(dir / "bad.toml") + " --out " + Quoted(dir / "out"));
+  EXPECT_EQ(twice.status, 2);
+  EXPECT_NE(twice.err.find("bad.toml: studies[1]: "), std::string::npos) << twice.err;
+  EXPECT_FALSE(fs::exists(dir / "out"));
+  EXPECT_EQ(
+      Vsopt("suite --suite bench/suites/ci.toml --out " + Quoted(dir / "out") + " --shard 3/2")
+          .status,
+      2);
+  fs::remove_all(dir);
+}
+
+TEST(Suite, AFailedTaskIsReportedWithItsStderrAndTheOthersRun) {
+  // A task that fails: ceres on HS 5 (f* = -1.913 < 0) stops with an error when f falls below
+  // its f_lower = 0 and writes no run. Checked directly first, so that this test follows the
+  // ceres adapter if that becomes a recorded failure one day.
+  const fs::path dir = TempDir();
+  const Result direct =
+      Vsopt("optimise --problem hs005 --optimiser ceres --budget 50 --quiet --out " +
+            Quoted(dir / "direct.h5"));
+  if (direct.status == 0 || fs::exists(dir / "direct.h5")) {
+    GTEST_SKIP() << "ceres no longer fails on hs005: " << direct.err;
+  }
+  Write(dir / "fail.toml", R"(
+name = "fail"
+budget = 50
+studies = ["problem:hs005", "problem:rosenbrock2"]
+optimisers = ["ceres"]
+)");
+  const Result r = Vsopt("suite --suite " + Quoted(dir / "fail.toml") + " --out " +
+                         Quoted(dir / "out") + " --jobs 1");
+  EXPECT_EQ(r.status, 1) << r.err;
+  const auto at = r.err.find("[1/2] problem:hs005__ceres__s1 ");
+  ASSERT_NE(at, std::string::npos) << r.err;
+  const std::string line = r.err.substr(at, r.err.find('\n', at) - at);
+  EXPECT_NE(line.find("FAILED (exit status " + std::to_string(direct.status) + ")"),
+            std::string::npos)
+      << line;
+  // Its stderr, as the direct run printed it.
+  const std::string first_line = direct.err.substr(0, direct.err.find('\n'));
+  EXPECT_NE(r.err.find("    | " + first_line), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("1 failed"), std::string::npos) << r.err;
+  // The task after it ran; the failed one is missing, so a rerun tries it again.
+  EXPECT_EQ(RunIdsIn(dir / "out"), std::set<std::string>{"problem:rosenbrock2__ceres__s1"});
+  const Result again =
+      Vsopt("suite --suite " + Quoted(dir / "fail.toml") + " --out " + Quoted(dir / "out"));
+  EXPECT_EQ(again.status, 1);
+  EXPECT_NE(again.err.find("1 already done, running 1"), std::string::npos) << again.err;
+  fs::remove_all(dir);
+}
+
+TEST(Suite, ShippedSuitesAreValid) {
+  for (const char* name : {"ci", "thesis", "problems"}) {
+    const auto suite = vsopt::studies::LoadSuite(fs::path(VSOPT_SOURCE_DIR) / "bench/suites" /
+                                                 (name + std::string(".toml")));
+    EXPECT_EQ(suite.name, name);
+    EXPECT_FALSE(suite.tasks.empty());
+  }
+}
+
+}  // namespace
