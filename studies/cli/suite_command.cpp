@@ -239,7 +239,7 @@ void AddSuite(CLI::App& app, int& status) {
       ->required();
   sub->add_option("--out", args->out, "folder of the result files (created)")->required();
   sub->add_option("--jobs,-j", args->jobs, "tasks run at once")
-      ->check(CLI::PositiveNumber)
+      ->check(CLI::Range(1, 4096))
       ->capture_default_str();
   sub->add_option("--shard", args->shard,
                   "I/N: only every N-th task of the sorted list, from the I-th (1-based), e.g. "
