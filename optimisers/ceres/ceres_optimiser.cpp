@@ -10,6 +10,12 @@
 namespace vsopt::optimisers {
 namespace {
 
+// An objective without residuals went below f_lower, so r = sqrt(f - f_lower) does not exist.
+class FBelowLowerBound : public std::domain_error {
+ public:
+  using std::domain_error::domain_error;
+};
+
 using adapters::CallbackError;
 using adapters::FormatDouble;
 using adapters::ParseBool;
@@ -63,7 +69,7 @@ class HarnessCostFunction final : public ceres::CostFunction {
       }
       // One residual: cost 1/2 r^2 = (f - f_lower)/2, same minimisers as f.
       if (!(v.f >= f_lower_)) {
-        throw std::domain_error(
+        throw FBelowLowerBound(
             "ceres: f = " + FormatDouble(v.f) + " below f_lower = " + FormatDouble(f_lower_) +
             " for an objective without least-squares residuals; set ceres.f_lower to a lower "
             "bound of f");
@@ -283,7 +289,13 @@ Optimiser::Outcome CeresOptimiser::DoMinimise(Harness& problem, std::uint64_t) {
 
   ceres::Solver::Summary summary;
   ceres::Solve(options, &ceres_problem, &summary);
-  cost->error().RethrowIfAny();
+  try {
+    cost->error().RethrowIfAny();
+  } catch (const FBelowLowerBound& e) {
+    // The residual form does not hold for this objective: a failed run with the reason, and
+    // the best point so far, rather than an error of the whole command.
+    return {Termination::kFailure, e.what()};
+  }
 
   std::string message = ceres::TerminationTypeToString(summary.termination_type) +
                         std::string(": ") + summary.message;

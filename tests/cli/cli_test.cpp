@@ -59,10 +59,12 @@ std::size_t Lines(const std::string& text) {
 TEST(Cli, HelpListsEveryCommand) {
   const Result r = Vsopt("--help");
   EXPECT_EQ(r.status, 0);
-  for (const char* command : {"simulate", "evaluate", "optimise", "list"}) {
+  for (const char* command :
+       {"simulate", "evaluate", "optimise", "suite", "merge", "compare", "report", "list"}) {
     EXPECT_NE(r.out.find(command), std::string::npos) << command;
   }
-  for (const char* command : {"simulate", "evaluate", "optimise", "list"}) {
+  for (const char* command :
+       {"simulate", "evaluate", "optimise", "suite", "merge", "compare", "report", "list"}) {
     EXPECT_EQ(Vsopt(std::string(command) + " --help").status, 0) << command;
   }
 }

@@ -14,12 +14,11 @@ using testing::RecordingObjective;
 TEST(Ceres, WithoutResidualsAndNegativeFItAsksForALowerBound) {
   const std::unique_ptr<Objective> p = MakeProblem("hs005");  // f(x0) = 1 > 0, f* < 0
   Harness h(*p, OptionsWithBudget(1000));
-  try {
-    MakeOptimiser("ceres")->Minimise(h, 1);
-    ADD_FAILURE() << "no exception";
-  } catch (const std::domain_error& e) {
-    EXPECT_NE(std::string(e.what()).find("ceres.f_lower"), std::string::npos) << e.what();
-  }
+  const Summary s = MakeOptimiser("ceres")->Minimise(h, 1);
+  EXPECT_EQ(s.termination, Termination::kFailure);
+  EXPECT_NE(s.message.find("ceres.f_lower"), std::string::npos) << s.message;
+  EXPECT_GT(s.n_evaluations, 0);  // the run and its best point are kept
+  EXPECT_LE(s.f_best, s.f_initial);
 }
 
 TEST(Ceres, StaysInsideTheBoundsWithTheOptimumOnACorner) {
