@@ -43,3 +43,8 @@ if(VSOPT_SANITIZED_MODEL_TESTS)
              WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   endif()
 endif()
+
+# The regression gate on counts and optima: the CI suite against the committed baseline.
+add_test(NAME cli.ci_regression_gate
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/ci_regression_gate.sh $<TARGET_FILE:vsopt>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/ci_regression_gate)
