@@ -1,9 +1,6 @@
 // End-to-end tests of the vsopt binary: exit status, one-line errors, JSON and HDF5 outputs.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -11,44 +8,16 @@
 
 #include "results/run_file.hpp"
 #include "results/simulation_file.hpp"
+#include "tests/cli/run_vsopt.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
+using Result = vsopt::testing::VsoptResult;
+using vsopt::testing::Vsopt;
 
-// Runs vsopt with the arguments (a shell word list) from the source tree, capturing both streams.
-Result Vsopt(const std::string& arguments) {
-  const fs::path err_file =
-      fs::temp_directory_path() / ("vsopt_cli_err_" + std::to_string(::getpid()));
-  const std::string command = std::string("cd '") + VSOPT_SOURCE_DIR + "' && '" + VSOPT_BINARY +
-                              "' " + arguments + " 2>'" + err_file.string() + "'";
-  Result r;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buffer{};
-  while (const std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe))
-    r.out.append(buffer.data(), n);
-  const int raw = ::pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  std::ifstream err(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(err), {});
-  fs::remove(err_file);
-  return r;
-}
-
-fs::path TempDir() {
-  const fs::path dir =
-      fs::temp_directory_path() / ("vsopt_cli_" + std::to_string(::getpid()) + "_" +
-                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path TempDir() { return vsopt::testing::TempDir("vsopt_cli_"); }
 
 void Write(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
 

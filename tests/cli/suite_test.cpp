@@ -3,10 +3,7 @@
 // of studies/suite.hpp.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
 #include <algorithm>
-#include <array>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -19,45 +16,16 @@
 #include "results/compare.hpp"
 #include "results/run_file.hpp"
 #include "studies/suite.hpp"
+#include "tests/cli/run_vsopt.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = -1;
-  std::string out;
-  std::string err;
-};
+using Result = vsopt::testing::VsoptResult;
+using vsopt::testing::Vsopt;
 
-// Runs vsopt with the arguments (a shell word list) from the source tree, capturing both streams.
-Result Vsopt(const std::string& arguments) {
-  const fs::path err_file =
-      fs::temp_directory_path() / ("vsopt_suite_err_" + std::to_string(::getpid()));
-  const std::string command = std::string("cd '") + VSOPT_SOURCE_DIR + "' && '" + VSOPT_BINARY +
-                              "' " + arguments + " 2>'" + err_file.string() + "'";
-  Result r;
-  FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return r;
-  std::array<char, 4096> buffer{};
-  while (const std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe))
-    r.out.append(buffer.data(), n);
-  const int raw = ::pclose(pipe);
-  r.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;
-  std::ifstream err(err_file);
-  r.err.assign(std::istreambuf_iterator<char>(err), {});
-  fs::remove(err_file);
-  return r;
-}
-
-fs::path TempDir() {
-  const fs::path dir =
-      fs::temp_directory_path() / ("vsopt_suite_" + std::to_string(::getpid()) + "_" +
-                                   ::testing::UnitTest::GetInstance()->current_test_info()->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
-}
+fs::path TempDir() { return vsopt::testing::TempDir("vsopt_suite_"); }
 
 void Write(const fs::path& file, const std::string& text) { std::ofstream(file) << text; }
 
@@ -331,26 +299,45 @@ TEST(Suite, BadSuiteFilesAreRefusedBeforeAnyTaskNamingFileAndKey) {
 }
 
 TEST(Suite, AFailedTaskIsReportedWithItsStderrAndTheOthersRun) {
-  // A task that fails: ceres on HS 5 (f* = -1.913 < 0) stops with an error when f falls below
-  // its f_lower = 0 and writes no run. Checked directly first, so that this test follows the
-  // ceres adapter if that becomes a recorded failure one day.
+  // A task that fails without writing a run: a study whose normalised objective is zero at its
+  // initial design (no bump-stop contact in the first second, still on the level lead-in), which
+  // `optimise` refuses as bad input (exit 2) when it evaluates that design. The suite plans
+  // without simulating, so the failure happens in the task. Checked directly first.
   const fs::path dir = TempDir();
+  Write(dir / "broken.toml", std::string(R"(
+name = "broken"
+vehicle = ")") + VSOPT_SOURCE_DIR +
+                                 R"(/model/vehicles/apc6x6.toml"
+[[cases]]
+name = "ditch"
+road = ")" + VSOPT_SOURCE_DIR + R"(/model/roads/ditch_bump.toml"
+speed_kmh = 20.0
+duration_s = 1.0
+[[variables]]
+name = "bump"
+target = "axles[*].damper.bump_scale"
+lower = 0.1
+upper = 3.0
+initial = 1.0
+[[objective]]
+criterion = "bump_stop_contact_fraction"
+normalise = true
+)");
   const Result direct =
-      Vsopt("optimise --problem hs005 --optimiser ceres --budget 50 --quiet --out " +
-            Quoted(dir / "direct.h5"));
-  if (direct.status == 0 || fs::exists(dir / "direct.h5")) {
-    GTEST_SKIP() << "ceres no longer fails on hs005: " << direct.err;
-  }
+      Vsopt("optimise --study " + Quoted(dir / "broken.toml") +
+            " --optimiser ceres --budget 50 --quiet --out " + Quoted(dir / "direct.h5"));
+  ASSERT_NE(direct.status, 0) << direct.err;
+  ASSERT_FALSE(fs::exists(dir / "direct.h5"));
   Write(dir / "fail.toml", R"(
 name = "fail"
 budget = 50
-studies = ["problem:hs005", "problem:rosenbrock2"]
+studies = ["broken.toml", "problem:rosenbrock2"]
 optimisers = ["ceres"]
 )");
   const Result r = Vsopt("suite --suite " + Quoted(dir / "fail.toml") + " --out " +
                          Quoted(dir / "out") + " --jobs 1");
   EXPECT_EQ(r.status, 1) << r.err;
-  const auto at = r.err.find("[1/2] problem:hs005__ceres__s1 ");
+  const auto at = r.err.find("broken__ceres__s1 ");
   ASSERT_NE(at, std::string::npos) << r.err;
   const std::string line = r.err.substr(at, r.err.find('\n', at) - at);
   EXPECT_NE(line.find("FAILED (exit status " + std::to_string(direct.status) + ")"),
