@@ -133,9 +133,13 @@ StudyObjective::Outcome StudyObjective::Run(std::span<const double> x) const {
     options.dt_s = study_.dt_s;
     options.output_every = study_.output_every;
     options.duration_s = c.duration_s;
-    model::Response response;
+    // One response buffer per thread, reused by every evaluation on it: fresh 20 MB outputs per
+    // simulation cost as much as the integration (bench/README.md). The response never leaves
+    // this function; only its criteria do.
+    thread_local model::Response response;
     try {
-      response = model::Simulate(vehicle, prepared_road(i), model::KmhToMps(c.speed_kmh), options);
+      model::SimulateInto(vehicle, prepared_road(i), model::KmhToMps(c.speed_kmh), options,
+                          response);
     } catch (const model::SimulationDiverged& e) {
       out.failure_reason = "case \"" + c.name + "\": simulation diverged: " + e.what();
       return out;
