@@ -41,7 +41,7 @@ bool DynamicQOptions::IsValid(std::string* why) const {
   if (!(growth >= 1.0 && std::isfinite(growth))) return fail("growth must be >= 1");
   if (!(merit_factor >= 1.0)) return fail("merit_factor must be >= 1");
   if (!(step_tolerance >= 0.0 && f_tolerance_rel >= 0.0)) return fail("tolerances must be >= 0");
-  if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  if (max_iterations < 0) return fail("max_iterations must be >= 0 (0: max(1000, 500 n))");
   return true;
 }
 
@@ -68,7 +68,8 @@ DynamicQ::DynamicQ() : table_("dynamic-q") {
   table_.AddDouble("step_tolerance", "stop when the step (scaled) and the f change are small",
                    &o.step_tolerance);
   table_.AddDouble("f_tolerance_rel", "relative f change for the stop", &o.f_tolerance_rel);
-  table_.AddLong("max_iterations", "subproblems, one true evaluation each", &o.max_iterations);
+  table_.AddLong("max_iterations", "subproblems, one true evaluation each (0: max(1000, 500 n))",
+                 &o.max_iterations);
   table_.AddBool("box_scaling", "scale variables by their box width where it is finite",
                  &o.box_scaling);
   table_.AddBool("bound_rule", "hold iterates within 2 fd steps outside the bounds (thesis)",
@@ -208,9 +209,11 @@ Optimiser::Outcome DynamicQ::DoMinimise(Harness& harness, std::uint64_t /*seed*/
     }
   };
 
+  // Default: 500 per variable, at least 1000 (README.md: rosenbrock10 needs about 4000).
+  const long own_limit = o.max_iterations > 0 ? o.max_iterations : std::max(1000L, 500L * n);
   const long max_iterations = harness.stopping().max_iterations > 0
-                                  ? std::min(o.max_iterations, harness.stopping().max_iterations)
-                                  : o.max_iterations;
+                                  ? std::min(own_limit, harness.stopping().max_iterations)
+                                  : own_limit;
   // The non-monotone rule only without general constraints (with them it let hs023 wander off to
   // another local minimum); bounds are exact in the subproblem.
   const int memory = n_true_g == 0 && n_h == 0 ? o.memory : 1;

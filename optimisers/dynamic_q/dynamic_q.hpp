@@ -40,7 +40,9 @@ struct DynamicQOptions {
   double merit_factor = 2.0;
   double step_tolerance = 1e-7;   // ‖z^{k+1} − z^k‖, scaled variables
   double f_tolerance_rel = 1e-9;  // |f^{k+1} − f^k| / max(1, |f^k|)
-  long max_iterations = 1000;     // subproblems (one true evaluation each)
+  // Subproblems (one true evaluation each); 0: max(1000, 500 n) for n variables (ours): the
+  // spherical model learns one curvature per step, so its iterations grow with n (README.md).
+  long max_iterations = 0;
   bool box_scaling = true;
   bool bound_rule = true;
   bool IsValid(std::string* why) const;

@@ -24,11 +24,9 @@ TEST_P(DynamicQProblems, ReachesThePublishedOptimum) {
               c.problem.c_str(), c.exact ? "exact" : "fd", s.summary.n_evaluations,
               s.summary.n_iterations, s.f, s.relative_error, s.violation,
               s.summary.message.c_str());
-  // Known failure (README.md of the optimiser), reported as skipped with the measured error; a
-  // listed case that starts to pass fails, so the list stays true. rosenbrock10: the spherical
-  // model (one curvature for 10 variables) still crawls along the curved valley and stops at the
-  // 1000-iteration limit, relative error 9.4e-3 (exact), 1.1e-2 (fd).
-  const std::set<std::string> known = {"rosenbrock10"};
+  // Known failures (README.md of the optimiser), reported as skipped with the measured error; a
+  // listed case that starts to pass fails, so the list stays true. None at present.
+  const std::set<std::string> known = {};
   const bool ok = s.relative_error <= (c.exact ? 1e-4 : 1e-3) && s.violation <= 1e-4;
   if (known.count(c.problem) || known.count(c.problem + (c.exact ? "_exact" : "_fd"))) {
     ASSERT_FALSE(ok) << "known failure now passes: remove it from the list";
