@@ -7,8 +7,8 @@
 namespace vsopt::model {
 
 struct AxleResponse {
-  std::vector<double> tyre_force;             // N, vertical, >= 0 (0 while the wheel is off the ground)
-  std::vector<double> tyre_deflection;        // m, from the unloaded radius (negative: lifted off)
+  std::vector<double> tyre_force;       // N, vertical, >= 0 (0 while the wheel is off the ground)
+  std::vector<double> tyre_deflection;  // m, from the unloaded radius (negative: lifted off)
   std::vector<double> suspension_deflection;  // m, compression from the spring's zero-force length
   std::vector<double> suspension_velocity;    // m/s, compression rate (bump +)
   std::vector<double> suspension_force;       // N, spring + damper + bump stop, on the body
@@ -21,7 +21,7 @@ struct Response {
   double dt_s = 0.0;         // integration step
   double output_dt_s = 0.0;  // spacing of the samples below
   double speed_mps = 0.0;
-  std::string tyre_models;   // e.g. "disc,disc,disc", recorded with every result
+  std::string tyre_models;                  // e.g. "disc,disc,disc", recorded with every result
   std::vector<double> time;                 // s
   std::vector<double> driver_acceleration;  // m/s^2, vertical at the driver seat, gravity excluded
   std::vector<double> body_displacement;    // m, centre of gravity, from static equilibrium

@@ -22,8 +22,8 @@ enum class TyreModel {
 struct Tyre {
   Characteristic force;  // N vs deflection (m) from the unloaded radius; no force below zero
   TyreModel model = TyreModel::kPoint;
-  double radius_m = 0.0;             // unloaded radius; needed by kDisc
-  double damping_n_s_per_m = 0.0;    // optional viscous tyre damping (never pulls the wheel down)
+  double radius_m = 0.0;           // unloaded radius; needed by kDisc
+  double damping_n_s_per_m = 0.0;  // optional viscous tyre damping (never pulls the wheel down)
 };
 
 // The equivalent trailing arm: a rigid link pivoted on the body, carrying the wheel centre.
@@ -35,10 +35,10 @@ struct TrailingArm {
 };
 
 struct Axle {
-  double x_m = 0.0;                // wheel centre ahead (+) of the centre of gravity, at static
+  double x_m = 0.0;  // wheel centre ahead (+) of the centre of gravity, at static
   double unsprung_mass_kg = 0.0;
-  Characteristic spring;           // N vs compression (m) from the zero-force length
-  Characteristic damper;           // N vs compression velocity (m/s), bump +, rebound -
+  Characteristic spring;                    // N vs compression (m) from the zero-force length
+  Characteristic damper;                    // N vs compression velocity (m/s), bump +, rebound -
   std::optional<Characteristic> bump_stop;  // N vs compression (m); zero below its first point
   Tyre tyre;
   std::optional<TrailingArm> arm;  // absent: the wheel moves straight up and down
@@ -47,10 +47,10 @@ struct Axle {
 struct Vehicle {
   std::string name;
   std::string description;
-  double body_mass_kg = 0.0;             // sprung mass
-  double pitch_inertia_kg_m2 = 0.0;      // about the sprung-mass centre of gravity
-  double driver_x_m = 0.0;               // driver seat ahead (+) of the centre of gravity
-  std::vector<Axle> axles;               // front first, 1 to kMaxAxles
+  double body_mass_kg = 0.0;         // sprung mass
+  double pitch_inertia_kg_m2 = 0.0;  // about the sprung-mass centre of gravity
+  double driver_x_m = 0.0;           // driver seat ahead (+) of the centre of gravity
+  std::vector<Axle> axles;           // front first, 1 to kMaxAxles
   double gravity_m_per_s2 = kStandardGravity;
 };
 

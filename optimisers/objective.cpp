@@ -15,10 +15,10 @@ Evaluation Objective::Evaluate(std::span<const double> x) const {
   Evaluation e = DoEvaluate(x);
   if (e.ok && (e.constraints.size() != constraints().size() ||
                (!criterion_names().empty() && e.criteria.size() != criterion_names().size()))) {
-    throw std::logic_error(name() + ": DoEvaluate returned " + std::to_string(e.constraints.size()) +
-                           " constraint and " + std::to_string(e.criteria.size()) +
-                           " criterion values, expected " + std::to_string(constraints().size()) +
-                           " and " + std::to_string(criterion_names().size()));
+    throw std::logic_error(
+        name() + ": DoEvaluate returned " + std::to_string(e.constraints.size()) +
+        " constraint and " + std::to_string(e.criteria.size()) + " criterion values, expected " +
+        std::to_string(constraints().size()) + " and " + std::to_string(criterion_names().size()));
   }
   return e;
 }

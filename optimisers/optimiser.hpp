@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <limits>
 #include <map>
-#include <stdexcept>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -74,7 +74,7 @@ class Optimiser {
  public:
   virtual ~Optimiser() = default;
 
-  virtual std::string name() const = 0;  // "lfopc", "nlopt:LN_BOBYQA", ...
+  virtual std::string name() const = 0;         // "lfopc", "nlopt:LN_BOBYQA", ...
   virtual std::string description() const = 0;  // one line
   virtual Capabilities capabilities() const = 0;
 

@@ -1,5 +1,6 @@
 #pragma once
-// Every optimiser by name (INTERFACE §1): lfopc, dynamic-q, nlopt:<ALGORITHM>, ipopt, ceres[:variant].
+// Every optimiser by name (INTERFACE §1): lfopc, dynamic-q, nlopt:<ALGORITHM>, ipopt,
+// ceres[:variant].
 #include <memory>
 #include <string>
 #include <string_view>
