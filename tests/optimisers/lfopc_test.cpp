@@ -145,41 +145,14 @@ INSTANTIATE_TEST_SUITE_P(Both, BoundRule, ::testing::Values("lfopc", "dynamic-q"
 namespace vsopt::optimisers {
 namespace {
 
-struct Case {
-  std::string problem;
-  bool exact;
-};
-class LfopcProblems : public ::testing::TestWithParam<Case> {};
+class LfopcProblems : public ::testing::TestWithParam<testing::TableCase> {};
 
 TEST_P(LfopcProblems, ReachesThePublishedOptimum) {
-  const Case& c = GetParam();
-  testing::Score s = testing::Run("lfopc", c.problem, c.exact);
-  std::printf("TABLE lfopc %s %s evals %ld iters %ld f %.10g rel %.2e viol %.2e %s\n",
-              c.problem.c_str(), c.exact ? "exact" : "fd", s.summary.n_evaluations,
-              s.summary.n_iterations, s.f, s.relative_error, s.violation,
-              s.summary.message.c_str());
-  // Known failure (README.md of the optimiser), reported as skipped with the measured error; a
-  // listed case that starts to pass fails, so the list stays true. hs002: from the published start
-  // (−2, 1), projected onto x2 >= 1.5, LFOPC lands on the other KKT point (−1.2210, 1.5), f =
-  // 4.9412292 (a KKT point with multiplier 1.8), separated from x* = (1.2244, 1.5) by a ridge
-  // of f = 226 at x1 = 0 on the bound; relative error 4.9.
-  const std::set<std::string> known = {"hs002"};
-  const bool ok = s.relative_error <= (c.exact ? 1e-4 : 1e-3) && s.violation <= 1e-4;
-  if (known.count(c.problem) || known.count(c.problem + (c.exact ? "_exact" : "_fd"))) {
-    ASSERT_FALSE(ok) << "known failure now passes: remove it from the list";
-    GTEST_SKIP() << "known failure: relative error " << s.relative_error;
-  }
-  EXPECT_LE(s.relative_error, c.exact ? 1e-4 : 1e-3) << s.summary.BriefReport();
-  EXPECT_LE(s.violation, 1e-4) << s.summary.BriefReport();
-}
-
-std::vector<Case> AllCases() {
-  std::vector<Case> cases;
-  for (const problems::ProblemInfo& p : problems::ListProblems()) {
-    cases.push_back({p.name, true});
-    cases.push_back({p.name, false});
-  }
-  return cases;
+  // Known failure (README.md of the optimiser). hs002: from the published start (−2, 1),
+  // projected onto x2 >= 1.5, LFOPC lands on the other KKT point (−1.2210, 1.5), f = 4.9412292
+  // (a KKT point with multiplier 1.8), separated from x* = (1.2244, 1.5) by a ridge of f = 226 at
+  // x1 = 0 on the bound; relative error 4.9.
+  testing::CheckTableCase("lfopc", GetParam(), {"hs002"});
 }
 
 // A run stopped by the budget says so (it once reported the f target, whatever stopped it).
@@ -201,10 +174,8 @@ INSTANTIATE_TEST_SUITE_P(Both, StoppedByTheBudget, ::testing::Values("lfopc", "d
                                                      : std::string("dynamic_q");
                          });
 
-INSTANTIATE_TEST_SUITE_P(Table, LfopcProblems, ::testing::ValuesIn(AllCases()),
-                         [](const ::testing::TestParamInfo<Case>& p) {
-                           return p.param.problem + (p.param.exact ? "_exact" : "_fd");
-                         });
+INSTANTIATE_TEST_SUITE_P(Table, LfopcProblems, ::testing::ValuesIn(testing::AllTableCases()),
+                         testing::TableCaseName);
 
 }  // namespace
 }  // namespace vsopt::optimisers

@@ -3,10 +3,15 @@
 // the table (TEST_PROBLEMS.md) from its published start, with exact gradients or the harness's
 // finite differences, and scores the result the NLopt/Ceres way: f re-evaluated at the returned
 // x, relative error |f − f*| / max(1, |f*|), largest constraint (and bound) violation.
+#include <gtest/gtest.h>
+
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <memory>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "optimisers/harness.hpp"
 #include "optimisers/problems/problems.hpp"
@@ -64,6 +69,46 @@ inline Score Run(const std::string& optimiser, const std::string& problem, bool 
   }
   score.violation = v;
   return score;
+}
+
+// One row of the table test: a problem, with exact gradients or finite differences.
+struct TableCase {
+  std::string problem;
+  bool exact = true;
+};
+
+inline std::vector<TableCase> AllTableCases() {
+  std::vector<TableCase> cases;
+  for (const problems::ProblemInfo& p : problems::ListProblems()) {
+    cases.push_back({p.name, true});
+    cases.push_back({p.name, false});
+  }
+  return cases;
+}
+
+inline std::string TableCaseName(const ::testing::TestParamInfo<TableCase>& info) {
+  return info.param.problem + (info.param.exact ? "_exact" : "_fd");
+}
+
+// Runs the optimiser on the case and checks the tolerances (relative error 1e-4 exact,
+// 1e-3 finite differences; violation 1e-4). Prints a TABLE line for optimisers/README.md. A case
+// in `known_failures` (by problem, or problem_exact / problem_fd) is reported as skipped with its
+// measured error, and fails if it starts to pass, so that the list stays true.
+inline void CheckTableCase(const std::string& optimiser, const TableCase& c,
+                           const std::set<std::string>& known_failures) {
+  const Score s = Run(optimiser, c.problem, c.exact);
+  std::printf("TABLE %s %s %s evals %ld iters %ld f %.10g rel %.2e viol %.2e %s\n",
+              optimiser.c_str(), c.problem.c_str(), c.exact ? "exact" : "fd",
+              s.summary.n_evaluations, s.summary.n_iterations, s.f, s.relative_error, s.violation,
+              s.summary.message.c_str());
+  const bool ok = s.relative_error <= (c.exact ? 1e-4 : 1e-3) && s.violation <= 1e-4;
+  if (known_failures.count(c.problem) ||
+      known_failures.count(c.problem + (c.exact ? "_exact" : "_fd"))) {
+    ASSERT_FALSE(ok) << "known failure now passes: remove it from the list";
+    GTEST_SKIP() << "known failure: relative error " << s.relative_error;
+  }
+  EXPECT_LE(s.relative_error, c.exact ? 1e-4 : 1e-3) << s.summary.BriefReport();
+  EXPECT_LE(s.violation, 1e-4) << s.summary.BriefReport();
 }
 
 }  // namespace vsopt::optimisers::testing
