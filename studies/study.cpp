@@ -8,6 +8,7 @@
 
 #include "model/road_file.hpp"
 #include "model/vehicle_file.hpp"
+#include "studies/toml_input.hpp"
 
 namespace vsopt::studies {
 namespace {
@@ -160,23 +161,13 @@ std::vector<double> Study::initial() const {
 }
 
 Study LoadStudy(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string(), "-", "cannot open the study file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseStudy(text.str(), file, file.parent_path());
+  return ParseStudy(ReadInputFile(file, "study"), file, file.parent_path());
 }
 
 Study ParseStudy(std::string_view toml_text, const std::filesystem::path& file,
                  const std::filesystem::path& base_dir) {
   const std::string f = file.string();
-  toml::table root;
-  try {
-    root = toml::parse(toml_text, f);
-  } catch (const toml::parse_error& e) {
-    const auto& where = e.source().begin;
-    throw InputError(f, "line " + std::to_string(where.line), std::string(e.description()));
-  }
+  const toml::table root = ParseToml(toml_text, f);
   TableReader top(root, f, "");
   Study study;
   study.file = file;

@@ -14,6 +14,7 @@
 #include "optimisers/registry.hpp"
 #include "results/run_file.hpp"
 #include "studies/study.hpp"
+#include "studies/toml_input.hpp"
 
 namespace vsopt::studies {
 
@@ -68,23 +69,13 @@ std::vector<std::string> SuiteTask::OptimiseArguments(const std::filesystem::pat
 }
 
 Suite LoadSuite(const std::filesystem::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file.string(), "-", "cannot open the suite file");
-  std::stringstream text;
-  text << in.rdbuf();
-  return ParseSuite(text.str(), file, file.parent_path());
+  return ParseSuite(ReadInputFile(file, "suite"), file, file.parent_path());
 }
 
 Suite ParseSuite(std::string_view toml_text, const std::filesystem::path& file,
                  const std::filesystem::path& base_dir) {
   const std::string f = file.string();
-  toml::table root;
-  try {
-    root = toml::parse(toml_text, f);
-  } catch (const toml::parse_error& e) {
-    throw InputError(f, "line " + std::to_string(e.source().begin.line),
-                     std::string(e.description()));
-  }
+  const toml::table root = ParseToml(toml_text, f);
   static const std::set<std::string> kKeys = {"name",       "budget",   "seeds",      "studies",
                                               "optimisers", "settings", "description"};
   for (const auto& [key, value] : root) {
