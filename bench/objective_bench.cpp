@@ -51,10 +51,12 @@ void BM_AllRoadsStudyEvaluation(benchmark::State& state) {
 }
 BENCHMARK(BM_AllRoadsStudyEvaluation)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// The same three simulations and criteria called directly on the modified vehicle (made once).
+// The same three simulations and criteria called directly on the modified vehicle (made once),
+// into one reused response as the study does.
 void BM_AllRoadsThreeSimulations(benchmark::State& state) {
   const StudyObjective& objective = AllRoads();
   const model::Vehicle vehicle = objective.VehicleAt(kDesign);
+  model::Response response;
   double wk_sum = 0.0;
   for (auto _ : state) {
     wk_sum = 0.0;
@@ -64,10 +66,9 @@ void BM_AllRoadsThreeSimulations(benchmark::State& state) {
       options.dt_s = objective.study().dt_s;
       options.output_every = objective.study().output_every;
       options.duration_s = c.duration_s;
-      const model::Criteria criteria =
-          model::ComputeCriteria(model::Simulate(vehicle, objective.prepared_road(i),
-                                                 model::KmhToMps(c.speed_kmh), options),
-                                 c.window);
+      model::SimulateInto(vehicle, objective.prepared_road(i), model::KmhToMps(c.speed_kmh),
+                          options, response);
+      const model::Criteria criteria = model::ComputeCriteria(response, c.window);
       wk_sum += criteria.Get("wk_rms_driver_acceleration") / objective.normaliser(i, 0);
     }
     benchmark::DoNotOptimize(std::as_const(wk_sum));
@@ -77,17 +78,19 @@ void BM_AllRoadsThreeSimulations(benchmark::State& state) {
 }
 BENCHMARK(BM_AllRoadsThreeSimulations)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// One simulation of the 2-variable ditch-bump study (its only case).
+// One simulation of the 2-variable ditch-bump study (its only case), into a reused response as
+// the study's evaluations do.
 void BM_DitchOneSimulation(benchmark::State& state) {
   const StudyObjective& objective = Ditch();
   const model::Vehicle vehicle = objective.VehicleAt(kDesign);
   const StudyCase& c = objective.cases()[0];
   model::SimulationOptions options;
   options.dt_s = objective.study().dt_s;
+  model::Response r;
   std::size_t samples = 0;
   for (auto _ : state) {
-    const model::Response r =
-        model::Simulate(vehicle, objective.prepared_road(0), model::KmhToMps(c.speed_kmh), options);
+    model::SimulateInto(vehicle, objective.prepared_road(0), model::KmhToMps(c.speed_kmh), options,
+                        r);
     samples = r.samples();
     benchmark::DoNotOptimize(std::as_const(samples));
   }
