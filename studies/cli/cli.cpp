@@ -34,7 +34,8 @@ void Table::Print(std::ostream& out) const {
       // Numbers right-aligned, text left-aligned; the last column is not padded.
       const bool last = c + 1 == row.size();
       if (c > 0) line += "  ";
-      line += IsNumber(row[c]) ? pad + row[c] : row[c] + (last ? "" : pad);
+      const bool right = c >= text_columns_ && IsNumber(row[c]);
+      line += right ? pad + row[c] : row[c] + (last ? "" : pad);
     }
     while (!line.empty() && line.back() == ' ') line.pop_back();
     out << line << '\n';

@@ -37,12 +37,15 @@ std::string VariableList(const std::vector<optimisers::Variable>& variables);
 // right-aligned (numbers).
 class Table {
  public:
-  explicit Table(std::vector<std::string> header) : rows_{std::move(header)} {}
+  // The first `text_columns` columns are always left-aligned (names, units such as "1").
+  explicit Table(std::vector<std::string> header, std::size_t text_columns = 1)
+      : rows_{std::move(header)}, text_columns_(text_columns) {}
   void Add(std::vector<std::string> row) { rows_.push_back(std::move(row)); }
   void Print(std::ostream& out) const;
 
  private:
   std::vector<std::vector<std::string>> rows_;
+  std::size_t text_columns_;
 };
 
 // The root attributes of every file this build writes: version, commit, library versions.

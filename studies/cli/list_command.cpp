@@ -24,7 +24,7 @@ int ListOptimisers() {
 
 int ListCriteria() {
   // Per-axle criteria are listed once, with <k> for the 1-based axle index.
-  Table table({"criterion", "unit", "standard", "description"});
+  Table table({"criterion", "unit", "standard", "description"}, 4);
   for (auto info : model::CriteriaCatalogue(1)) {
     for (const std::string axle : {"_axle_1", "axle_1_"}) {
       if (const auto at = info.name.find(axle); at != std::string::npos) {
@@ -51,7 +51,7 @@ int ListProblems() {
 }
 
 int ListTargets() {
-  Table table({"target", "unit", "description"});
+  Table table({"target", "unit", "description"}, 3);
   for (const auto& info : studies::TargetCatalogue()) {
     table.Add({info.pattern, info.unit, info.description});
   }

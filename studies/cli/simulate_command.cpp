@@ -129,7 +129,7 @@ int RunSimulate(const SimulateArgs& args) {
   const auto catalogue = model::CriteriaCatalogue(static_cast<int>(vehicle.axles.size()));
   std::vector<std::string> header{"criterion", "unit"};
   for (const auto& c : cases) header.push_back(c.label);
-  Table table(header);
+  Table table(header, 2);
   for (const auto& info : catalogue) {
     std::vector<std::string> row{info.name, info.unit};
     for (const auto& c : cases) row.push_back(FormatNumber(c.criteria.Get(info.name)));
