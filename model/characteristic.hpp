@@ -10,7 +10,7 @@ namespace vsopt::model {
 
 class Characteristic {
  public:
-  Characteristic() = default;  // empty: only a placeholder for an absent optional part
+  Characteristic() = default;  // empty: stands for an absent optional part
   // Throws std::invalid_argument with the reason when Problem(x, y) finds one.
   Characteristic(std::vector<double> x, std::vector<double> y);
 

@@ -19,7 +19,6 @@
 #include "model/criteria.hpp"
 #include "model/road_generators.hpp"
 #include "model/simulation.hpp"
-#include "model/vehicle_file.hpp"
 #include "model/weighting.hpp"
 #include "model_test_util.hpp"
 
@@ -30,41 +29,11 @@ constexpr double kPi = std::numbers::pi;
 
 // model/vehicles/linear_2axle.toml with the driver seat over the front axle (x = a = 1.2 m), so
 // that the driver acceleration z'' + x_d theta'' is the front quarter car's body acceleration.
-constexpr const char* kDriverOverFrontAxle = R"(
-name = "linear_2axle_driver_front"
-description = "linear_2axle with the driver over the front axle"
-[body]
-mass = 1500.0
-pitch_inertia = 1800.0
-[driver]
-x = 1.2
-[[axles]]
-x = 1.2
-unsprung_mass = 80.0
-[axles.spring]
-compression = [0.0, 0.1]
-force = [0.0, 4.0e3]
-[axles.damper]
-velocity = [-1.0, 1.0]
-force = [-3.0e3, 3.0e3]
-[axles.tyre]
-deflection = [0.0, 0.1]
-force = [0.0, 40.0e3]
-model = "point"
-[[axles]]
-x = -1.0
-unsprung_mass = 70.0
-[axles.spring]
-compression = [0.0, 0.1]
-force = [0.0, 3.0e3]
-[axles.damper]
-velocity = [-1.0, 1.0]
-force = [-2.5e3, 2.5e3]
-[axles.tyre]
-deflection = [0.0, 0.1]
-force = [0.0, 35.0e3]
-model = "point"
-)";
+Vehicle DriverOverFrontAxle() {
+  Vehicle v = testing::Shipped("linear_2axle");
+  v.driver_x_m = v.axles[0].x_m;
+  return v;
+}
 
 struct QuarterCar {
   double ms, mu, k, c, kt;
@@ -121,7 +90,7 @@ QuarterCar QuarterCarOf(const Vehicle& v, int k) {
 TEST(ComfortClosedForm, UnweightedQuadratureMatchesTheClosedForm) {
   // Over [0, 2 kHz] (the tail beyond is below 1e-6 of the variance: |H_a|^2 falls as f^-2
   // above wheel hop) the W = 1 integral is MODEL.md's closed form.
-  const Vehicle v = ParseVehicle(kDriverOverFrontAxle, "driver-front variant");
+  const Vehicle v = DriverOverFrontAxle();
   for (int k = 0; k < 2; ++k) {
     const QuarterCar q = QuarterCarOf(v, k);
     EXPECT_NEAR(WeightedVariance(q, One, 256e-6, 10.0, 0.0, 2000.0) /
@@ -132,7 +101,7 @@ TEST(ComfortClosedForm, UnweightedQuadratureMatchesTheClosedForm) {
 }
 
 TEST(ComfortClosedForm, WeightedRmsOfTheLinearVehicleMatchesTheWeightedIntegral) {
-  const Vehicle v = ParseVehicle(kDriverOverFrontAxle, "driver-front variant");
+  const Vehicle v = DriverOverFrontAxle();
   ASSERT_DOUBLE_EQ(v.driver_x_m, v.axles[0].x_m);
   ASSERT_NEAR(v.pitch_inertia_kg_m2, v.body_mass_kg * v.axles[0].x_m * -v.axles[1].x_m, 1e-9);
 
@@ -147,13 +116,9 @@ TEST(ComfortClosedForm, WeightedRmsOfTheLinearVehicleMatchesTheWeightedIntegral)
   spec.waviness = 2.0;
   spec.length_m = 500.0;
   spec.seed = 7;
-  const RoadProfile one = MakeIso8608(spec);
-  std::vector<double> h = one.heights_m();
-  h.pop_back();  // the last sample is the first of the next period
-  const std::size_t period = h.size();
-  h.insert(h.end(), one.heights_m().begin(), one.heights_m().end());
-  const RoadProfile road(0.0, one.spacing_m(), h, "two periods");
-  const double period_s = static_cast<double>(period) * one.spacing_m() / speed;  // 50 s
+  const testing::TwoPeriodRoad two = testing::MakeTwoPeriodIso8608(spec);
+  const RoadProfile& road = two.road;
+  const double period_s = two.period_m / speed;  // 50 s
   SimulationOptions options;
   options.duration_s = 2.0 * period_s;
   const Response r = Simulate(v, road, speed, options);

@@ -76,17 +76,12 @@ TEST(LinearLimit, TwoAxleVehicleReproducesTheQuarterCarVariances) {
   spec.waviness = 2.0;
   spec.length_m = 500.0;
   spec.seed = 7;
-  // The synthesis has deterministic amplitudes and is periodic over its length: two periods,
-  // the first for the start transient, the second gives the discrete-spectrum variance with no
-  // statistical error (frequency step V / 500 m = 0.02 Hz, far finer than any resonance).
-  const RoadProfile one = MakeIso8608(spec);
-  std::vector<double> h = one.heights_m();
-  h.pop_back();  // the last sample is the first of the next period
-  const std::size_t period = h.size();
-  h.insert(h.end(), one.heights_m().begin(), one.heights_m().end());
-  const RoadProfile road(0.0, one.spacing_m(), h, "two periods");
+  // Two periods of the periodic synthesis (frequency step V / 500 m = 0.02 Hz, far finer than
+  // any resonance): the second gives the discrete-spectrum variance.
+  const testing::TwoPeriodRoad two = testing::MakeTwoPeriodIso8608(spec);
+  const RoadProfile& road = two.road;
   SimulationOptions options;
-  options.duration_s = 2.0 * period * one.spacing_m() / speed;
+  options.duration_s = 2.0 * two.period_m / speed;
   const Response r = Simulate(v, road, speed, options);
   const std::size_t start = r.samples() / 2;
 

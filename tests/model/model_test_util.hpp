@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "model/road_generators.hpp"
 #include "model/road_profile.hpp"
 #include "model/vehicle.hpp"
 #include "model/vehicle_file.hpp"
@@ -16,6 +17,24 @@ inline Vehicle Shipped(const std::string& name) {
 }
 
 // A linear two-point characteristic through (0, f0) with the given slope.
+// Two periods of the periodic ISO 8608 synthesis (spec.length_m each): the first absorbs the
+// start transients, and the mean square over exactly the second is the discrete spectrum's
+// variance, with no statistical error of a finite record (the amplitudes are deterministic).
+struct TwoPeriodRoad {
+  RoadProfile road;
+  std::size_t period_samples;  // road samples per period
+  double period_m;
+};
+inline TwoPeriodRoad MakeTwoPeriodIso8608(const Iso8608Spec& spec) {
+  const RoadProfile one = MakeIso8608(spec);
+  std::vector<double> h = one.heights_m();
+  h.pop_back();  // the last sample is the first of the next period
+  const std::size_t period = h.size();
+  h.insert(h.end(), one.heights_m().begin(), one.heights_m().end());
+  return {RoadProfile(0.0, one.spacing_m(), h, "two periods"), period,
+          static_cast<double>(period) * one.spacing_m()};
+}
+
 inline Characteristic Linear(double slope, double f0 = 0.0) {
   return Characteristic({-1.0, 1.0}, {f0 - slope, f0 + slope});
 }
