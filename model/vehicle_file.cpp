@@ -2,174 +2,49 @@
 
 #include <toml++/toml.h>
 
-#include <charconv>
-#include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <initializer_list>
 #include <sstream>
 #include <string>
+
+#include "model/format.hpp"
+#include "model/toml_reader.hpp"
 
 namespace vsopt::model {
 namespace {
 
-// Reads one file, naming every key in file form ("axles[2].spring.compression").
-class Reader {
- public:
-  explicit Reader(const std::string& file) : file_(file) {}
+// A characteristic table: `coordinate` breakpoints (at least two, strictly increasing) and as many
+// `force` values.
+Characteristic ReadCurve(const TableReader& table, std::string_view coordinate) {
+  std::vector<double> x = table.Numbers(coordinate, ArrayRule::Increasing(2));
+  std::vector<double> y = table.Numbers("force", ArrayRule::SizeOf(x.size(), coordinate));
+  return Characteristic(std::move(x), std::move(y));
+}
 
-  [[noreturn]] void Fail(const std::string& key, const std::string& reason) const {
-    throw InputError(file_, key, reason);
-  }
+Tyre ReadTyre(const TableReader& table) {
+  Tyre tyre;
+  tyre.force = ReadCurve(table, "deflection");
+  const bool disc = table.Choice("model", {"point", "disc"}) == "disc";
+  tyre.model = disc ? TyreModel::kDisc : TyreModel::kPoint;
+  // The envelope radius: needed by the disc model, kept (unused) by the point model.
+  if (disc || table.Has("radius")) tyre.radius_m = table.Number("radius", NumberRange::Positive());
+  tyre.damping_n_s_per_m = table.Number("damping", 0.0, NumberRange::NonNegative());
+  return tyre;
+}
 
-  static std::string Join(const std::string& prefix, std::string_view name) {
-    return prefix.empty() ? std::string(name) : prefix + "." + std::string(name);
-  }
-
-  // Typos must not be silently ignored: every key of a table must be known.
-  void CheckKeys(const toml::table& table, const std::string& prefix,
-                 std::initializer_list<std::string_view> known) const {
-    for (const auto& [key, node] : table) {
-      bool ok = false;
-      for (std::string_view k : known) ok = ok || key.str() == k;
-      if (!ok) Fail(Join(prefix, key.str()), "unknown key");
-    }
-  }
-
-  const toml::table* Table(const toml::table& parent, const std::string& prefix,
-                           std::string_view name, bool required) const {
-    const toml::node* node = parent.get(name);
-    if (node == nullptr) {
-      if (required) Fail(Join(prefix, name), "missing");
-      return nullptr;
-    }
-    if (!node->is_table()) Fail(Join(prefix, name), "must be a table");
-    return node->as_table();
-  }
-
-  static bool IsNumber(const toml::node& node) {
-    return node.is_integer() || node.is_floating_point();
-  }
-  static double AsNumber(const toml::node& node) {
-    return node.is_integer() ? static_cast<double>(node.as_integer()->get())
-                             : node.as_floating_point()->get();
-  }
-
-  std::optional<double> Number(const toml::table& table, const std::string& prefix,
-                               std::string_view name, bool required) const {
-    const toml::node* node = table.get(name);
-    const std::string key = Join(prefix, name);
-    if (node == nullptr) {
-      if (required) Fail(key, "missing");
-      return std::nullopt;
-    }
-    if (!IsNumber(*node)) Fail(key, "must be a number");
-    const double v = AsNumber(*node);
-    if (!std::isfinite(v)) Fail(key, "not finite");
-    return v;
-  }
-  double Positive(const toml::table& table, const std::string& prefix,
-                  std::string_view name) const {
-    const double v = *Number(table, prefix, name, true);
-    if (!(v > 0.0)) Fail(Join(prefix, name), "must be positive");
-    return v;
-  }
-
-  std::optional<std::string> String(const toml::table& table, const std::string& prefix,
-                                    std::string_view name, bool required) const {
-    const toml::node* node = table.get(name);
-    if (node == nullptr) {
-      if (required) Fail(Join(prefix, name), "missing");
-      return std::nullopt;
-    }
-    if (!node->is_string()) Fail(Join(prefix, name), "must be a string");
-    return node->as_string()->get();
-  }
-
-  std::vector<double> Numbers(const toml::table& table, const std::string& prefix,
-                              std::string_view name) const {
-    const toml::node* node = table.get(name);
-    const std::string key = Join(prefix, name);
-    if (node == nullptr) Fail(key, "missing");
-    if (!node->is_array()) Fail(key, "must be an array of numbers");
-    std::vector<double> out;
-    const toml::array& array = *node->as_array();
-    for (std::size_t i = 0; i < array.size(); ++i) {
-      if (!IsNumber(array[i])) Fail(key, "point " + std::to_string(i + 1) + " is not a number");
-      const double v = AsNumber(array[i]);
-      if (!std::isfinite(v)) Fail(key, "point " + std::to_string(i + 1) + " is not finite");
-      out.push_back(v);
-    }
-    return out;
-  }
-
-  // A characteristic table: `coordinate` and `force` breakpoints (plus the `extra` keys the
-  // caller reads itself).
-  Characteristic Curve(const toml::table& table, const std::string& prefix,
-                       std::string_view coordinate,
-                       std::initializer_list<std::string_view> extra = {}) const {
-    for (const auto& [key, node] : table) {
-      bool ok = key.str() == coordinate || key.str() == "force";
-      for (std::string_view k : extra) ok = ok || key.str() == k;
-      if (!ok) Fail(Join(prefix, key.str()), "unknown key");
-    }
-    std::vector<double> x = Numbers(table, prefix, coordinate);
-    std::vector<double> y = Numbers(table, prefix, "force");
-    const std::string xkey = Join(prefix, coordinate);
-    if (x.size() < 2) Fail(xkey, "fewer than two points");
-    if (y.size() != x.size()) {
-      Fail(Join(prefix, "force"), "has " + std::to_string(y.size()) + " points, " +
-                                      std::string(coordinate) + " has " + std::to_string(x.size()));
-    }
-    for (std::size_t i = 1; i < x.size(); ++i) {
-      if (!(x[i] > x[i - 1])) {
-        Fail(xkey, "not strictly increasing at point " + std::to_string(i + 1));
-      }
-    }
-    return Characteristic(std::move(x), std::move(y));
-  }
-
- private:
-  const std::string& file_;
-};
-
-Axle ReadAxle(const Reader& in, const toml::table& t, const std::string& prefix) {
-  in.CheckKeys(t, prefix, {"x", "unsprung_mass", "spring", "damper", "tyre", "bump_stop", "arm"});
+Axle ReadAxle(const TableReader& table) {
   Axle axle;
-  axle.x_m = *in.Number(t, prefix, "x", true);
-  axle.unsprung_mass_kg = in.Positive(t, prefix, "unsprung_mass");
-  const std::string spring = Reader::Join(prefix, "spring");
-  axle.spring = in.Curve(*in.Table(t, prefix, "spring", true), spring, "compression");
-  const std::string damper = Reader::Join(prefix, "damper");
-  axle.damper = in.Curve(*in.Table(t, prefix, "damper", true), damper, "velocity");
-  if (const toml::table* b = in.Table(t, prefix, "bump_stop", false)) {
-    axle.bump_stop = in.Curve(*b, Reader::Join(prefix, "bump_stop"), "compression");
+  axle.x_m = table.Number("x");
+  axle.unsprung_mass_kg = table.Number("unsprung_mass", NumberRange::Positive());
+  axle.spring = ReadCurve(table.Table("spring", {"compression", "force"}), "compression");
+  axle.damper = ReadCurve(table.Table("damper", {"velocity", "force"}), "velocity");
+  if (auto b = table.OptionalTable("bump_stop", {"compression", "force"})) {
+    axle.bump_stop = ReadCurve(*b, "compression");
   }
-  const std::string tyre = Reader::Join(prefix, "tyre");
-  const toml::table& ty = *in.Table(t, prefix, "tyre", true);
-  axle.tyre.force = in.Curve(ty, tyre, "deflection", {"model", "radius", "damping"});
-  const std::string model = *in.String(ty, tyre, "model", true);
-  if (model == "point") {
-    axle.tyre.model = TyreModel::kPoint;
-  } else if (model == "disc") {
-    axle.tyre.model = TyreModel::kDisc;
-  } else {
-    in.Fail(tyre + ".model",
-            "unknown tyre model \"" + model + "\" (expected \"point\" or \"disc\")");
-  }
-  if (auto r = in.Number(ty, tyre, "radius", axle.tyre.model == TyreModel::kDisc)) {
-    if (!(*r > 0.0)) in.Fail(tyre + ".radius", "must be positive");
-    axle.tyre.radius_m = *r;
-  }
-  if (auto c = in.Number(ty, tyre, "damping", false)) {
-    if (*c < 0.0) in.Fail(tyre + ".damping", "must be zero or positive");
-    axle.tyre.damping_n_s_per_m = *c;
-  }
-  if (const toml::table* a = in.Table(t, prefix, "arm", false)) {
-    const std::string arm = Reader::Join(prefix, "arm");
-    in.CheckKeys(*a, arm, {"length", "pivot_height"});
+  axle.tyre = ReadTyre(table.Table("tyre", {"deflection", "force", "model", "radius", "damping"}));
+  if (auto arm = table.OptionalTable("arm", {"length", "pivot_height"})) {
     axle.arm =
-        TrailingArm{in.Positive(*a, arm, "length"), *in.Number(*a, arm, "pivot_height", true)};
+        TrailingArm{arm->Number("length", NumberRange::Positive()), arm->Number("pivot_height")};
   }
   return axle;
 }
@@ -177,64 +52,38 @@ Axle ReadAxle(const Reader& in, const toml::table& t, const std::string& prefix)
 }  // namespace
 
 Vehicle ParseVehicle(std::string_view toml_text, const std::string& file) {
-  toml::table root;
-  try {
-    root = toml::parse(toml_text, file);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream where;
-    where << "line " << e.source().begin.line << ", column " << e.source().begin.column;
-    throw InputError(file, where.str(), std::string(e.description()));
-  }
-  const Reader in(file);
-  in.CheckKeys(root, "", {"name", "description", "body", "driver", "axles"});
+  const toml::table root = ParseToml(toml_text, file);
+  const TableReader top(root, file, "", {"name", "description", "body", "driver", "axles"});
   Vehicle v;
-  v.name = *in.String(root, "", "name", true);
-  v.description = in.String(root, "", "description", false).value_or("");
-  const toml::table& body = *in.Table(root, "", "body", true);
-  in.CheckKeys(body, "body", {"mass", "pitch_inertia"});
-  v.body_mass_kg = in.Positive(body, "body", "mass");
-  v.pitch_inertia_kg_m2 = in.Positive(body, "body", "pitch_inertia");
-  const toml::table& driver = *in.Table(root, "", "driver", true);
-  in.CheckKeys(driver, "driver", {"x"});
-  v.driver_x_m = *in.Number(driver, "driver", "x", true);
-  const toml::node* axles = root.get("axles");
-  if (axles == nullptr) in.Fail("axles", "missing");
-  if (!axles->is_array_of_tables()) in.Fail("axles", "must be an array of tables ([[axles]])");
-  const toml::array& list = *axles->as_array();
-  if (list.empty() || list.size() > static_cast<std::size_t>(kMaxAxles)) {
-    in.Fail("axles",
-            std::to_string(list.size()) + " axles, expected 1 to " + std::to_string(kMaxAxles));
-  }
-  for (std::size_t k = 0; k < list.size(); ++k) {
-    v.axles.push_back(ReadAxle(in, *list[k].as_table(), "axles[" + std::to_string(k + 1) + "]"));
-  }
+  v.name = top.String("name");
+  v.description = top.Text("description");
+  const TableReader body = top.Table("body", {"mass", "pitch_inertia"});
+  v.body_mass_kg = body.Number("mass", NumberRange::Positive());
+  v.pitch_inertia_kg_m2 = body.Number("pitch_inertia", NumberRange::Positive());
+  v.driver_x_m = top.Table("driver", {"x"}).Number("x");
+  const auto axles =
+      top.Tables("axles", {"x", "unsprung_mass", "spring", "damper", "tyre", "bump_stop", "arm"}, 1,
+                 static_cast<std::size_t>(kMaxAxles));
+  for (const TableReader& axle : axles) v.axles.push_back(ReadAxle(axle));
   // Whatever the per-key checks cannot see (axle order, arm geometry, ...).
   if (auto problem = Problem(v)) {
     const auto colon = problem->find(": ");
-    in.Fail(problem->substr(0, colon),
-            colon == std::string::npos ? "invalid" : problem->substr(colon + 2));
+    top.Fail(problem->substr(0, colon),
+             colon == std::string::npos ? "invalid" : problem->substr(colon + 2));
   }
   return v;
 }
 
 Vehicle LoadVehicle(const std::filesystem::path& file) {
-  std::ifstream stream(file, std::ios::binary);
-  if (!stream) throw InputError(file.string(), "(file)", "cannot be read");
-  std::ostringstream text;
-  text << stream.rdbuf();
-  return ParseVehicle(text.str(), file.string());
+  return ParseVehicle(ReadInputFile(file, "vehicle"), file.string());
 }
 
 namespace {
 
-// Shortest text that reads back to the same double (std::to_chars without a precision).
+// A float as TOML reads it back: "1" would read back as an integer (accepted too, but "1.0" says
+// what it is).
 std::string Number(double value) {
-  char buffer[32];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, value);
-  if (ec != std::errc()) throw std::logic_error("FormatVehicle: cannot format a number");
-  std::string text(buffer, end);
-  // TOML needs a float to look like one: "1" would read back as an integer (accepted too, but
-  // "1.0" says what it is).
+  std::string text = FormatShortest(value);
   if (text.find_first_of(".eEn") == std::string::npos) text += ".0";
   return text;
 }

@@ -213,7 +213,7 @@ TEST_F(RoadFileRefusalTest, PavingJitterSwallowsTheSett) {
 }
 
 TEST_F(RoadFileRefusalTest, SyntaxError) {
-  ExpectRefused("type = \"ditch\n", "(syntax)", "line 1");
+  ExpectRefused("type = \"ditch\n", "line 1, column 14", "TOML syntax error: ");
 }
 
 TEST_F(RoadFileRefusalTest, CsvMissing) {
@@ -257,7 +257,8 @@ TEST(RoadFileTest, LoadRoadNamesAMissingFile) {
     ADD_FAILURE() << "accepted a missing file";
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), "/nonexistent/road.toml");
-    EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos);
+    EXPECT_EQ(e.key(), "(file)");
+    EXPECT_EQ(e.reason(), "cannot open the road file");
   }
 }
 

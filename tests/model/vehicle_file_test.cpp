@@ -175,40 +175,41 @@ TEST(VehicleFile, WrongType) {
   ExpectRefused(Edit("mass = 1500.0", "mass = \"heavy\""), "body.mass", "must be a number");
 }
 TEST(VehicleFile, WrongTypeInArray) {
-  ExpectRefused(Edit("force = [0.0, 4.0e3]", "force = [0.0, \"4\"]"), "axles[1].spring.force",
-                "point 2 is not a number");
+  ExpectRefused(Edit("force = [0.0, 4.0e3]", "force = [0.0, \"4\"]"), "axles[1].spring.force[2]",
+                "must be a number, got a string");
 }
 TEST(VehicleFile, NonIncreasingBreakpoints) {
   ExpectRefused(Edit("compression = [0.0, 0.1, 0.2]", "compression = [0.0, 0.2, 0.2]"),
-                "axles[2].spring.compression", "not strictly increasing at point 3");
+                "axles[2].spring.compression[3]",
+                "must be greater than the value before it (0.2), got 0.2");
 }
 TEST(VehicleFile, ArraysOfDifferentLengths) {
   ExpectRefused(Edit("force = [-3.0e3, 3.0e3]", "force = [-3.0e3, 0.0, 3.0e3]"),
-                "axles[1].damper.force", "has 3 points");
+                "axles[1].damper.force", "must have 2 values (as many as velocity), got 3");
 }
 TEST(VehicleFile, FewerThanTwoPoints) {
   ExpectRefused(
       Edit("deflection = [0.0, 0.1]\nforce = [0.0, 40.0e3]", "deflection = [0.0]\nforce = [0.0]"),
-      "axles[1].tyre.deflection", "fewer than two points");
+      "axles[1].tyre.deflection", "must have at least 2 values, got 1");
 }
 TEST(VehicleFile, NegativeMass) {
   ExpectRefused(Edit("unsprung_mass = 70.0", "unsprung_mass = -70.0"), "axles[2].unsprung_mass",
-                "must be positive");
+                "must be > 0, got -70");
 }
 TEST(VehicleFile, ZeroMass) {
-  ExpectRefused(Edit("mass = 1500.0", "mass = 0.0"), "body.mass", "must be positive");
+  ExpectRefused(Edit("mass = 1500.0", "mass = 0.0"), "body.mass", "must be > 0, got 0");
 }
 TEST(VehicleFile, NanValue) {
   ExpectRefused(Edit("pitch_inertia = 1800", "pitch_inertia = nan"), "body.pitch_inertia",
-                "not finite");
+                "must be finite, got nan");
 }
 TEST(VehicleFile, InfInArray) {
-  ExpectRefused(Edit("force = [0.0, 35.0e3]", "force = [0.0, inf]"), "axles[2].tyre.force",
-                "point 2 is not finite");
+  ExpectRefused(Edit("force = [0.0, 35.0e3]", "force = [0.0, inf]"), "axles[2].tyre.force[2]",
+                "must be finite, got inf");
 }
 TEST(VehicleFile, NoAxles) {
   std::string text = "axles = []\n" + kValid.substr(0, kValid.find("[[axles]]"));
-  ExpectRefused(text, "axles", "");
+  ExpectRefused(text, "axles", "must have 1 to 4 [[axles]] tables, got 0");
 }
 TEST(VehicleFile, MoreThanFourAxles) {
   const std::string axle = kValid.substr(kValid.find("[[axles]]"));
@@ -218,18 +219,18 @@ TEST(VehicleFile, MoreThanFourAxles) {
     a.replace(a.find("x = 1.2"), 7, "x = " + std::to_string(x));
     text += a;
   }
-  ExpectRefused(text, "axles", "5 axles, expected 1 to 4");
+  ExpectRefused(text, "axles", "must have 1 to 4 [[axles]] tables, got 5");
 }
 TEST(VehicleFile, UnknownTyreModel) {
   ExpectRefused(Edit("model = \"disc\"", "model = \"magic\""), "axles[2].tyre.model",
-                "unknown tyre model");
+                "must be one of point, disc, got \"magic\"");
 }
 TEST(VehicleFile, DiscWithoutRadius) {
   ExpectRefused(Edit("radius = 0.3\n", ""), "axles[2].tyre.radius", "missing");
 }
 TEST(VehicleFile, UnknownKeyInACharacteristic) {
   ExpectRefused(Edit("compression = [0.0, 0.1]\n", "compresion = [0.0, 0.1]\n"),
-                "axles[1].spring.compresion", "unknown key");
+                "axles[1].spring.compresion", "unknown key (known: compression, force)");
 }
 TEST(VehicleFile, UnknownTopLevelKey) {
   ExpectRefused(Edit("name = \"test\"", "name = \"test\"\nnmae = \"typo\""), "nmae", "unknown key");
@@ -250,7 +251,8 @@ TEST(VehicleFile, SyntaxError) {
     ADD_FAILURE();
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), kFile);
-    EXPECT_THAT(e.key(), ::testing::HasSubstr("line 4"));
+    EXPECT_THAT(e.key(), ::testing::StartsWith("line 4, column "));
+    EXPECT_THAT(e.reason(), ::testing::StartsWith("TOML syntax error: "));
   }
 }
 TEST(VehicleFile, UnreadableFile) {
@@ -259,6 +261,8 @@ TEST(VehicleFile, UnreadableFile) {
     ADD_FAILURE();
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), "/nonexistent/vehicle.toml");
+    EXPECT_EQ(e.key(), "(file)");
+    EXPECT_EQ(e.reason(), "cannot open the vehicle file");
   }
 }
 

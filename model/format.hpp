@@ -1,0 +1,10 @@
+#pragma once
+// The shortest text that reads back to the same double ("0.001", "1e-08", "-inf", "nan"): for
+// messages and files, never std::to_string's fixed "0.001000".
+#include <string>
+
+namespace vsopt::model {
+
+std::string FormatShortest(double value);
+
+}  // namespace vsopt::model
