@@ -4,6 +4,8 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -12,15 +14,17 @@
 #include "results/compare.hpp"
 #include "results/run_file.hpp"
 #include "studies/cli/commands.hpp"
+#include "studies/suite.hpp"
 
 namespace vsopt::cli {
 namespace {
 
 namespace fs = std::filesystem;
 
-// The run files of each argument (a file, or every *.h5 below a folder), in argument order.
+// The run files of each argument (a file, or every *.h5 below a folder), in argument order; none
+// is an error unless allow_none.
 std::vector<fs::path> RunFiles(const std::vector<std::string>& arguments, const std::string& what,
-                               const fs::path& exclude = {}) {
+                               const fs::path& exclude = {}, bool allow_none = false) {
   std::vector<fs::path> files;
   for (const std::string& a : arguments) {
     if (!fs::exists(a)) throw std::invalid_argument(what + ": no file or folder '" + a + "'");
@@ -30,7 +34,7 @@ std::vector<fs::path> RunFiles(const std::vector<std::string>& arguments, const 
       files.push_back(f);
     }
   }
-  if (files.empty()) throw std::invalid_argument(what + ": no *.h5 run files found");
+  if (files.empty() && !allow_none) throw std::invalid_argument(what + ": no *.h5 run files found");
   return files;
 }
 
@@ -44,24 +48,74 @@ std::vector<results::RunRecord> ReadAll(const std::string& argument) {
   return runs;
 }
 
+// The tasks of a suite without a run in the files, each with the log its failed or killed
+// attempt left in an input folder (suite_command.cpp keeps <out>/.logs/<run_id>.stderr), one line
+// each; empty when every task has its run.
+std::vector<std::string> MissingTasks(const studies::Suite& suite,
+                                      const std::vector<fs::path>& files,
+                                      const std::vector<std::string>& inputs) {
+  std::set<std::string> present;
+  for (const fs::path& f : files) {
+    for (const results::RunRecord& run : results::ReadRuns(f, false)) present.insert(run.run_id);
+  }
+  std::vector<std::string> missing;
+  for (const studies::SuiteTask& task : suite.tasks) {
+    if (present.count(task.run_id) != 0) continue;
+    std::string line = task.run_id + ": ";
+    fs::path log;
+    for (const std::string& input : inputs) {
+      const fs::path candidate = fs::path(input) / ".logs" / (task.run_id + ".stderr");
+      if (fs::is_directory(input) && fs::exists(candidate)) log = candidate;
+    }
+    line += log.empty() ? "not run" : "failed or stopped, its output: " + log.string();
+    missing.push_back(line);
+  }
+  return missing;
+}
+
 }  // namespace
 
 void AddMerge(CLI::App& app, int& status) {
   struct Args {
     std::vector<std::string> inputs;
     std::string out;
+    std::string suite;
   };
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
-      "merge", "Merge run files (e.g. the folder of a suite) into one file of the §6 layout.");
+      "merge",
+      "Merge run files (e.g. the folder of a suite) into one file of the §6 layout.\n"
+      "With --suite, first check that every task of the suite has its run in the inputs: when\n"
+      "some have none, list them on stderr (with the log of a failed one), write nothing and\n"
+      "exit with status 1.");
   sub->add_option("inputs", args->inputs, "run files or folders (every *.h5 below them)")
       ->required();
   sub->add_option("--out", args->out, "the merged file (HDF5)")->required();
+  sub->add_option("--suite", args->suite,
+                  "the suite file the inputs come from (e.g. after a Slurm array)");
   sub->callback([args, &status] {
-    const std::vector<fs::path> files = RunFiles(args->inputs, "merge", args->out);
+    // Read before any file: a bad suite file is bad input (exit 2), not a missing run.
+    const std::optional<studies::Suite> suite =
+        args->suite.empty() ? std::nullopt : std::optional(studies::LoadSuite(args->suite));
+    // With the suite, no file at all is every task missing (say, a binary no task could run).
+    const std::vector<fs::path> files =
+        RunFiles(args->inputs, "merge", args->out, suite.has_value());
+    if (suite) {
+      const std::vector<std::string> missing = MissingTasks(*suite, files, args->inputs);
+      if (!missing.empty()) {
+        std::cerr << "merge: " << missing.size() << " of " << suite->tasks.size() << " tasks of "
+                  << args->suite << " have no run in the inputs:\n";
+        for (const std::string& line : missing) std::cerr << "  " << line << '\n';
+        std::cerr << "merge: nothing written to " << args->out
+                  << "; run the suite again on the same folder (finished tasks are skipped), "
+                     "or merge without --suite to keep what there is\n";
+        status = 1;
+        return;
+      }
+    }
     results::MergeRunFiles(files, args->out);
     std::cerr << "merged " << files.size() << " file" << (files.size() == 1 ? "" : "s") << " into "
-              << args->out << '\n';
+              << args->out << (suite ? ", every task of " + args->suite : std::string()) << '\n';
     status = 0;
   });
 }

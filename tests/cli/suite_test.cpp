@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <set>
 #include <sstream>
@@ -192,6 +193,33 @@ TEST(Suite, ShardsMergeReportAndCompare) {
   EXPECT_EQ(merged_ids, kTinyRunIds);
   EXPECT_EQ(runs.size(), kTinyRunIds.size());
 
+  // With --suite: both shards are the whole suite; one alone is not (its missing tasks never
+  // ran), and a bad suite file is bad input.
+  r = Vsopt("merge " + Quoted(dir / "shard1") + " " + Quoted(dir / "shard2") + " --suite " +
+            Quoted(dir / "tiny.toml") + " --out " + Quoted(dir / "checked.h5"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(vsopt::results::ReadRuns(dir / "checked.h5").size(), kTinyRunIds.size());
+  r = Vsopt("merge " + Quoted(dir / "shard1") + " --suite " + Quoted(dir / "tiny.toml") +
+            " --out " + Quoted(dir / "partial.h5"));
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find(std::to_string(b.size()) + " of 4 tasks of "), std::string::npos) << r.err;
+  for (const std::string& id : b) {
+    EXPECT_NE(r.err.find("  " + id + ": not run\n"), std::string::npos) << id << r.err;
+  }
+  for (const std::string& id : a) EXPECT_EQ(r.err.find(id), std::string::npos) << id << r.err;
+  EXPECT_FALSE(fs::exists(dir / "partial.h5"));
+  fs::create_directories(dir / "empty");  // an array none of whose tasks wrote a run
+  r = Vsopt("merge " + Quoted(dir / "empty") + " --suite " + Quoted(dir / "tiny.toml") + " --out " +
+            Quoted(dir / "partial.h5"));
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("4 of 4 tasks of "), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir / "partial.h5"));
+  Write(dir / "bad.toml", "name = \"bad\"\n");
+  r = Vsopt("merge " + Quoted(dir / "shard1") + " --suite " + Quoted(dir / "bad.toml") + " --out " +
+            Quoted(dir / "partial.h5"));
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("bad.toml: "), std::string::npos) << r.err;
+
   // The report: a table per problem with a row per run (optimiser, seed, status).
   r = Vsopt("report " + Quoted(merged));
   ASSERT_EQ(r.status, 0) << r.err;
@@ -299,45 +327,22 @@ TEST(Suite, BadSuiteFilesAreRefusedBeforeAnyTaskNamingFileAndKey) {
 }
 
 TEST(Suite, AFailedTaskIsReportedWithItsStderrAndTheOthersRun) {
-  // A task that fails without writing a run: a study whose normalised objective is zero at its
-  // initial design (no bump-stop contact in the first second, still on the level lead-in), which
-  // `optimise` refuses as bad input (exit 2) when it evaluates that design. The suite plans
-  // without simulating, so the failure happens in the task. Checked directly first.
+  // A task that fails without writing a run: tests/cli/data/failing_study.toml, whose normalised
+  // objective `optimise` refuses as bad input (exit 2) when it evaluates the initial design. The
+  // suite plans without simulating, so the failure happens in the task. Checked directly first.
   const fs::path dir = TempDir();
-  Write(dir / "broken.toml", std::string(R"(
-name = "broken"
-vehicle = ")") + VSOPT_SOURCE_DIR +
-                                 R"(/model/vehicles/apc6x6.toml"
-[[cases]]
-name = "ditch"
-road = ")" + VSOPT_SOURCE_DIR + R"(/model/roads/ditch_bump.toml"
-speed_kmh = 20.0
-duration_s = 1.0
-[[variables]]
-name = "bump"
-target = "axles[*].damper.bump_scale"
-lower = 0.1
-upper = 3.0
-initial = 1.0
-[[objective]]
-criterion = "bump_stop_contact_fraction"
-normalise = true
-)");
+  const fs::path failing = fs::path(VSOPT_SOURCE_DIR) / "tests/cli/data/failing_study.toml";
   const Result direct =
-      Vsopt("optimise --study " + Quoted(dir / "broken.toml") +
+      Vsopt("optimise --study " + Quoted(failing) +
             " --optimiser ceres --budget 50 --quiet --out " + Quoted(dir / "direct.h5"));
   ASSERT_NE(direct.status, 0) << direct.err;
   ASSERT_FALSE(fs::exists(dir / "direct.h5"));
-  Write(dir / "fail.toml", R"(
-name = "fail"
-budget = 50
-studies = ["broken.toml", "problem:rosenbrock2"]
-optimisers = ["ceres"]
-)");
+  Write(dir / "fail.toml", "name = \"fail\"\nbudget = 50\nstudies = [\"" + failing.string() +
+                               "\", \"problem:rosenbrock2\"]\noptimisers = [\"ceres\"]\n");
   const Result r = Vsopt("suite --suite " + Quoted(dir / "fail.toml") + " --out " +
                          Quoted(dir / "out") + " --jobs 1");
   EXPECT_EQ(r.status, 1) << r.err;
-  const auto at = r.err.find("broken__ceres__s1 ");
+  const auto at = r.err.find("failing__ceres__s1 ");
   ASSERT_NE(at, std::string::npos) << r.err;
   const std::string line = r.err.substr(at, r.err.find('\n', at) - at);
   EXPECT_NE(line.find("FAILED (exit status " + std::to_string(direct.status) + ")"),
@@ -353,6 +358,19 @@ optimisers = ["ceres"]
       Vsopt("suite --suite " + Quoted(dir / "fail.toml") + " --out " + Quoted(dir / "out"));
   EXPECT_EQ(again.status, 1);
   EXPECT_NE(again.err.find("1 already done, running 1"), std::string::npos) << again.err;
+  // merge --suite names the failed task and its log, and writes nothing.
+  const Result merge = Vsopt("merge " + Quoted(dir / "out") + " --suite " +
+                             Quoted(dir / "fail.toml") + " --out " + Quoted(dir / "merged.h5"));
+  EXPECT_EQ(merge.status, 1) << merge.err;
+  EXPECT_NE(merge.err.find("1 of 2 tasks of "), std::string::npos) << merge.err;
+  const std::string log = (dir / "out" / ".logs" / "failing__ceres__s1.stderr").string();
+  EXPECT_NE(merge.err.find("  failing__ceres__s1: failed or stopped, its output: " + log),
+            std::string::npos)
+      << merge.err;
+  std::ifstream log_file(log);
+  const std::string log_text((std::istreambuf_iterator<char>(log_file)), {});
+  EXPECT_NE(log_text.find(first_line), std::string::npos) << log_text;
+  EXPECT_FALSE(fs::exists(dir / "merged.h5"));
   fs::remove_all(dir);
 }
 
