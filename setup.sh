@@ -11,7 +11,8 @@ build_dir="${VSOPT_BUILD_DIR:-build}"
 jobs="$(nproc 2>/dev/null || echo 2)"
 
 # Debian 12 packages (../shared/reference/LIBRARIES.md); the Python ones are Debian's own, for the
-# notebooks and scripts, importable under /usr/bin/python3.
+# notebooks and scripts, importable under /usr/bin/python3. Slurm and munge for the test that runs
+# the cluster recipe under a real single-node Slurm (tests/cli/slurm_cluster_test.sh).
 packages=(
   g++ cmake make pkg-config
   libeigen3-dev libnlopt-cxx-dev coinor-libipopt-dev libceres-dev libhdf5-dev
@@ -19,6 +20,7 @@ packages=(
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
   python3 python3-h5py python3-numpy python3-scipy python3-matplotlib python3-pandas
   python3-nbclient python3-nbformat python3-ipykernel jupyter-nbconvert
+  slurm-wlm munge
 )
 
 case "$mode" in

@@ -63,6 +63,14 @@ add_test(NAME cli.cluster_array_script
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/cluster_script_test.sh $<TARGET_FILE:vsopt>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/cluster_array_script)
 
+# The same recipe (bench/cluster/submit.sh) under a real single-node Slurm that the test starts as
+# root (munged, slurmctld, slurmd), with a failed, a cancelled and a requeued task; skipped (exit
+# 77, with the reason) where the daemons cannot start.
+add_test(NAME cli.slurm_cluster
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/slurm_cluster_test.sh $<TARGET_FILE:vsopt>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(cli.slurm_cluster PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
+
 # The notebooks (notebooks/*.ipynb), executed headless in quick mode with this build's vsopt, each
 # from an empty work folder; a failing cell (a failed command or one of their checks of the
 # thesis's findings) fails the test. Debian's Python, where setup.sh installs h5py and nbclient.

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # bench/cluster/suite_array.sbatch run as a Slurm array would run it (the two SLURM_ variables
 # set by hand), two shards of a six-task suite: each shard writes only its own tasks, together
-# they write all six once, the merged file holds six runs, and a task rerun skips finished work.
+# they write all six once, the merged file holds six runs, and a task rerun skips finished work;
+# outside an array, or in an array that is not 1-N, it refuses. tests/cli/slurm_cluster_test.sh
+# runs it under a real Slurm where one can be started; this test runs everywhere.
 # usage: cluster_script_test.sh VSOPT SOURCE_DIR WORK_DIR
 set -euo pipefail
 vsopt="$1"
@@ -39,4 +41,11 @@ if out=$(env -u SLURM_ARRAY_TASK_ID bash bench/cluster/suite_array.sbatch "$work
   echo "ran outside an array task" >&2; exit 1
 fi
 echo "$out" | grep -q "not an array task" || { echo "unexpected refusal: $out" >&2; exit 1; }
+# So does an array that is not 1-N (--array=3,7 to redo two tasks would run other shards).
+if out=$(SLURM_ARRAY_TASK_ID=3 SLURM_ARRAY_TASK_COUNT=2 SLURM_ARRAY_TASK_MIN=3 SLURM_ARRAY_TASK_MAX=7 \
+  VSOPT_BIN="$vsopt" bash bench/cluster/suite_array.sbatch "$work/suite.toml" "$work/x" 2>&1); then
+  echo "ran as task 3 of the array 3,7" >&2; exit 1
+fi
+echo "$out" | grep -q "the array must be 1-N" || { echo "unexpected refusal: $out" >&2; exit 1; }
+[ ! -e "$work/x" ] || { echo "the refused task wrote $work/x" >&2; exit 1; }
 echo "cluster script: 2 shards, 6 runs, resumable"

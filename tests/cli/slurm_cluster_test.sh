@@ -1,0 +1,307 @@
+#!/usr/bin/env bash
+# The cluster recipe of README.md ("On a Slurm cluster": bench/cluster/submit.sh) under a real
+# single-node Slurm: munged, slurmctld and slurmd started here as root without systemd, from a
+# slurm.conf generated in a temporary folder that holds every state, spool, pid, log and socket
+# path. Then, with the faults a cluster brings:
+#   1. a task that fails (tests/cli/data/failing_study.toml, refused at its first evaluation): its
+#      array task ends FAILED (scontrol, sacct --completion), the merge after the array runs
+#      (afterany: not pending for ever), names the failed run and its log, writes nothing and
+#      ends FAILED;
+#   2. the array cancelled (scancel) while its first tasks are midway: the merge lists the
+#      missing runs; the same line submitted again runs only those;
+#   3. a task of that second array requeued midway (scontrol requeue): it runs again, skipping
+#      the run it had finished, so that every run is completed exactly once over both arrays;
+# and the merged file equals a local `vsopt suite` run of the same suite (`vsopt compare` exit
+# 0; status, n_evaluations, f_best and x_best of every run identical). The daemons are stopped
+# by their process ids when the test ends, passed or not. Exit status 77 (CTest: skipped), with
+# the reason, where they cannot be started (not root, Slurm or munge not installed, a daemon
+# that does not come up).
+# usage: slurm_cluster_test.sh VSOPT SOURCE_DIR
+set -euo pipefail
+export LC_ALL=C # sort and comm agree on the order
+vsopt="$(realpath "$1")"
+source_dir="$(realpath "$2")"
+t0=$SECONDS
+
+skip() {
+  echo "slurm_cluster_test: SKIPPED: $*" >&2
+  exit 77
+}
+fail() {
+  echo "slurm_cluster_test: FAILED: $*" >&2
+  exit 1
+}
+step() { echo "[$((SECONDS - t0)) s] $*"; }
+
+[ "$(id -u)" -eq 0 ] || skip "munged, slurmctld and slurmd are started as root (run as root)"
+for tool in munged mungekey runuser slurmctld slurmd sbatch squeue sinfo scontrol scancel sacct; do
+  command -v "$tool" > /dev/null ||
+    skip "$tool is not installed (apt-get install slurm-wlm munge, as setup.sh does)"
+done
+getent passwd munge > /dev/null || skip "no user munge (Debian's munge package makes it)"
+# The Slurm settings of a calling environment (a CI job inside an allocation) stay out.
+while read -r name; do unset "$name"; done < <(compgen -e | grep -E '^(SLURM|SBATCH|SALLOC)_' || true)
+
+tmp="$(mktemp -d /tmp/vsopt-slurm.XXXXXX)"
+chmod 755 "$tmp" # munged runs as user munge and reaches its own folder through this one
+mkdir -p "$tmp/munge" "$tmp/state" "$tmp/spool" "$tmp/log"
+chown munge:munge "$tmp/munge"
+chmod 755 "$tmp/munge" # munged wants its socket's folder searchable by all
+
+# The pid of a daemon from its pid file, "" before the daemon wrote it.
+daemon_pid() { cat "$tmp/$1.pid" 2> /dev/null || true; }
+# SIGTERM to the daemons this test started, by pid (checked against the program's name, so that a
+# pid reused since is left alone); SIGKILL to any still there 10 s later.
+stop_daemons() {
+  local name pid alive pids=()
+  for name in slurmd slurmctld munge/munged; do
+    pid="$(daemon_pid "$name")"
+    [ -n "$pid" ] && [ "$(cat "/proc/$pid/comm" 2> /dev/null)" = "${name#*/}" ] || continue
+    kill "$pid" 2> /dev/null && pids+=("$pid")
+  done
+  for _ in $(seq 50); do
+    alive=()
+    for pid in "${pids[@]}"; do kill -0 "$pid" 2> /dev/null && alive+=("$pid"); done
+    [ "${#alive[@]}" -eq 0 ] && return 0
+    sleep 0.2
+  done
+  echo "slurm_cluster_test: pids ${alive[*]} did not stop on SIGTERM in 10 s: SIGKILL" >&2
+  kill -9 "${alive[@]}" 2> /dev/null || true
+}
+cleanup() {
+  local status=$?
+  if [ -n "$(daemon_pid slurmctld)" ]; then
+    # The jobs first (all of this private cluster are the test's), so that no job step
+    # outlives its slurmd.
+    scancel --quiet "--user=$(id -un)" 2> /dev/null || true
+    for _ in $(seq 50); do
+      [ -z "$(squeue -h -o %i 2> /dev/null)" ] && break
+      sleep 0.2
+    done
+  fi
+  stop_daemons
+  if [ "$status" -eq 0 ] || [ "$status" -eq 77 ]; then
+    [ "$status" -eq 0 ] || tail -n 20 "$tmp"/log/*.log "$tmp"/munge/munged.log 2> /dev/null >&2 || true
+    rm -rf "$tmp"
+  else
+    echo "slurm_cluster_test: the cluster's folder (configuration, logs, results) kept: $tmp" >&2
+    tail -n 20 "$tmp"/log/*.log >&2 2> /dev/null || true
+  fi
+  exit "$status"
+}
+trap cleanup EXIT
+
+# Waits up to LIMIT seconds for COMMAND to succeed.
+wait_for() {
+  local limit="$1" what="$2" end=$((SECONDS + $1))
+  shift 2
+  until "$@"; do
+    [ "$SECONDS" -lt "$end" ] || fail "waited $limit s for $what"
+    sleep 0.2
+  done
+}
+
+# munge: a key of its own in the temporary folder, munged as user munge (Debian's unit does so).
+runuser -u munge -- mungekey --create --keyfile="$tmp/munge/munge.key"
+runuser -u munge -- munged --socket="$tmp/munge/munge.socket" --key-file="$tmp/munge/munge.key" \
+  --log-file="$tmp/munge/munged.log" --pid-file="$tmp/munge/munged.pid" \
+  --seed-file="$tmp/munge/munged.seed" ||
+  skip "munged did not start: $(tail -n 1 "$tmp/munge/munged.log" 2> /dev/null)"
+munge -S "$tmp/munge/munge.socket" -n | unmunge -S "$tmp/munge/munge.socket" > /dev/null ||
+  skip "munged does not answer on its socket"
+
+# Two free TCP ports, so that this cluster meets no other on the machine.
+read -r ctld_port slurmd_port < <(/usr/bin/python3 -c '
+import socket
+s = [socket.socket() for _ in range(2)]
+for x in s: x.bind(("127.0.0.1", 0))
+print(*[x.getsockname()[1] for x in s])')
+host="$(hostname -s)"
+export SLURM_CONF="$tmp/slurm.conf"
+: > "$tmp/plugstack.conf"
+# jobcomp/filetxt keeps a record of every job that ended, which `sacct --completion` reads
+# without slurmdbd and its database. cred_expire is also how long a requeued job waits before it
+# may start again (120 s by default, 5 s here). The scheduler loops every second, not every 30/60 s.
+cat > "$SLURM_CONF" << CONF
+ClusterName=vsopt-test
+SlurmctldHost=$host(127.0.0.1)
+SlurmctldPort=$ctld_port
+SlurmdPort=$slurmd_port
+SlurmUser=root
+SlurmdUser=root
+AuthType=auth/munge
+CredType=cred/munge
+AuthInfo=socket=$tmp/munge/munge.socket,cred_expire=5
+StateSaveLocation=$tmp/state
+SlurmdSpoolDir=$tmp/spool
+SlurmctldPidFile=$tmp/slurmctld.pid
+SlurmdPidFile=$tmp/slurmd.pid
+SlurmctldLogFile=$tmp/log/slurmctld.log
+SlurmdLogFile=$tmp/log/slurmd.log
+PlugStackConfig=$tmp/plugstack.conf
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+SelectType=select/cons_tres
+SelectTypeParameters=CR_CPU
+MpiDefault=none
+ReturnToService=2
+KillWait=5
+MinJobAge=3600
+SchedulerParameters=sched_interval=1,bf_interval=1
+AccountingStorageType=accounting_storage/none
+JobAcctGatherType=jobacct_gather/none
+JobCompType=jobcomp/filetxt
+JobCompLoc=$tmp/log/jobcomp.txt
+NodeName=$host NodeAddr=127.0.0.1 CPUs=$(nproc) State=UNKNOWN
+PartitionName=test Nodes=$host Default=YES MaxTime=INFINITE State=UP
+CONF
+slurmctld -f "$SLURM_CONF" || skip "slurmctld did not start: $(tail -n 1 "$tmp/log/slurmctld.log")"
+slurmd -f "$SLURM_CONF" || skip "slurmd did not start: $(tail -n 1 "$tmp/log/slurmd.log")"
+node_idle() { [ "$(sinfo -h -n "$host" -o %T 2> /dev/null)" = idle ]; }
+for _ in $(seq 150); do
+  node_idle && break
+  sleep 0.2
+done
+node_idle || skip "the node did not come up idle in 30 s: $(tail -n 2 "$tmp/log/slurmd.log")"
+step "cluster up: slurmctld $(daemon_pid slurmctld), slurmd $(daemon_pid slurmd)," \
+  "munged $(daemon_pid munge/munged), node $host with $(nproc) CPUs"
+
+# Slurm's view of a job: its state, of one job or of every task of an array.
+states() { scontrol show job -o "$1" | grep -o 'JobState=[A-Z_]*' | cut -d= -f2 | sort | uniq -c | xargs; }
+state() { scontrol show job -o "$1" | grep -o 'JobState=[A-Z_]*' | cut -d= -f2; }
+ended() {
+  local queued
+  queued="$(squeue -h -j "$1" -o %i)" && [ -z "$queued" ]
+}
+# The run files of a folder with their inode and modification time.
+snapshot() { find "$1" -maxdepth 1 -name '*.h5' -printf '%f %i %T@\n' | sort; }
+# Each completed run's progress line ("[2/3] <run_id>  converged ...") in the array's logs.
+completions() { cat "$@" | grep -o '^\[[0-9]*/[0-9]*\] [^ ]*' | cut -d' ' -f2 | sort | uniq -c; }
+
+cd "$source_dir"
+export VSOPT_BIN="$vsopt"
+
+# 1. A task that fails.
+f="$tmp/fail"
+mkdir -p "$f"
+cat > "$f/suite.toml" << SUITE
+name = "slurm-fail"
+budget = 20
+studies = ["$source_dir/tests/cli/data/failing_study.toml", "problem:rosenbrock2"]
+optimisers = ["ceres"]
+SUITE
+ids="$(bench/cluster/submit.sh "$f/suite.toml" "$f/out" "$f/merged.h5" 2)"
+read -r array merge <<< "$ids"
+wait_for 300 "the merge after the array with a failing task" ended "$merge"
+step "a failing task: array $array: $(states "$array"); merge $merge: $(state "$merge")"
+[ "$(state "${array}_1")" = FAILED ] || fail "the failing task ended $(state "${array}_1")"
+[ "$(state "${array}_2")" = COMPLETED ] || fail "the other task ended $(state "${array}_2")"
+[ "$(state "$merge")" = FAILED ] || fail "the merge after a failed task ended $(state "$merge")"
+raw="$(scontrol show job -o "${array}_1" | grep -o '^JobId=[0-9]*' | cut -d= -f2)"
+# sacct reads the job completion log by the task's own job id (its filetxt reader does not know
+# array ids, and warns on stderr about the ArrayJobId and ArrayTaskId fields of each record).
+record="$(sacct --completion -j "$raw" -n -P -o JobID,State,ExitCode 2> /dev/null)"
+[ "$record" = "$raw|FAILED|1:0" ] || fail "sacct --completion -j $raw (task 1): '$record'"
+merge_log="$f/out/slurm-$merge-merge.log"
+grep -q "1 of 2 tasks of $f/suite.toml have no run" "$merge_log" || fail "merge log: $(cat "$merge_log")"
+grep -q "  failing__ceres__s1: failed or stopped, its output: $f/out/.logs/failing__ceres__s1.stderr" \
+  "$merge_log" || fail "the merge did not name the failed run and its log: $(cat "$merge_log")"
+grep -q "cannot normalise" "$f/out/.logs/failing__ceres__s1.stderr" || fail "the failed run's log"
+[ ! -e "$f/merged.h5" ] || fail "the merge wrote $f/merged.h5 without the failed run"
+
+# 2. and 3. The suite the cluster runs, and the same suite run here for reference.
+m="$tmp/main"
+mkdir -p "$m"
+cat > "$m/suite.toml" << SUITE
+name = "slurm-main"
+budget = 150
+studies = ["$source_dir/studies/thesis/damper_ditch_bump.toml"]
+optimisers = ["lfopc", "dynamic-q", "nlopt:LN_BOBYQA", "nlopt:LD_SLSQP", "ipopt", "ceres"]
+SUITE
+"$vsopt" suite --suite "$m/suite.toml" --out "$m/local" --jobs 2 2> "$m/local.log" ||
+  fail "the local run: $(cat "$m/local.log")"
+"$vsopt" merge "$m/local" --out "$m/local.h5" 2>> "$m/local.log"
+n_runs="$(snapshot "$m/local" | wc -l)"
+step "local run: $n_runs runs ($(tail -n 1 "$m/local.log"))"
+
+# 2. The array cancelled as soon as one of its tasks has finished its first run.
+ids="$(bench/cluster/submit.sh "$m/suite.toml" "$m/out" "$m/merged.h5" 3)"
+read -r array1 merge1 <<< "$ids"
+wait_for 300 "a first finished run" grep -qs '^\[1/' "$m/out/slurm-${array1}_"{1,2,3}.log
+scancel "$array1"
+wait_for 300 "the merge after the cancelled array" ended "$merge1"
+step "cancelled: array $array1: $(states "$array1"); merge $merge1: $(state "$merge1")"
+[ "$(state "$merge1")" = FAILED ] || fail "the merge after the cancelled array: $(state "$merge1")"
+[ ! -e "$m/merged.h5" ] || fail "the merge wrote a file without every run"
+snapshot "$m/out" > "$m/done1"
+n_done="$(wc -l < "$m/done1")"
+[ "$n_done" -ge 1 ] && [ "$n_done" -lt "$n_runs" ] || fail "$n_done of $n_runs runs done after scancel"
+merge_log="$m/out/slurm-$merge1-merge.log"
+grep -q "$((n_runs - n_done)) of $n_runs tasks of $m/suite.toml have no run" "$merge_log" ||
+  fail "merge log: $(cat "$merge_log")"
+grep -q ": failed or stopped, its output: " "$merge_log" ||
+  fail "no run was stopped midway by scancel: $(cat "$merge_log")"
+
+# 3. The same line again; a task requeued once it has finished a run and has another to do.
+ids="$(bench/cluster/submit.sh "$m/suite.toml" "$m/out" "$m/merged.h5" 3)"
+read -r array2 merge2 <<< "$ids"
+requeued=""
+midway() {
+  local i log
+  for i in 1 2 3; do
+    log="$m/out/slurm-${array2}_$i.log"
+    [ -f "$log" ] && grep -q 'running [2-9]' "$log" && grep -q '^\[1/' "$log" || continue
+    grep -q 'tasks recorded' "$log" && continue
+    snapshot "$m/out" > "$m/done2"
+    scontrol requeue "${array2}_$i"
+    requeued="$i"
+    return 0
+  done
+  ended "$merge2" && fail "no task of the second array was midway with a run still to do"
+  return 1
+}
+wait_for 300 "a task of the second array midway" midway
+wait_for 300 "the merge after the second array" ended "$merge2"
+step "resubmitted: array $array2: $(states "$array2") (task $requeued requeued:" \
+  "$(scontrol show job -o "${array2}_$requeued" | grep -o 'Restarts=[0-9]*')); merge $merge2: $(state "$merge2")"
+[ "$(states "$array2")" = "3 COMPLETED" ] || fail "the second array: $(states "$array2")"
+[ "$(state "$merge2")" = COMPLETED ] || fail "the merge after the second array: $(cat "$m/out/slurm-$merge2-merge.log")"
+scontrol show job -o "${array2}_$requeued" | grep -q 'Restarts=1' || fail "task $requeued was not requeued"
+
+# Only the missing runs ran: the runs done before each submission and the requeue are untouched,
+# the second array's tasks found them done, and every run completed exactly once in all logs.
+for done in "$m/done1" "$m/done2"; do
+  missing="$(comm -23 "$done" <(snapshot "$m/out") | xargs)"
+  [ -z "$missing" ] || fail "runs done before were written again: $missing"
+done
+done_before=0
+for i in 1 2 3; do
+  n="$(grep -m 1 -o '[0-9]* already done' "$m/out/slurm-${array2}_$i.log" | cut -d' ' -f1)"
+  done_before=$((done_before + n))
+done
+[ "$done_before" -eq "$n_done" ] || fail "the second array found $done_before runs done, not $n_done"
+requeue_log="$m/out/slurm-${array2}_$requeued.log"
+grep -q 'attempt 2' "$requeue_log" || fail "the requeued task's log has no second attempt"
+sed -n '/attempt 2/,$p' "$requeue_log" | grep -q ' [1-9][0-9]* already done' ||
+  fail "the requeued task ran its finished run again: $(cat "$requeue_log")"
+twice="$(completions "$m/out"/slurm-*_[0-9]*.log | awk '$1 != 1')"
+[ -z "$twice" ] || fail "runs completed more than once: $twice"
+[ "$(completions "$m/out"/slurm-*_[0-9]*.log | wc -l)" -eq "$n_runs" ] || fail "not every run completed"
+
+# The merged file equals the local run.
+"$vsopt" compare "$m/local.h5" "$m/merged.h5" > "$m/compare.md" || fail "vsopt compare: $(cat "$m/compare.md")"
+/usr/bin/python3 - "$m/local.h5" "$m/merged.h5" << 'PY' || fail "the merged file differs from the local run"
+import sys
+import h5py
+import numpy as np
+local, cluster = (h5py.File(name, "r")["runs"] for name in sys.argv[1:3])
+assert sorted(local) == sorted(cluster), (sorted(local), sorted(cluster))
+for run in local:
+    a, b = local[run], cluster[run]
+    for key in ("status", "n_evaluations", "n_iterations", "n_gradient_evaluations"):
+        assert a.attrs[key] == b.attrs[key], (run, key, a.attrs[key], b.attrs[key])
+    assert np.array_equal(a.attrs["f_best"], b.attrs["f_best"], equal_nan=True), run
+    assert np.array_equal(a["x_best"][:], b["x_best"][:], equal_nan=True), run
+print(f"{len(local)} runs: identical status, counts, f_best and x_best")
+PY
+step "merged file = local run: vsopt compare exit 0, $n_runs runs identical"
