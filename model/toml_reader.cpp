@@ -43,10 +43,6 @@ std::string Join(std::span<const std::string_view> items) {
   return text;
 }
 
-std::string Indexed(std::string_view key, std::size_t i) {
-  return std::string(key) + "[" + std::to_string(i + 1) + "]";
-}
-
 std::string Quoted(std::string_view text) {
   std::string quoted(1, '"');
   quoted += text;
@@ -55,6 +51,10 @@ std::string Quoted(std::string_view text) {
 }
 
 }  // namespace
+
+std::string IndexedKey(std::string_view key, std::size_t index) {
+  return std::string(key) + "[" + std::to_string(index + 1) + "]";
+}
 
 std::string ReadInputFile(const std::filesystem::path& file, std::string_view kind) {
   std::ifstream in(file, std::ios::binary);
@@ -274,7 +274,7 @@ std::vector<double> TableReader::Numbers(std::string_view key, ArrayRule rule,
   const toml::array& array = Array(key, "numbers", rule);
   std::vector<double> out;
   for (std::size_t i = 0; i < array.size(); ++i) {
-    const std::string where = Indexed(key, i);
+    const std::string where = IndexedKey(key, i);
     out.push_back(NumberOf(*this, array[i], where, range));
     if (rule.strictly_increasing && i > 0 && !(out[i] > out[i - 1])) {
       Fail(where, "must be greater than the value before it (" + FormatShortest(out[i - 1]) +
@@ -289,12 +289,12 @@ std::vector<std::int64_t> TableReader::Integers(std::string_view key, ArrayRule 
   const toml::array& array = Array(key, "integers", rule);
   std::vector<std::int64_t> out;
   for (std::size_t i = 0; i < array.size(); ++i) {
-    const std::int64_t v = IntegerOf(*this, array[i], Indexed(key, i), range);
+    const std::int64_t v = IntegerOf(*this, array[i], IndexedKey(key, i), range);
     const auto first = std::find(out.begin(), out.end(), v);
     if (rule.unique && first != out.end()) {
-      Fail(Indexed(key, i), std::to_string(v) + " is listed twice (first at " +
-                                Key(Indexed(key, static_cast<std::size_t>(first - out.begin()))) +
-                                ")");
+      Fail(IndexedKey(key, i),
+           std::to_string(v) + " is listed twice (first at " +
+               Key(IndexedKey(key, static_cast<std::size_t>(first - out.begin()))) + ")");
     }
     out.push_back(v);
   }
@@ -305,12 +305,12 @@ std::vector<std::string> TableReader::Strings(std::string_view key, ArrayRule ru
   const toml::array& array = Array(key, "strings", rule);
   std::vector<std::string> out;
   for (std::size_t i = 0; i < array.size(); ++i) {
-    std::string v = StringOf(*this, array[i], Indexed(key, i));
+    std::string v = StringOf(*this, array[i], IndexedKey(key, i));
     const auto first = std::find(out.begin(), out.end(), v);
     if (rule.unique && first != out.end()) {
-      Fail(Indexed(key, i), Quoted(v) + " is listed twice (first at " +
-                                Key(Indexed(key, static_cast<std::size_t>(first - out.begin()))) +
-                                ")");
+      Fail(IndexedKey(key, i),
+           Quoted(v) + " is listed twice (first at " +
+               Key(IndexedKey(key, static_cast<std::size_t>(first - out.begin()))) + ")");
     }
     out.push_back(std::move(v));
   }
@@ -354,7 +354,7 @@ std::vector<TableReader> TableReader::Tables(std::string_view key,
   }
   std::vector<TableReader> out;
   for (std::size_t i = 0; i < n; ++i) {
-    out.emplace_back(*(*array)[i].as_table(), file_, Key(Indexed(key, i)), keys);
+    out.emplace_back(*(*array)[i].as_table(), file_, Key(IndexedKey(key, i)), keys);
   }
   return out;
 }

@@ -38,6 +38,9 @@ std::string ReadInputFile(const std::filesystem::path& file, std::string_view ki
 // The TOML table of the text; `file` is used in messages only.
 toml::table ParseToml(std::string_view text, const std::string& file);
 
+// The key path of element `index` (0-based) of an array: IndexedKey("studies", 0) is "studies[1]".
+std::string IndexedKey(std::string_view key, std::size_t index);
+
 // The interval a number must lie in, open or closed at either end; numbers are always finite.
 struct NumberRange {
   double min = -std::numeric_limits<double>::infinity();
@@ -51,6 +54,7 @@ struct NumberRange {
   static constexpr NumberRange AtLeast(double lo) {
     return {lo, std::numeric_limits<double>::infinity()};
   }
+  static constexpr NumberRange Between(double lo, double hi) { return {lo, hi}; }  // closed
   static constexpr NumberRange Above(double lo) {
     return {lo, std::numeric_limits<double>::infinity(), true, false};
   }

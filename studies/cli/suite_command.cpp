@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "model/input_error.hpp"
+#include "model/toml_reader.hpp"
 #include "optimisers/harness.hpp"
 #include "optimisers/registry.hpp"
 #include "studies/cli/commands.hpp"
@@ -105,7 +106,7 @@ int RunSuite(const SuiteArgs& args) {
     try {
       ApplySetting(setting, Family(suite.optimisers.front()), *optimiser, harness);
     } catch (const std::exception& e) {
-      throw InputError(args.suite, "settings[" + std::to_string(i) + "]", e.what());
+      throw InputError(args.suite, model::IndexedKey("settings", i), e.what());
     }
   }
   const studies::Shard shard = studies::ParseShard(args.shard);

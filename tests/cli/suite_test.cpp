@@ -266,34 +266,43 @@ TEST(Suite, BadSuiteFilesAreRefusedBeforeAnyTaskNamingFileAndKey) {
   struct Case {
     std::string text;
     std::string key;
+    std::string reason;  // its start
   };
   const std::vector<Case> cases = {
       {good_head + "studies = [\"problem:hs035\"]\noptimisers = [\"lfopc\", \"no_such\"]\n",
-       "optimisers[1]"},
-      {good_head + "studies = [\"missing.toml\"]\noptimisers = [\"lfopc\"]\n", "studies[0]"},
+       "optimisers[2]", "unknown optimiser 'no_such'"},
+      {good_head + "studies = [\"missing.toml\"]\noptimisers = [\"lfopc\"]\n", "studies[1]",
+       "no study file '"},
       {good_head + "studies = [\"problem:hs035\", \"problem:nope\"]\noptimisers = [\"lfopc\"]\n",
-       "studies[1]"},
+       "studies[2]", "unknown problem 'nope'"},
       {"name = \"bad\"\nbudget = 0\nstudies = [\"problem:hs035\"]\noptimisers = [\"lfopc\"]\n",
-       "budget"},
-      {good_head + "studies = [\"problem:hs035\"]\noptimisers = [\"lfopc\"]\nseed = [1]\n", "seed"},
+       "budget", "must be >= 1, got 0"},
+      {good_head + "studies = [\"problem:hs035\"]\noptimisers = [\"lfopc\"]\nseed = [1]\n", "seed",
+       "unknown key (known: name, description, budget, seeds, studies, optimisers, settings)"},
       {good_head + "studies = [\"problem:hs035\"]\noptimisers = [\"lfopc\"]\n"
                    "settings = [\"ipopt.tol=1e-6\"]\n",
-       "settings[0]"},
+       "settings[1]", "'ipopt.tol=1e-6': prefix 'ipopt' is neither harness, stop nor the family"},
       {good_head + "studies = [\"problem:hs035\"]\noptimisers = [\"lfopc\"]\n"
                    "settings = [\"lfopc.no_such_option=1\"]\n",
-       "settings[0]"},
+       "settings[1]", "lfopc: no_such_option: unknown option"},
       {good_head + "studies = [\"problem:hs035\"]\noptimisers = [\"lfopc\"]\n"
                    "settings = [\"stop.max_time_s=1\", \"harness.threads=-3\"]\n",
-       "settings[1]"},
-      {good_head + "studies = \"problem:hs035\"\noptimisers = [\"lfopc\"]\n", "studies"},
-      {good_head + "optimisers = [\"lfopc\"]\n", "studies"},
+       "settings[2]", "harness: threads: must be >= 0, got -3"},
+      {good_head + "studies = \"problem:hs035\"\noptimisers = [\"lfopc\"]\n", "studies",
+       "must be an array of strings, got a string"},
+      {good_head + "optimisers = [\"lfopc\"]\n", "studies", "missing"},
+      {good_head + "studies = [\"problem:hs035\", \"problem:hs035\"]\noptimisers = [\"lfopc\"]\n",
+       "studies[2]", "\"problem:hs035\" is listed twice (first at studies[1])"},
+      {good_head + "seeds = [1, -2]\nstudies = [\"problem:hs035\"]\noptimisers = [\"lfopc\"]\n",
+       "seeds[2]", "must be >= 0, got -2"},
   };
   for (const Case& c : cases) {
     Write(dir / "bad.toml", c.text);
     const Result r =
         Vsopt("suite --suite " + Quoted(dir / "bad.toml") + " --out " + Quoted(dir / "out"));
     EXPECT_EQ(r.status, 2) << c.text << r.err;
-    EXPECT_NE(r.err.find("bad.toml: " + c.key + ":"), std::string::npos) << c.text << r.err;
+    EXPECT_NE(r.err.find("bad.toml: " + c.key + ": " + c.reason), std::string::npos)
+        << c.text << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << "one line: " << r.err;
     EXPECT_FALSE(fs::exists(dir / "out")) << "nothing ran: " << c.text;
   }
@@ -317,7 +326,7 @@ TEST(Suite, BadSuiteFilesAreRefusedBeforeAnyTaskNamingFileAndKey) {
   const Result twice =
       Vsopt("suite --suite " + Quoted(dir / "bad.toml") + " --out " + Quoted(dir / "out"));
   EXPECT_EQ(twice.status, 2);
-  EXPECT_NE(twice.err.find("bad.toml: studies[1]: "), std::string::npos) << twice.err;
+  EXPECT_NE(twice.err.find("bad.toml: studies[2]: "), std::string::npos) << twice.err;
   EXPECT_FALSE(fs::exists(dir / "out"));
   EXPECT_EQ(
       Vsopt("suite --suite bench/suites/ci.toml --out " + Quoted(dir / "out") + " --shard 3/2")
@@ -372,6 +381,45 @@ TEST(Suite, AFailedTaskIsReportedWithItsStderrAndTheOthersRun) {
   EXPECT_NE(log_text.find(first_line), std::string::npos) << log_text;
   EXPECT_FALSE(fs::exists(dir / "merged.h5"));
   fs::remove_all(dir);
+}
+
+// Each kind of refusal of the one reader (model/toml_reader.hpp) in a suite file: file, key path
+// (list entries 1-based, as every input file's) and reason.
+TEST(Suite, EveryKindOfRefusalNamesTheKeyPath) {
+  const std::string head = "name = \"s\"\nstudies = [\"problem:hs035\"]\n";
+  struct Case {
+    std::string text, key, reason;
+  };
+  for (const Case& c : std::vector<Case>{
+           {head + "budget = 10\n", "optimisers", "missing"},
+           {head + "optimisers = [\"lfopc\"]\nbudget = 1.5\n", "budget",
+            "must be an integer, got a float"},
+           {head + "optimisers = [\"lfopc\"]\nbudget = 10\nseeds = [3, 3]\n", "seeds[2]",
+            "3 is listed twice (first at seeds[1])"},
+           {head + "optimisers = [\"lfopc\", \"\"]\nbudget = 10\n", "optimisers[2]",
+            "must not be empty"},
+           {head + "optimisers = [\"lfopc\"]\nbudget = 10\nsetting = []\n", "setting",
+            "unknown key (known: name, description, budget, seeds, studies, optimisers, settings)"},
+           {head + "optimisers = [\"lfopc\"\nbudget = 10\n", "line 4, column 1",
+            "TOML syntax error: "},
+       }) {
+    try {
+      vsopt::studies::ParseSuite(c.text, "s.toml", ".");
+      ADD_FAILURE() << "accepted:\n" << c.text;
+    } catch (const vsopt::InputError& e) {
+      EXPECT_EQ(e.file(), "s.toml");
+      EXPECT_EQ(e.key(), c.key) << e.what();
+      EXPECT_EQ(e.reason().rfind(c.reason, 0), 0u) << e.what();
+    }
+  }
+  try {
+    vsopt::studies::LoadSuite("/nonexistent/suite.toml");
+    ADD_FAILURE() << "read a missing file";
+  } catch (const vsopt::InputError& e) {
+    EXPECT_EQ(e.file(), "/nonexistent/suite.toml");
+    EXPECT_EQ(e.key(), "(file)");
+    EXPECT_EQ(e.reason(), "cannot open the suite file");
+  }
 }
 
 TEST(Suite, ShippedSuitesAreValid) {

@@ -216,6 +216,19 @@ TEST_F(RoadFileRefusalTest, SyntaxError) {
   ExpectRefused("type = \"ditch\n", "line 1, column 14", "TOML syntax error: ");
 }
 
+// Each kind of refusal of the one reader (model/toml_reader.hpp), in the form of every input file.
+TEST_F(RoadFileRefusalTest, EveryKindOfRefusalNamesTheKey) {
+  ExpectRefused("type = \"ditch\"\ndepth = 0.2\n", "length", "missing");
+  ExpectRefused("type = \"ditch\"\ndepth = 0.2\nlength = [1]\n", "length",
+                "must be a number, got an array");
+  ExpectRefused("type = \"ditch\"\ndepth = 0.2\nlength = 1.5\nspacing = 0\n", "spacing",
+                "must be > 0, got 0");
+  ExpectRefused("type = \"ditch\"\ndepth = 0.2\nlength = 1.5\nrunout = 1\n", "runout",
+                "unknown key (known: type, depth, length, lead_in, run_out, spacing)");
+  ExpectRefused("type = \"iso8608\"\nclass = \"C\"\nseed = 2.0\n", "seed",
+                "must be an integer, got a float");
+}
+
 TEST_F(RoadFileRefusalTest, CsvMissing) {
   ExpectRefused("type = \"table\"\nfile = \"absent.csv\"\n", "file", "absent.csv");
 }

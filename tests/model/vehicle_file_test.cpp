@@ -255,6 +255,21 @@ TEST(VehicleFile, SyntaxError) {
     EXPECT_THAT(e.reason(), ::testing::StartsWith("TOML syntax error: "));
   }
 }
+// Each kind of refusal of the one reader (model/toml_reader.hpp), deep in the file: the key path
+// names the axle and the table.
+TEST(VehicleFile, EveryKindOfRefusalNamesTheKeyPath) {
+  ExpectRefused(Edit("velocity = [-1.0, 1.0]\n", "", "x = -1.0"), "axles[2].damper.velocity",
+                "missing");
+  ExpectRefused(Edit("model = \"disc\"", "model = 3"), "axles[2].tyre.model",
+                "must be a string, got an integer");
+  ExpectRefused(Edit("radius = 0.3", "radius = 0.3\ndamping = -1e-3"), "axles[2].tyre.damping",
+                "must be >= 0, got -0.001");
+  ExpectRefused(Edit("length = 0.5", "lenght = 0.5"), "axles[2].arm.lenght",
+                "unknown key (known: length, pivot_height)");
+  ExpectRefused(Edit("force = [-2.5e3, 2.5e3]", "force = [-2.5e3, 2.5e3"), "line 30, column 1",
+                "TOML syntax error: ");
+}
+
 TEST(VehicleFile, UnreadableFile) {
   try {
     LoadVehicle("/nonexistent/vehicle.toml");

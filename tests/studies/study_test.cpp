@@ -168,9 +168,9 @@ TEST(StudyFile, StopTableSetsTheSharedStoppingCriteria) {
 
   const std::string rest = kCase + kVariable + kObjective;
   EXPECT_EQ(ErrorOf(kHeader + "[stop]\nx_tolerance_rel = -1\n" + rest, "stop.x_tolerance_rel"),
-            "must be finite and >= 0");
+            "must be >= 0, got -1");
   EXPECT_EQ(ErrorOf(kHeader + "[stop]\nmax_time_s = 0\n" + rest, "stop.max_time_s"),
-            "must be positive");
+            "must be > 0, got 0");
   EXPECT_THAT(ErrorOf(kHeader + "[stop]\nbudget = 10\n" + rest, "stop.budget"),
               ::testing::HasSubstr("unknown"));
 }
@@ -215,13 +215,14 @@ TEST(StudyFileError, WrongType) {
 
 TEST(StudyFileError, UnknownKey) {
   EXPECT_EQ(ErrorOf("nmae = \"x\"\n" + kHeader + kCase + kVariable + kObjective, "nmae"),
-            "unknown key");
+            "unknown key (known: name, description, vehicle, dt, output_every, criteria, cases, "
+            "gradient, stop, variables, objective, constraints)");
   EXPECT_EQ(ErrorOf(kHeader + kCase + kVariable + "fd_stepp = 0.1\n" + kObjective,
                     "variables[1].fd_stepp"),
-            "unknown key");
+            "unknown key (known: name, target, lower, upper, initial, fd_step)");
   EXPECT_EQ(ErrorOf(kHeader + "[gradient]\nshceme = \"central\"\n" + kCase + kVariable + kObjective,
                     "gradient.shceme"),
-            "unknown key");
+            "unknown key (known: scheme, step)");
 }
 
 TEST(StudyFileError, UnknownTarget) {
@@ -267,7 +268,7 @@ TEST(StudyFileError, InitialOutsideBounds) {
   std::string v = kVariable;
   v.replace(v.find("initial = 1.0"), 13, "initial = 3.5");
   EXPECT_THAT(ErrorOf(kHeader + kCase + v + kObjective, "variables[1].initial"),
-              HasSubstr("outside [lower, upper]"));
+              HasSubstr("must be in [0.1, 3], got 3.5"));
 }
 
 TEST(StudyFileError, InvalidInitialDesign) {
@@ -283,18 +284,19 @@ TEST(StudyFileError, InvalidInitialDesign) {
 TEST(StudyFileError, NonPositiveNumbers) {
   std::string c = kCase;
   c.replace(c.find("20.0"), 4, "0.0");
-  EXPECT_THAT(ErrorOf(kHeader + c + kVariable + kObjective, "cases[1].speed_kmh"),
-              HasSubstr("positive"));
+  EXPECT_EQ(ErrorOf(kHeader + c + kVariable + kObjective, "cases[1].speed_kmh"),
+            "must be > 0, got 0");
   c = kCase;
   c.replace(c.find("20.0"), 4, "-20");
-  EXPECT_THAT(ErrorOf(kHeader + c + kVariable + kObjective, "cases[1].speed_kmh"),
-              HasSubstr("positive"));
+  EXPECT_EQ(ErrorOf(kHeader + c + kVariable + kObjective, "cases[1].speed_kmh"),
+            "must be > 0, got -20");
   std::string h = kHeader;
   h.replace(h.find("0.001"), 5, "0");
-  EXPECT_THAT(ErrorOf(h + kCase + kVariable + kObjective, "dt"), HasSubstr("positive"));
-  EXPECT_THAT(
+  EXPECT_EQ(ErrorOf(h + kCase + kVariable + kObjective, "dt"), "must be in (0, 0.1], got 0");
+  // fd_step must be smaller than upper - lower = 2.9.
+  EXPECT_EQ(
       ErrorOf(kHeader + kCase + kVariable + "fd_step = 0\n" + kObjective, "variables[1].fd_step"),
-      HasSubstr("positive"));
+      "must be in (0, 2.9), got 0");
   c = kCase;
   c.replace(c.find("weight = 1.0"), 12, "weight = 0.0");
   EXPECT_THAT(ErrorOf(kHeader + c + kVariable + kObjective, "cases"), HasSubstr("sum to zero"));
@@ -303,7 +305,9 @@ TEST(StudyFileError, NonPositiveNumbers) {
 TEST(StudyFileError, OutputTooCoarseForTheCriteria) {
   std::string h = kHeader;
   h.replace(h.find("0.001"), 5, "0.002");
-  EXPECT_THAT(ErrorOf(h + kCase + kVariable + kObjective, "dt"), HasSubstr("1 kHz"));
+  // Numbers in messages in their shortest form (0.002, not std::to_string's 0.002000).
+  EXPECT_THAT(ErrorOf(h + kCase + kVariable + kObjective, "dt"),
+              HasSubstr("dt * output_every = 0.002 s is longer than the 0.001 s (1 kHz)"));
   EXPECT_THAT(
       ErrorOf(kHeader + "output_every = 2\n" + kCase + kVariable + kObjective, "output_every"),
       HasSubstr("1 kHz"));
@@ -345,15 +349,51 @@ TEST(StudyFileError, BadChoices) {
   EXPECT_THAT(
       ErrorOf(kHeader + "[gradient]\nscheme = \"backward\"\n" + kCase + kVariable + kObjective,
               "gradient.scheme"),
-      HasSubstr("\"forward\" or \"central\""));
+      HasSubstr("must be one of forward, central, got \"backward\""));
   EXPECT_THAT(ErrorOf(kHeader + kCase + kVariable + kObjective + "case = \"dirt-40\"\n",
                       "objective[1].case"),
               HasSubstr("no case named \"dirt-40\""));
 }
 
 TEST(StudyFileError, TomlSyntax) {
-  const std::string reason = ErrorOf(kHeader + "[[cases]\n", "line 5");
-  EXPECT_FALSE(reason.empty());
+  // The form of every input file: the line and column as the key (model/toml_reader.hpp).
+  EXPECT_THAT(ErrorOf(kHeader + "[[cases]\n", "line 5, column 9"),
+              ::testing::StartsWith("TOML syntax error: "));
+}
+
+// Each kind of refusal of the one reader (model/toml_reader.hpp), deep in the file: the key path
+// names the table of the array ([[cases]], [[variables]], ...), 1-based.
+TEST(StudyFileError, EveryKindOfRefusalNamesTheKeyPath) {
+  // A second case, a second variable and a second objective term, each with one bad key.
+  const auto second = [](std::string text, const std::string& from, const std::string& to) {
+    text.replace(text.find(from), from.size(), to);
+    return text;
+  };
+  const std::string c2 = second(kCase, "name = \"ditch-20\"", "name = \"ditch-30\"");
+  EXPECT_EQ(ErrorOf(kHeader + kCase + second(c2, "road = ", "raod = ") + kVariable + kObjective,
+                    "cases[2].raod"),
+            "unknown key (known: name, road, speed_kmh, weight, window_start_s, window_end_s, "
+            "duration_s)");
+  EXPECT_EQ(ErrorOf(kHeader + kCase + second(c2, "weight = 1.0", "weight = -0.5") + kVariable +
+                        kObjective,
+                    "cases[2].weight"),
+            "must be >= 0, got -0.5");
+  const std::string v2 = second(kVariable, "damper_bump", "other");
+  EXPECT_EQ(ErrorOf(kHeader + kCase + kVariable + second(v2, "lower = 0.1", "lower = \"low\"") +
+                        kObjective,
+                    "variables[2].lower"),
+            "must be a number, got a string");
+  EXPECT_EQ(ErrorOf(kHeader + kCase + kVariable + kObjective +
+                        second(kObjective, "weight = 1.0", "weight = nan"),
+                    "objective[2].weight"),
+            "must be finite, got nan");
+  EXPECT_EQ(ErrorOf(kHeader + kCase + kVariable + kObjective +
+                        "[[constraints]]\ncriterion = \"max_tyre_force\"\n",
+                    "constraints[1].upper"),
+            "missing (a constraint needs upper and/or lower)");
+  EXPECT_EQ(
+      ErrorOf(kHeader + "output_every = 1.0\n" + kCase + kVariable + kObjective, "output_every"),
+      "must be an integer, got a float");
 }
 
 TEST(StudyFileError, VehicleAndRoadErrorsNameTheirOwnFile) {
