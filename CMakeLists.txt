@@ -1,6 +1,6 @@
 # vsopt: vehicle suspension optimisation harness (Vehsim2d + LFOPC, Dynamic-Q and library optimisers).
 cmake_minimum_required(VERSION 3.25)
-# C is enabled because CMake's FindHDF5 needs it (LIBRARIES.md).
+# C is enabled because CMake's FindHDF5 needs it (docs/development.md).
 project(vsopt VERSION 0.1.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
@@ -20,7 +20,7 @@ set(VSOPT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
 
 include(cmake/Dependencies.cmake)
 
-# The libraries, one per top-level folder; dependencies point one way (ARCHITECTURE.md).
+# The libraries, one per top-level folder; dependencies point one way (docs/development.md).
 add_subdirectory(model)
 add_subdirectory(optimisers)
 add_subdirectory(results)

@@ -10,9 +10,9 @@ mode="${1:-run}"
 build_dir="${VSOPT_BUILD_DIR:-build}"
 jobs="$(nproc 2>/dev/null || echo 2)"
 
-# Debian 12 packages (../shared/reference/LIBRARIES.md); the Python ones are Debian's own, for the
-# notebooks and scripts, importable under /usr/bin/python3. Slurm and munge for the test that runs
-# the cluster recipe under a real single-node Slurm (tests/cli/slurm_cluster_test.sh).
+# Debian 12 packages (docs/development.md); the Python ones are Debian's own, for the notebooks
+# and scripts, importable under /usr/bin/python3. Slurm and munge for the test that runs the
+# cluster recipe under a real single-node Slurm (tests/cli/slurm_cluster_test.sh).
 packages=(
   g++ cmake make pkg-config
   libeigen3-dev libnlopt-cxx-dev coinor-libipopt-dev libceres-dev libhdf5-dev
@@ -50,7 +50,7 @@ case "$mode" in
   build) ;;
   run)
     # The main job: the default vehicle over the four shipped road cases, at the speeds of the
-    # thesis-style study (../shared/reference/ROADS.md), criteria as one table.
+    # thesis-style study (docs/roads.md), criteria as one table.
     "$build_dir/vsopt" simulate --vehicle model/vehicles/apc6x6.toml \
       --road model/roads/dirt_road.toml --speed 40 \
       --road model/roads/belgian_paving.toml --speed 30 \

@@ -1,7 +1,8 @@
 // Cost of a study evaluation against the simulations it is made of, and of a finite-difference
 // gradient through the harness (threads 1 and 2) against one simulation. Each benchmark checks
-// its result after the timed loop (STYLE.md 9). DoNotOptimize gets const references: with GCC 12
-// the non-const overload of Google Benchmark 1.7.1 ("+m,r") was seen to clobber a double.
+// its result after the timed loop (docs/development.md, practice 9). DoNotOptimize gets const
+// references: with GCC 12 the non-const overload of Google Benchmark 1.7.1 ("+m,r") was seen to
+// clobber a double.
 #include <benchmark/benchmark.h>
 
 #include <cmath>

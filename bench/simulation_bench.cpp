@@ -1,7 +1,7 @@
 // Vehsim2d kernels: apc6x6 over 1000 m of dirt road (ISO 8608 Gd(n0) = 2048e-6 m^3, w = 2,
 // seed 1) at 40 km/h, dt = 1 ms (90 000 RK4 steps). Road generation and the disc envelope are
 // benchmarked separately from the time loop. Each benchmark checks its result after the timed
-// loop (STYLE.md #9), so a broken kernel cannot look fast.
+// loop (docs/development.md, practice 9), so a broken kernel cannot look fast.
 #include <benchmark/benchmark.h>
 
 #include <cmath>

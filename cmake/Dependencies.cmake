@@ -1,4 +1,4 @@
-# Every dependency comes from Debian 12's packages (../shared/reference/LIBRARIES.md). A missing one
+# Every dependency comes from Debian 12's packages (docs/development.md). A missing one
 # stops the configuration with the package to install.
 include(FindPkgConfig)
 
@@ -19,7 +19,7 @@ find_package(nlohmann_json 3 QUIET)
 vsopt_require(nlohmann_json_FOUND nlohmann-json3-dev "nlohmann_json")
 find_package(fmt QUIET)
 vsopt_require(fmt_FOUND libfmt-dev "fmt")
-# nlopt_cxx, not plain nlopt: Debian's plain build lacks the C++ algorithms (LIBRARIES.md).
+# nlopt_cxx, not plain nlopt: Debian's plain build lacks the C++ algorithms (docs/development.md).
 find_package(NLopt QUIET CONFIG PATHS /usr/lib/x86_64-linux-gnu/cmake/nlopt_cxx NO_DEFAULT_PATH)
 if(NOT NLopt_FOUND)
   find_package(NLopt QUIET CONFIG)

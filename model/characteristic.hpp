@@ -1,7 +1,7 @@
 #pragma once
 // A piecewise-linear characteristic (spring, damper, bump stop, tyre): force against a coordinate,
-// linear between breakpoints and extrapolated linearly past the ends (INTERFACE §2). The thesis
-// uses six segments (seven points); any number of points from two up is accepted.
+// linear between breakpoints and extrapolated linearly past the ends (docs/interface.md §2). The
+// thesis uses six segments (seven points); any number of points from two up is accepted.
 #include <optional>
 #include <string>
 #include <vector>

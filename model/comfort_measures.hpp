@@ -1,5 +1,5 @@
 #pragma once
-// Time-domain measures of one uniformly sampled signal (COMFORT.md; ISO 2631-1:1997 6.1-6.3).
+// Time-domain measures of one uniformly sampled signal (docs/criteria.md; ISO 2631-1:1997 6.1-6.3).
 // Time integrals use the trapezoidal rule over the samples given (exact for a sinusoid over a
 // whole number of cycles); T is (n - 1) dt. Every function throws std::invalid_argument for an
 // empty signal or a non-positive dt.

@@ -1,6 +1,6 @@
 #pragma once
-// Ride-comfort and vehicle-response criteria of one simulation (COMFORT.md, INTERFACE §4).
-// Every simulation computes all of them; studies pick and weight some.
+// Ride-comfort and vehicle-response criteria of one simulation (docs/criteria.md; the names:
+// docs/interface.md §4). Every simulation computes all of them; studies pick and weight some.
 #include <limits>
 #include <optional>
 #include <string>
@@ -12,7 +12,7 @@
 namespace vsopt::model {
 
 struct CriterionInfo {
-  std::string name;         // as in INTERFACE §4 ("wk_rms_driver_acceleration")
+  std::string name;         // as in docs/interface.md §4 ("wk_rms_driver_acceleration")
   std::string unit;         // "m/s^2", "N", "1", ...
   std::string standard;     // "ISO 2631-1:1997 Wk", "BS 6841:1987 Wb", "-", ...
   std::string description;  // one line

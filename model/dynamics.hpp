@@ -1,5 +1,5 @@
 #pragma once
-// The equations of motion of Vehsim2d (MODEL.md), one per-run workspace. Simulate() drives it;
+// The equations of motion of Vehsim2d (docs/model.md), one per-run workspace. Simulate() drives it;
 // tests use it directly (energy, kinematics).
 //
 // Coordinates, all from static equilibrium (StaticEquilibrium): q = [z, theta, w_1 .. w_n],

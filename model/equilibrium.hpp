@@ -1,6 +1,6 @@
 #pragma once
-// Static equilibrium of a vehicle at rest on level ground (MODEL.md "Checks"), also for the
-// statically indeterminate 3- and 4-axle vehicles.
+// Static equilibrium of a vehicle at rest on level ground (docs/model.md, "Checks it passes"), also
+// for the statically indeterminate 3- and 4-axle vehicles.
 //
 // (ours) The zero-force lengths are taken consistent with a level body: with every spring and
 // tyre at its zero-force length the body is level, and loading it moves the body point above

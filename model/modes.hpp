@@ -1,6 +1,6 @@
 #pragma once
 // Undamped natural frequencies and modal damping ratios of the vehicle linearised at static
-// equilibrium: the character checks of VEHICLES.md, and printed by `vsopt simulate`.
+// equilibrium: the character checks of docs/vehicles.md, and printed by `vsopt simulate`.
 #include <string>
 #include <vector>
 

@@ -1,6 +1,6 @@
 #pragma once
-// The time histories of one simulation, one sample per output step (INTERFACE §4). Signs: z up,
-// pitch nose-up positive, suspension compression (bump) positive.
+// The time histories of one simulation, one sample per output step (docs/interface.md §4).
+// Signs: z up, pitch nose-up positive, suspension compression (bump) positive.
 #include <string>
 #include <vector>
 

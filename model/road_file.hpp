@@ -1,5 +1,5 @@
 #pragma once
-// Reads a road TOML file (INTERFACE §3) and builds its profile: iso8608, dirt_road,
+// Reads a road TOML file (docs/interface.md §3) and builds its profile: iso8608, dirt_road,
 // belgian_paving, ditch, half_round, table (a CSV file relative to the road file). Bad input is
 // refused before any work with an InputError naming the file, the key and the reason
 // (model/toml_reader.hpp).

@@ -1,8 +1,9 @@
 #pragma once
-// Road profiles from their definitions (ROADS.md, INTERFACE §3). Every profile starts at distance
-// 0 (where the front axle starts) with `lead_in_m` of level road at height 0. The grid is shifted
-// so that a sample falls on the end of the lead-in: its first sample lies in [0, spacing) (at 0
-// when the lead-in is a multiple of the spacing), and the road is level at 0 before it.
+// Road profiles from their definitions (docs/roads.md, docs/interface.md §3). Every profile
+// starts at distance 0 (where the front axle starts) with `lead_in_m` of level road at height 0.
+// The grid is shifted so that a sample falls on the end of the lead-in: its first sample lies in
+// [0, spacing) (at 0 when the lead-in is a multiple of the spacing), and the road is level at 0
+// before it.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -51,8 +52,8 @@ RoadProfile MakeIso8608(const Iso8608Spec& spec);
 // The largest number of samples a generated road may have (about 160 MB of FFT work space).
 inline constexpr double kMaxRoadSamples = 1.0e7;
 
-// The thesis dirt road (ROADS.md): ISO 8608 with Gd(n0) = 2048e-6 m^3 (between classes D and E),
-// w = 2, n from 0.01 to 10 cycles/m, by default 1000 m, seed 1.
+// The thesis dirt road (docs/roads.md): ISO 8608 with Gd(n0) = 2048e-6 m^3 (between classes D
+// and E), w = 2, n from 0.01 to 10 cycles/m, by default 1000 m, seed 1.
 struct DirtRoadSpec {
   double length_m = 1000.0;
   std::uint64_t seed = 1;
@@ -62,8 +63,8 @@ struct DirtRoadSpec {
 Iso8608Spec DirtRoadIso8608Spec(const DirtRoadSpec& spec);
 RoadProfile MakeDirtRoad(const DirtRoadSpec& spec);
 
-// New Belgian paving (ROADS.md): setts of pitch sett_pitch + U(-pitch_jitter, +pitch_jitter), each
-// a flat plateau of height N(0, sett_height_sigma), separated by joints, the whole laid on a
+// New Belgian paving (docs/roads.md): setts of pitch sett_pitch + U(-pitch_jitter, +pitch_jitter),
+// each a flat plateau of height N(0, sett_height_sigma), separated by joints, the whole laid on a
 // long-wave ISO 8608 undulation.
 // Joint (our choice): joint_width wide, centred on the boundary between two setts of heights hl
 // and hr, h(v) = hl + (hr - hl)(1 - cos(pi v / w)) / 2 - D (1 - cos(2 pi v / w)) / 2 for v in
@@ -90,10 +91,10 @@ struct BelgianPavingSpec {
 };
 RoadProfile MakeBelgianPaving(const BelgianPavingSpec& spec);
 
-// The ditch bump (ROADS.md), our shape: a raised cosine h(u) = -depth (1 - cos(2 pi u / L)) / 2
-// for u in [0, L] after the lead-in, level at 0 before and after (continuous slope, so smooth
-// forces; width at half depth L / 2). Then run_out m of level road so the whole vehicle passes
-// and settles.
+// The ditch bump (docs/roads.md), our shape: a raised cosine
+// h(u) = -depth (1 - cos(2 pi u / L)) / 2 for u in [0, L] after the lead-in, level at 0 before
+// and after (continuous slope, so smooth forces; width at half depth L / 2). Then run_out m of
+// level road so the whole vehicle passes and settles.
 struct DitchSpec {
   double depth_m = 0.2;
   double length_m = 1.5;
@@ -103,8 +104,8 @@ struct DitchSpec {
 };
 RoadProfile MakeDitch(const DitchSpec& spec);
 
-// The half-round bump (ROADS.md): a circular arc h(u) = sqrt(R^2 - (u - R)^2) for u in [0, 2R],
-// R = height_m (0.4 m long for 0.2 m), after the lead-in, then run_out m of level road.
+// The half-round bump (docs/roads.md): a circular arc h(u) = sqrt(R^2 - (u - R)^2) for u in
+// [0, 2R], R = height_m (0.4 m long for 0.2 m), after the lead-in, then run_out m of level road.
 struct HalfRoundSpec {
   double height_m = 0.2;
   double lead_in_m = 20.0;

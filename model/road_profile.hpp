@@ -14,7 +14,7 @@ class RoadProfile {
               std::string description);
 
   // Height in m at a distance in m along the road (x forward). Before the first sample the road
-  // is level at the first height, after the last at the last height (INTERFACE §2).
+  // is level at the first height, after the last at the last height (docs/interface.md §2).
   double Height(double distance_m) const {
     const double u = (distance_m - start_m_) * inverse_spacing_;
     if (u <= 0.0) return heights_.front();

@@ -14,7 +14,7 @@ namespace vsopt::model {
 // The rigid-disc envelope: the height of the lowest point of a disc of the unloaded radius R
 // rolled over the road, on the road's grid extended by R (+ one sample) at both ends so that it
 // is exact where the disc starts to feel the road. The tyre characteristic then acts on the
-// deflection from this envelope (MODEL.md "Tyre contact"; a 200 mm half-round bump gives a
+// deflection from this envelope (docs/model.md, "Tyre contact"; a 200 mm half-round bump gives a
 // finite slope, so a bounded force rate).
 // Exact at the grid points for the piecewise-linear road: the maximum of h(s) + sqrt(R^2 -
 // (s - x)^2) is either at a sample (first pass, O(N R/spacing), vectorised over x) or inside a

@@ -1,6 +1,6 @@
 #pragma once
 // The Vehsim2d simulation: static equilibrium on level ground, then fixed-step RK4 at constant
-// forward speed over a road (MODEL.md). Thread-safe: the vehicle and road are read-only, each
+// forward speed over a road (docs/model.md). Thread-safe: the vehicle and road are read-only, each
 // call owns its workspace, and nothing is allocated inside the time loop.
 #include <optional>
 #include <stdexcept>

@@ -1,8 +1,8 @@
 #pragma once
-// The vehicle of Vehsim2d (MODEL.md, INTERFACE §2): one body and 1 to 4 axles in the pitch plane.
-// Immutable during a simulation and shared between simulations; studies make modified copies.
-// Positions are from the sprung-mass centre of gravity, x forward; characteristics are totals at
-// the wheel for the whole axle (both sides together).
+// The vehicle of Vehsim2d (docs/model.md, docs/interface.md §2): one body and 1 to 4 axles in the
+// pitch plane. Immutable during a simulation and shared between simulations; studies make modified
+// copies. Positions are from the sprung-mass centre of gravity, x forward; characteristics are
+// totals at the wheel for the whole axle (both sides together).
 #include <optional>
 #include <string>
 #include <vector>

@@ -1,8 +1,8 @@
 #pragma once
-// Reads a vehicle TOML file (INTERFACE §2) with model/toml_reader.hpp. Refuses bad input before
-// any work with an InputError naming the file, the key path and the reason: a missing key, a wrong
-// type, non-increasing breakpoints, a negative mass, a NaN, more than four axles, an unknown tyre
-// model.
+// Reads a vehicle TOML file (docs/interface.md §2) with model/toml_reader.hpp. Refuses bad input
+// before any work with an InputError naming the file, the key path and the reason: a missing key,
+// a wrong type, non-increasing breakpoints, a negative mass, a NaN, more than four axles, an
+// unknown tyre model.
 #include <filesystem>
 #include <string_view>
 

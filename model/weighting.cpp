@@ -12,7 +12,7 @@ namespace {
 
 constexpr double kTwoPi = 2.0 * std::numbers::pi;
 
-// Stage parameters (COMFORT.md; ISO 2631-1:1997 Annex A; ISO 8041 Table 3 for Wb).
+// Stage parameters (docs/criteria.md; ISO 2631-1:1997 Annex A; ISO 8041 Table 3 for Wb).
 struct WeightingParameters {
   double f1, f2, f3, f4, q4;
   double f5, q5, f6, q6;  // f5 <= 0: no upward step

@@ -1,7 +1,7 @@
 #pragma once
 // Frequency weightings of ISO 2631-1:1997 (Wk, Wd, We) and BS 6841:1987 (Wb) as cascades of
-// analog second-order stages (COMFORT.md, ISO 2631-1 Annex A, ISO 8041 Table 3) and their digital
-// realisation at a given sample rate.
+// analog second-order stages (docs/criteria.md, ISO 2631-1 Annex A, ISO 8041 Table 3) and their
+// digital realisation at a given sample rate.
 //
 // Digital form: each stage becomes one biquad, by whichever of two designs has the smaller
 // largest magnitude error against the analog stage over the 0.5-80 Hz band of the standards
@@ -41,7 +41,7 @@ std::string_view WeightingName(Weighting weighting);  // "Wk", "Wd", "We", "Wb"
 class WeightingFilter {
  public:
   static constexpr double kDefaultSampleRateHz = 1000.0;
-  // Lowest sample rate accepted: COMFORT.md requires >= 1 kHz for the 100 Hz band limit.
+  // Lowest sample rate accepted: docs/criteria.md requires >= 1 kHz for the 100 Hz band limit.
   static constexpr double kMinSampleRateHz = 1000.0;
   // Band over which the pre-warping is optimised and the standards tabulate (Hz).
   static constexpr double kBandLowHz = 0.5;

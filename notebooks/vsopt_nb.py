@@ -1,8 +1,8 @@
 """What the notebooks share: running `vsopt`, reading its HDF5 files, where outputs go.
 
-The notebooks drive the command line (the same commands a user types, INTERFACE §1) and read
-its files (§4 simulation files, §6 run files) with h5py; nothing here computes a result of its
-own. Environment variables:
+The notebooks drive the command line (the same commands a user types, docs/interface.md §1) and
+read its files (simulation and result files, docs/results_schema.md) with h5py; nothing here
+computes a result of its own. Environment variables:
 
   VSOPT_BIN            the vsopt executable (default: build/vsopt of this checkout)
   VSOPT_NOTEBOOK_QUICK 1: small budgets and grids (what CI runs, about a minute in all)
@@ -49,7 +49,8 @@ def work_dir(name: str) -> Path:
 
 
 def read_simulation(path: Path) -> dict:
-    """A §4 simulation file as {'attrs', 'time', 'driver_acceleration', ..., 'axles': [...]}."""
+    """A simulation file (docs/results_schema.md) as {'attrs', 'time', 'driver_acceleration', ...,
+    'axles': [...]}."""
     with h5py.File(path, "r") as f:
         sim = f["simulation"]
         out = {"attrs": dict(sim.attrs)}
@@ -66,7 +67,8 @@ def read_simulation(path: Path) -> dict:
 
 
 def read_runs(path: Path) -> tuple[pd.DataFrame, dict]:
-    """A §6 run file (or a suite folder of them) as (summary table, histories by run id).
+    """A result file (docs/results_schema.md) or a suite folder of them as (summary table,
+    histories by run id).
 
     The table has one row per run: its root attributes plus x_best; a history is a DataFrame
     with one row per evaluation (f, kind, iteration, constraint_violation, ok, x1..xn)."""

@@ -3,7 +3,7 @@
 // included), enforces the budget, keeps the best point, records one history row per evaluation,
 // caches repeated points, applies the failure policy and computes finite-difference gradients.
 // Optimisers talk to the problem only through it, so all of them count the same way
-// (ALGORITHMS.md, "Gradients and counting"; COCO's observer, pagmo's problem wrapper).
+// (docs/algorithms.md, "Gradients and counting"; COCO's observer, pagmo's problem wrapper).
 #include <Eigen/Dense>
 #include <chrono>
 #include <cstdint>
@@ -71,7 +71,7 @@ struct HistoryRow {
   double f = 0.0;  // as returned to the optimiser (the penalty when failed)
   // max(0, max g, max |h|, max_i (lower_i - x_i), max_i (x_i - upper_i)): the bounds count, so
   // that a point outside the box (the thesis bound rule lets LFOPC and Dynamic-Q go 2 fd-steps
-  // past a bound, ALGORITHMS.md) is never a feasible best point.
+  // past a bound, docs/algorithms.md) is never a feasible best point.
   double constraint_violation = 0.0;
   std::vector<double> criteria;
   EvaluationKind kind = EvaluationKind::kValue;
@@ -121,7 +121,7 @@ class Harness {
   const StoppingCriteria& stopping() const { return options_.stopping; }
   // The finite-difference step of variable i at x (the variable's fd_step or the default).
   double FiniteDifferenceStep(int i, double x_i) const;
-  // The thesis bound rule (ALGORITHMS.md) for LFOPC and Dynamic-Q on studies: x projected onto
+  // The thesis bound rule (docs/algorithms.md) for LFOPC and Dynamic-Q on studies: x projected onto
   // [lower - 2 delta_i, upper + 2 delta_i], delta_i = FiniteDifferenceStep(i, x_i). Finite
   // differences from a point outside the box probe inward.
   Eigen::VectorXd ClampToBoundAllowance(const Eigen::VectorXd& x) const;

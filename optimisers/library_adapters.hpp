@@ -1,6 +1,6 @@
 #pragma once
 // The adapters of the library optimisers (NLopt, Ipopt, Ceres) behind the common Optimiser
-// interface, by name (INTERFACE §1). The registry asks here for every name it does not own.
+// interface, by name (docs/interface.md §1). The registry asks here for every name it does not own.
 #include <memory>
 #include <string>
 #include <string_view>

@@ -1,5 +1,5 @@
 #pragma once
-// Versions of the libraries linked into vsopt, for the HDF5 root attributes (INTERFACE §6).
+// Versions of the libraries linked into vsopt, for the HDF5 root attributes (docs/interface.md §6).
 #include <string>
 #include <utility>
 #include <vector>

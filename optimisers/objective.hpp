@@ -1,6 +1,6 @@
 #pragma once
 // The common objective interface: what every optimiser minimises, whether it is a vehicle study
-// or an analytic test problem. Independent of the model (ARCHITECTURE.md).
+// or an analytic test problem. Independent of the model (docs/development.md).
 #include <limits>
 #include <optional>
 #include <span>

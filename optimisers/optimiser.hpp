@@ -1,6 +1,7 @@
 #pragma once
 // The optimiser interface, shared stopping criteria, one termination enum and the Summary of a
-// run (STYLE.md: Ceres' Solver::Options/Summary, NLopt's stopping struct, Drake's SolverBase).
+// run (docs/development.md: Ceres' Solver::Options/Summary, NLopt's stopping struct, Drake's
+// SolverBase).
 #include <cstdint>
 #include <limits>
 #include <map>

@@ -1,6 +1,6 @@
 #pragma once
-// Options as plain structs with in-class defaults (STYLE.md: Ceres' Solver::Options), bound to
-// text keys once, so that every optimiser gets SetOption/Options for free:
+// Options as plain structs with in-class defaults (docs/development.md: Ceres' Solver::Options),
+// bound to text keys once, so that every optimiser gets SetOption/Options for free:
 //
 //   struct LfopcOptions { double delta = 1.0; int max_restarts = 3; bool verbose = false; };
 //   const OptionTable<LfopcOptions>& Table() {

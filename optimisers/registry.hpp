@@ -1,5 +1,5 @@
 #pragma once
-// Every optimiser by name (INTERFACE §1): lfopc, dynamic-q, nlopt:<ALGORITHM>, ipopt,
+// Every optimiser by name (docs/interface.md §1): lfopc, dynamic-q, nlopt:<ALGORITHM>, ipopt,
 // ceres[:variant].
 #include <memory>
 #include <string>

@@ -1,5 +1,6 @@
 #pragma once
-// The CI gate (`vsopt compare`) and the markdown report (`vsopt report`) over run files (§6).
+// The CI gate (`vsopt compare`) and the markdown report (`vsopt report`) over result files
+// (docs/results_schema.md).
 #include <filesystem>
 #include <string>
 #include <vector>

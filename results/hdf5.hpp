@@ -1,6 +1,6 @@
 #pragma once
-// A thin RAII layer over the HDF5 1.10 C API (LIBRARIES.md: HighFive is not in Debian 12), with
-// only what the vsopt schema needs: groups, 1-D and 2-D float64 datasets, int64 and string
+// A thin RAII layer over the HDF5 1.10 C API (docs/development.md: HighFive is not in Debian 12),
+// with only what the vsopt schema needs: groups, 1-D and 2-D float64 datasets, int64 and string
 // datasets, scalar attributes (float64, int64, string) and string-array attributes.
 //
 // Strings are variable-length UTF-8 everywhere, so that h5py 3 reads attributes as `str` and

@@ -1,7 +1,7 @@
 #pragma once
-// The root attributes every vsopt HDF5 file carries (INTERFACE §6): schema_version, vsopt_version,
-// git_commit, created_utc and the versions of the libraries used, plus `content` ("simulation" or
-// "runs") so that a reader knows which layout follows.
+// The root attributes every vsopt HDF5 file carries (docs/interface.md §6): schema_version,
+// vsopt_version, git_commit, created_utc and the versions of the libraries used, plus `content`
+// ("simulation" or "runs") so that a reader knows which layout follows.
 #include <cstdint>
 #include <string>
 #include <string_view>

@@ -64,7 +64,7 @@ void CheckRun(const RunRecord& run) {
   if (s.n_evaluations != static_cast<long>(rows)) {
     throw std::logic_error(RunWhere(run) + "n_evaluations is " + std::to_string(s.n_evaluations) +
                            " but the history has " + std::to_string(rows) +
-                           " rows (one row per counted evaluation, INTERFACE §6)");
+                           " rows (one row per counted evaluation, docs/interface.md §6)");
   }
   const std::size_t n = s.variable_names.size();
   CheckSize(run, "lower", s.lower.size(), n);

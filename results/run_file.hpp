@@ -1,5 +1,5 @@
 #pragma once
-// Optimisation results (INTERFACE §6): one file per task, merged into one suite file (§7).
+// Optimisation results (docs/interface.md §6): one file per task, merged into one suite file (§7).
 //
 // /                      root attributes of metadata.hpp, content = "runs"
 // /runs/<run_id>         attributes study, case, optimiser, seed (int64), status (Termination

@@ -1,5 +1,5 @@
 #pragma once
-// The simulation output of `vsopt simulate --out` (INTERFACE §4).
+// The simulation output of `vsopt simulate --out` (docs/interface.md §4).
 //
 // /                      root attributes of metadata.hpp, content = "simulation"
 // /simulation            attributes dt (s, integration step), output_dt (s), speed_kmh,

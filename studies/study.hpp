@@ -1,10 +1,10 @@
 #pragma once
-// A study file (INTERFACE §5): a vehicle, road cases, design variables linked to vehicle
+// A study file (docs/interface.md §5): a vehicle, road cases, design variables linked to vehicle
 // parameters by target paths, a weighted objective over criteria and optional constraints.
 // LoadStudy reads and checks everything before any simulation: the study file, the vehicle file
 // and every road file (their errors name their own file).
 //
-// Keys beyond INTERFACE §5 (all optional):
+// Keys beyond docs/interface.md §5 (all optional):
 //   top level   description (text), output_every (int >= 1, default 1)
 //   [criteria]  window_start_s, window_end_s: the default criteria window of every case (s of
 //               simulated time; default the whole run), e.g. to exclude a lead-in

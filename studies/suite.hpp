@@ -1,6 +1,6 @@
 #pragma once
-// A benchmark suite file (INTERFACE §7) and its task list: study x optimiser x seed, one
-// `vsopt optimise` process per task (ARCHITECTURE.md: Ipopt's MUMPS is not thread-safe and a
+// A benchmark suite file (docs/interface.md §7) and its task list: study x optimiser x seed, one
+// `vsopt optimise` process per task (docs/development.md: Ipopt's MUMPS is not thread-safe and a
 // crash stays in its task), each writing <out>/<run_id>.h5.
 //
 //   name = "ci"

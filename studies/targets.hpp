@@ -1,5 +1,5 @@
 #pragma once
-// Target paths: how a design variable names one vehicle parameter (INTERFACE §5). A path is
+// Target paths: how a design variable names one vehicle parameter (docs/interface.md §5). A path is
 // parsed once, checked against the base vehicle once, and then applied to copies of it at every
 // evaluation.
 //

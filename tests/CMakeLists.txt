@@ -78,6 +78,12 @@ find_program(VSOPT_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(NOT VSOPT_PYTHON)
   find_program(VSOPT_PYTHON python3 REQUIRED)
 endif()
+# The repository documents itself (docs/): every citation of docs/<page>.md and of
+# docs/interface.md §N resolves, the links in docs/ and the README resolve, and no tracked file cites
+# the design material outside the repository.
+add_test(NAME docs.citations
+         COMMAND ${VSOPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py ${PROJECT_SOURCE_DIR})
+
 file(GLOB notebooks CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/notebooks/*.ipynb")
 foreach(notebook ${notebooks})
   get_filename_component(name ${notebook} NAME_WE)

@@ -25,7 +25,7 @@ using adapters::ParseLong;
 // The objective as residuals r(x), cost 1/2 |r|^2 (Ceres' convention): the objective's own
 // residuals when it has them (their squares sum to f), otherwise one residual
 // r = sqrt(f - f_lower) with a declared lower bound f_lower of f. All from the harness; Ceres'
-// own numeric differences are not used because they step outside the bounds (LIBRARIES.md).
+// own numeric differences are not used because they step outside the bounds (docs/algorithms.md).
 class HarnessCostFunction final : public ceres::CostFunction {
  public:
   HarnessCostFunction(Harness& harness, double f_lower)

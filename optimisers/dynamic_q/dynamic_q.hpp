@@ -11,7 +11,7 @@
 
 namespace vsopt::optimisers::dynamic_q {
 
-// What to do with a negative curvature estimate (unconfirmed; ALGORITHMS.md).
+// What to do with a negative curvature estimate (unconfirmed; docs/algorithms.md).
 enum class NegativeCurvature { kKeep, kZero, kAbs };
 std::string_view ToString(NegativeCurvature treatment);
 NegativeCurvature ParseNegativeCurvature(std::string_view text);  // std::invalid_argument

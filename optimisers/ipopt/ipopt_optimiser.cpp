@@ -20,8 +20,8 @@ using adapters::PointCache;
 using Ipopt::Index;
 using Ipopt::Number;
 
-// Ipopt 3.11 runs sequential MUMPS, which is not thread-safe (LIBRARIES.md): one solve at a time
-// in the process. Also guards the scratch application used to validate options.
+// Ipopt 3.11 runs sequential MUMPS, which is not thread-safe (docs/algorithms.md): one solve at a
+// time in the process. Also guards the scratch application used to validate options.
 std::mutex& IpoptMutex() {
   static std::mutex mutex;
   return mutex;
@@ -270,7 +270,8 @@ class IpoptOptimiser final : public Optimiser {
         {"sb", OptionType::kString, "yes"},          // no banner
         // Ipopt 3.11 has no Hessian finite differences and we supply none.
         {"hessian_approximation", OptionType::kString, "limited-memory"},
-        // Default 1e-8 relaxes the bounds, so Ipopt would evaluate outside them (LIBRARIES.md).
+        // Default 1e-8 relaxes the bounds, so Ipopt would evaluate outside them
+        // (docs/algorithms.md).
         {"bound_relax_factor", OptionType::kNumber, "0"},
     };
   }
@@ -321,7 +322,7 @@ class IpoptOptimiser final : public Optimiser {
 };
 
 Optimiser::Outcome IpoptOptimiser::DoMinimise(Harness& problem, std::uint64_t) {
-  // Ipopt has no evaluation limit (LIBRARIES.md): evaluations go on past the budget and the
+  // Ipopt has no evaluation limit (docs/algorithms.md): evaluations go on past the budget and the
   // intermediate callback stops it at the next iteration; the harness records the overshoot.
   adapters::BudgetModeScope scope(problem, BudgetMode::kIterationBoundary);
   const StoppingCriteria& stopping = problem.stopping();

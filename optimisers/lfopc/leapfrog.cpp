@@ -147,7 +147,7 @@ double FreeNorm(const HoldRegion& hold, const Eigen::VectorXd& x, const Eigen::V
 
 }  // namespace
 
-// The numbered steps follow Snyman (2005), section 6.2 (LFOP1(b)); see ALGORITHMS.md.
+// The numbered steps follow Snyman (2005), section 6.2 (LFOP1(b)); see docs/algorithms.md.
 LeapFrogResult MinimiseLeapFrog(const GradientFunction& gradient, const Eigen::VectorXd& x0,
                                 const LeapFrogOptions& options, const HoldRegion& hold,
                                 const StepObserver& observer) {

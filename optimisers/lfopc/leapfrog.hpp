@@ -13,7 +13,7 @@
 namespace vsopt::optimisers::lfopc {
 
 // How the velocity is averaged when the time step is halved (step 2 of LFOP): published /4,
-// unconfirmed against /2 (ALGORITHMS.md).
+// unconfirmed against /2 (docs/algorithms.md).
 enum class VelocityAveraging { kQuarter, kHalf };
 std::string_view ToString(VelocityAveraging averaging);
 VelocityAveraging ParseVelocityAveraging(std::string_view text);  // std::invalid_argument
@@ -49,7 +49,7 @@ using GradientFunction = std::function<void(const Eigen::VectorXd& x, Eigen::Vec
 // Called after every step with the new point and the step length; returning false stops LFOP.
 using StepObserver = std::function<bool(const Eigen::VectorXd& x, double step_norm)>;
 
-// The bound rule of the thesis (ALGORITHMS.md): no iterate goes below hold_lower or above
+// The bound rule of the thesis (docs/algorithms.md): no iterate goes below hold_lower or above
 // hold_upper; a held variable stays there and its outward velocity is dropped. Empty: no rule.
 struct HoldRegion {
   Eigen::VectorXd lower, upper;
@@ -88,7 +88,7 @@ struct ConstrainedValues {
 };
 using ConstrainedFunction = std::function<void(const Eigen::VectorXd& x, ConstrainedValues* out)>;
 
-// When phase 2 (the active-constraint penalty alone) runs; unconfirmed (ALGORITHMS.md).
+// When phase 2 (the active-constraint penalty alone) runs; unconfirmed (docs/algorithms.md).
 enum class Phase2Rule {
   kNever,
   kWhenActive,          // the active set (violated at the phase-1 result) is not empty

@@ -2,7 +2,7 @@
 // The problem as LFOPC and Dynamic-Q see it: scaled variables z = x / s, where s_i is the box
 // width when both bounds are finite and 1 otherwise (the step δ and the move limit ρ are in z),
 // bounds turned into ordinary inequality constraints (l_i − x_i)/s_i <= 0, (x_i − u_i)/s_i <= 0,
-// and the thesis's bound rule as a hold region (ALGORITHMS.md, README.md).
+// and the thesis's bound rule as a hold region (docs/algorithms.md, README.md).
 #include <Eigen/Dense>
 #include <cmath>
 #include <string>

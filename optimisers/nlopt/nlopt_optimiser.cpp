@@ -413,7 +413,7 @@ Optimiser::Outcome NloptOptimiser::DoMinimise(Harness& problem, std::uint64_t se
       return {Termination::kMaxTime, code};
     case NLOPT_ROUNDOFF_LIMITED:
       // SLSQP reports this after converging when its line search can no longer decrease f
-      // (LIBRARIES.md): the point is kept, the status recorded.
+      // (docs/algorithms.md): the point is kept, the status recorded.
       return {Termination::kConverged, code + ": roundoff-limited, result kept"};
     default:
       return {Termination::kFailure, code + (nlopt_get_errmsg(opt.get()) != nullptr

@@ -1,4 +1,4 @@
-// The unconstrained classics of TEST_PROBLEMS.md: Rosenbrock in 2 and 10 variables, an
+// The unconstrained classics of docs/test_problems.md: Rosenbrock in 2 and 10 variables, an
 // ill-conditioned quadratic and Wood's function.
 #include <cmath>
 #include <type_traits>

@@ -1,5 +1,5 @@
 // Hock and Schittkowski, "Test examples for nonlinear programming codes", Lecture Notes in
-// Economics and Mathematical Systems 187, Springer (1981): the rows of TEST_PROBLEMS.md.
+// Economics and Mathematical Systems 187, Springer (1981): the rows of docs/test_problems.md.
 // HS constraints g(x) >= 0 are entered as -g(x) <= 0. Where the published x0 lies outside the
 // bounds (hs002, hs021, hs065) it is projected onto them, since the harness needs a start inside.
 #include <cmath>

@@ -1,7 +1,7 @@
 #pragma once
-// The analytic test problems with known optima (TEST_PROBLEMS.md): Hock and Schittkowski (1981)
-// and the unconstrained classics, each an Objective with exact first derivatives, run by every
-// optimiser (NLopt testfuncs, Drake optimization_examples).
+// The analytic test problems with known optima (docs/test_problems.md): Hock and Schittkowski
+// (1981) and the unconstrained classics, each an Objective with exact first derivatives, run by
+// every optimiser (NLopt testfuncs, Drake optimization_examples).
 #include <memory>
 #include <string>
 #include <string_view>

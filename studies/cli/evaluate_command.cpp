@@ -1,5 +1,5 @@
 // vsopt evaluate: the objective, the constraints and every criterion per case at one design;
-// with --out, the time histories of every case as simulation files (INTERFACE §4).
+// with --out, the time histories of every case as simulation files (docs/interface.md §4).
 #include <algorithm>
 #include <cctype>
 #include <filesystem>

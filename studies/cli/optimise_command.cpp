@@ -1,4 +1,5 @@
-// vsopt optimise: one optimisation run of a study or a built-in analytic problem (INTERFACE §1).
+// vsopt optimise: one optimisation run of a study or a built-in analytic problem
+// (docs/interface.md §1).
 #include <chrono>
 #include <cmath>
 #include <cstdio>

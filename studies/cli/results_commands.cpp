@@ -1,4 +1,4 @@
-// vsopt merge, compare and report: the run files of suites (INTERFACE §1, §6, §7).
+// vsopt merge, compare and report: the run files of suites (docs/interface.md §1, §6, §7).
 #include <unistd.h>
 
 #include <filesystem>
@@ -84,10 +84,10 @@ void AddMerge(CLI::App& app, int& status) {
   auto args = std::make_shared<Args>();
   CLI::App* sub = app.add_subcommand(
       "merge",
-      "Merge run files (e.g. the folder of a suite) into one file of the §6 layout.\n"
-      "With --suite, first check that every task of the suite has its run in the inputs: when\n"
-      "some have none, list them on stderr (with the log of a failed one), write nothing and\n"
-      "exit with status 1.");
+      "Merge run files (e.g. the folder of a suite) into one file of the same layout\n"
+      "(docs/results_schema.md). With --suite, first check that every task of the suite has its\n"
+      "run in the inputs: when some have none, list them on stderr (with the log of a failed\n"
+      "one), write nothing and exit with status 1.");
   sub->add_option("inputs", args->inputs, "run files or folders (every *.h5 below them)")
       ->required();
   sub->add_option("--out", args->out, "the merged file (HDF5)")->required();

@@ -1,4 +1,4 @@
-// vsopt simulate: one vehicle over one or more road cases (INTERFACE §1, §4).
+// vsopt simulate: one vehicle over one or more road cases (docs/interface.md §1, §4).
 #include <filesystem>
 #include <iostream>
 #include <memory>

@@ -1,6 +1,6 @@
-// vsopt suite: every task of a benchmark suite (INTERFACE §1, §7), each in its own
-// `vsopt optimise` process (ARCHITECTURE.md: Ipopt's MUMPS is not thread-safe, and a crash stays
-// in its task), J at a time. A task whose result file exists is done, so a rerun on the same
+// vsopt suite: every task of a benchmark suite (docs/interface.md §1, §7), each in its own
+// `vsopt optimise` process (docs/development.md: Ipopt's MUMPS is not thread-safe, and a crash
+// stays in its task), J at a time. A task whose result file exists is done, so a rerun on the same
 // folder runs only what is missing; --shard I/N runs every N-th task for job arrays.
 #include <fcntl.h>
 #include <spawn.h>
@@ -232,10 +232,11 @@ void AddSuite(CLI::App& app, int& status) {
   auto args = std::make_shared<SuiteArgs>();
   CLI::App* sub = app.add_subcommand(
       "suite",
-      "Run a benchmark suite (INTERFACE §7): every study x optimiser x seed task, each in its own\n"
-      "`vsopt optimise` process writing DIR/<run_id>.h5. Rerunning on the same DIR runs only the\n"
-      "tasks without a result file. Pairs an optimiser cannot take are recorded as refused.\n"
-      "Exit status 1 when a task failed (crashed or wrote no result), 2 for a bad suite file.");
+      "Run a benchmark suite (docs/interface.md §7): every study x optimiser x seed task, each in\n"
+      "its own `vsopt optimise` process writing DIR/<run_id>.h5. Rerunning on the same DIR runs\n"
+      "only the tasks without a result file. Pairs an optimiser cannot take are recorded as\n"
+      "refused. Exit status 1 when a task failed (crashed or wrote no result), 2 for a bad suite\n"
+      "file.");
   sub->add_option("--suite", args->suite, "suite file (TOML), e.g. bench/suites/ci.toml")
       ->required();
   sub->add_option("--out", args->out, "folder of the result files (created)")->required();

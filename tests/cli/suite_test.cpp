@@ -1,4 +1,4 @@
-// The benchmark-suite commands end to end (INTERFACE §1, §7): `vsopt suite` (task list, one
+// The benchmark-suite commands end to end (docs/interface.md §1, §7): `vsopt suite` (task list, one
 // process per task, resume, shards, refusals), `merge`, `compare` and `report`; and the task plan
 // of studies/suite.hpp.
 #include <gtest/gtest.h>

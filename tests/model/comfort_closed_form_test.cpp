@@ -3,10 +3,10 @@
 // expected frequency-weighted variance of the body acceleration over an axle is
 //   var(a_w) = integral over f of |W(f)|^2 |H_a(f)|^2 S_v(f) df,
 // with S_v = 4 pi^2 Gd(n0) n0^2 V the one-sided road-velocity PSD and H_a the quarter car's
-// body-acceleration response to road velocity. The quadrature is first checked against MODEL.md's
-// unweighted closed form with W = 1; then ComputeCriteria's Wk- and Wb-weighted RMS of the
-// driver acceleration (driver seat over the front axle) and the weighting filters on the rear
-// body point are checked against it.
+// body-acceleration response to road velocity. The quadrature is first checked against the
+// unweighted closed form of docs/model.md with W = 1; then ComputeCriteria's Wk- and Wb-weighted
+// RMS of the driver acceleration (driver seat over the front axle) and the weighting filters on the
+// rear body point are checked against it.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -70,7 +70,7 @@ double WeightedVariance(const QuarterCar& q, const std::function<double(double)>
   return sum * h / 3.0 * RoadVelocityPsd(gd0, speed);
 }
 
-// MODEL.md: q = 2 pi^2 Gd(n0) n0^2 V, var(a) = q (kt c^2 + M k^2) / (2 c ms^2).
+// docs/model.md: q = 2 pi^2 Gd(n0) n0^2 V, var(a) = q (kt c^2 + M k^2) / (2 c ms^2).
 double ClosedFormAccelerationVariance(const QuarterCar& q, double gd0, double speed) {
   const double intensity = 2.0 * kPi * kPi * gd0 * kIso8608N0 * kIso8608N0 * speed;
   return intensity * (q.kt * q.c * q.c + (q.ms + q.mu) * q.k * q.k) / (2.0 * q.c * q.ms * q.ms);
@@ -89,7 +89,7 @@ QuarterCar QuarterCarOf(const Vehicle& v, int k) {
 
 TEST(ComfortClosedForm, UnweightedQuadratureMatchesTheClosedForm) {
   // Over [0, 2 kHz] (the tail beyond is below 1e-6 of the variance: |H_a|^2 falls as f^-2
-  // above wheel hop) the W = 1 integral is MODEL.md's closed form.
+  // above wheel hop) the W = 1 integral is docs/model.md's closed form.
   const Vehicle v = DriverOverFrontAxle();
   for (int k = 0; k < 2; ++k) {
     const QuarterCar q = QuarterCarOf(v, k);

@@ -1,8 +1,8 @@
-// Convergence of the criteria (MODEL.md "Checks": halving dt changes every criterion by less
-// than 0.5 %): every value of ComputeCriteria, not just the output signals (simulation_test),
-// for apc6x6 on a shortened dirt road at 40 km/h and over the ditch bump at 20 km/h. The fine
-// run (dt = 0.5 ms) records every second step, so both runs give the same 1 kHz output times
-// and the criteria use the same digital filters: only the integration differs.
+// Convergence of the criteria (docs/model.md, "Checks it passes": halving dt changes every
+// criterion by less than 0.5 %): every value of ComputeCriteria, not just the output signals
+// (simulation_test), for apc6x6 on a shortened dirt road at 40 km/h and over the ditch bump at
+// 20 km/h. The fine run (dt = 0.5 ms) records every second step, so both runs give the same 1 kHz
+// output times and the criteria use the same digital filters: only the integration differs.
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -63,7 +63,7 @@ TEST(AbsorbedPowerTest, SinusoidAt4p5HzMatchesAnalogForm) {
   const double rms_mps2 = 1.7, amplitude_mps2 = rms_mps2 * std::sqrt(2.0);
   const double amplitude_ft = amplitude_mps2 / 0.3048;
   const double expected_w = h * h * amplitude_ft * amplitude_ft / 2.0;
-  // COMFORT.md: about 6 W at 1.7 m/s^2 RMS near 4-5 Hz.
+  // docs/criteria.md: about 6 W at 1.7 m/s^2 RMS near 4-5 Hz.
   EXPECT_GT(expected_w, 5.5);
   EXPECT_LT(expected_w, 7.0);
 

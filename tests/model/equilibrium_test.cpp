@@ -78,7 +78,7 @@ TEST(StaticEquilibrium, ShippedVehicles) {
 }
 
 TEST(StaticEquilibrium, Apc6x6AxleLoads) {
-  // VEHICLES.md: sprung axle loads about 49, 44 and 41 kN front to rear.
+  // docs/vehicles.md: sprung axle loads about 49, 44 and 41 kN front to rear.
   const StaticEquilibrium eq = SolveStaticEquilibrium(Shipped("apc6x6"));
   EXPECT_NEAR(eq.suspension_force[0], 49.0e3, 0.5e3);
   EXPECT_NEAR(eq.suspension_force[1], 43.6e3, 0.5e3);
@@ -102,8 +102,8 @@ TEST(LinearModes, QuarterCarClosedForm) {
 }
 
 TEST(LinearModes, Apc6x6Character) {
-  // VEHICLES.md: body bounce and pitch near 1.1 to 1.2 Hz, wheel hop near 7 Hz, damping about a
-  // third of critical.
+  // docs/vehicles.md: body bounce and pitch near 1.1 to 1.2 Hz, wheel hop near 7 Hz, damping about
+  // a third of critical.
   const auto modes = LinearModes(Shipped("apc6x6"));
   ASSERT_EQ(modes.size(), 5u);
   int body = 0, hop = 0;

@@ -1,7 +1,7 @@
-// Linear limit (MODEL.md "Checks"): a 2-axle linear vehicle with I = m a b decouples into two
-// quarter cars; on an ISO 8608 w = 2 road (white road velocity) their variances must match the
-// closed forms, which this test first verifies independently by integrating |H(f)|^2 times the
-// road-velocity PSD.
+// Linear limit (docs/model.md, "Checks it passes"): a 2-axle linear vehicle with I = m a b
+// decouples into two quarter cars; on an ISO 8608 w = 2 road (white road velocity) their variances
+// must match the closed forms, which this test first verifies independently by integrating |H(f)|^2
+// times the road-velocity PSD.
 #include <gtest/gtest.h>
 
 #include <complex>
@@ -46,8 +46,8 @@ double Variance(const QuarterCar& q, double gd0, double v, double f0, double f1,
   return sum * h / 3.0 * VelocityPsd(gd0, v);
 }
 
-// MODEL.md: q = 2 pi^2 Gd(n0) n0^2 V; var(a) = q (kt c^2 + M k^2) / (2 c ms^2); var(s) = q M / (2
-// c).
+// docs/model.md: q = 2 pi^2 Gd(n0) n0^2 V; var(a) = q (kt c^2 + M k^2) / (2 c ms^2);
+// var(s) = q M / (2 c).
 double ClosedFormAcceleration(const QuarterCar& q, double gd0, double v) {
   const double intensity = 2.0 * kPi * kPi * gd0 * 0.01 * v, m = q.ms + q.mu;
   return intensity * (q.kt * q.c * q.c + m * q.k * q.k) / (2.0 * q.c * q.ms * q.ms);

@@ -1,5 +1,5 @@
-// Road files (INTERFACE §3): the shipped cases load, and bad input is refused with an InputError
-// naming the file and the key.
+// Road files (docs/interface.md §3): the shipped cases load, and bad input is refused with an
+// InputError naming the file and the key.
 #include <cmath>
 #include <filesystem>
 #include <fstream>

@@ -80,7 +80,7 @@ void ExpectOctaveBandsMatch(const Iso8608Spec& spec) {
 }
 
 TEST(RoadIso8608Test, ClassGeometricMeans) {
-  // ROADS.md: A 16, B 64, C 256, D 1024, E 4096, F 16384, G 65536, H 262144 (1e-6 m^3).
+  // docs/roads.md: A 16, B 64, C 256, D 1024, E 4096, F 16384, G 65536, H 262144 (1e-6 m^3).
   const double means[] = {16, 64, 256, 1024, 4096, 16384, 65536, 262144};
   for (int i = 0; i < 8; ++i) {
     EXPECT_DOUBLE_EQ(Iso8608ClassGdN0(static_cast<char>('A' + i)), means[i] * 1e-6);

@@ -1,4 +1,4 @@
-// The named road cases (ROADS.md): dirt road, Belgian paving, ditch, half-round, tables.
+// The named road cases (docs/roads.md): dirt road, Belgian paving, ditch, half-round, tables.
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -18,7 +18,7 @@ TEST(RoadShapesTest, DirtRoadIsTheIso8608CaseOfRoadsMd) {
   dirt.length_m = 200.0;
   dirt.seed = 4;
   const RoadProfile road = MakeDirtRoad(dirt);
-  Iso8608Spec iso;  // ROADS.md: Gd(n0) = 2048e-6 m^3, w = 2, n 0.01..10 cycles/m
+  Iso8608Spec iso;  // docs/roads.md: Gd(n0) = 2048e-6 m^3, w = 2, n 0.01..10 cycles/m
   iso.gd_n0_m3 = 2048e-6;
   iso.waviness = 2.0;
   iso.n_min = 0.01;

@@ -21,8 +21,8 @@ const std::vector<double> kBandHz = {0.5,  0.63, 0.8,  1.0,  1.25, 1.6,  2.0,  2
                                      20.0, 25.0, 31.5, 40.0, 50.0, 63.0, 80.0};
 // ISO 2631-1:1997 Table 3 (Wk, Wd) and Table 4 (We), factors x 1000, as transcribed in a public
 // whole-body-vibration analysis tool ("ISO2631Analyzer", Python; Wk identical in a second public
-// transcription, wbv_shock_logger.py). COMFORT.md's check values |Wk| at 1, 4, 8, 16 Hz (0.482,
-// 0.967, 1.036, 0.768) are entries of this table.
+// transcription, wbv_shock_logger.py). The check values of docs/criteria.md, |Wk| at 1, 4, 8, 16 Hz
+// (0.482, 0.967, 1.036, 0.768) are entries of this table.
 const std::vector<double> kWkTable = {418,  459, 477, 482, 484, 494, 531, 631, 804, 967, 1039, 1054,
                                       1036, 988, 902, 768, 636, 513, 405, 314, 246, 186, 132};
 const std::vector<double> kWdTable = {853, 944,  992,  1011, 1008, 968,  890, 776,
@@ -71,7 +71,7 @@ TEST(WeightingTest, WkMatchesIso2631Table3AnalogAndDigital) {
   const WeightingFilter wk = WeightingFilter::Wk(1000.0);
   Report("Wk analog vs ISO 2631-1 Table 3", CheckAgainstTable(wk, kWkTable, false));
   Report("Wk digital 1 kHz vs ISO 2631-1 Table 3", CheckAgainstTable(wk, kWkTable, true));
-  // COMFORT.md check values.
+  // docs/criteria.md check values.
   EXPECT_NEAR(std::abs(wk.AnalogResponse(1.0)), 0.482, 0.0015);
   EXPECT_NEAR(std::abs(wk.AnalogResponse(4.0)), 0.967, 0.0015);
   EXPECT_NEAR(std::abs(wk.AnalogResponse(8.0)), 1.036, 0.0015);

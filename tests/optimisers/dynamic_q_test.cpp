@@ -1,4 +1,4 @@
-// Dynamic-Q through the Harness on the analytic problem table (TEST_PROBLEMS.md).
+// Dynamic-Q through the Harness on the analytic problem table (docs/test_problems.md).
 #include <gtest/gtest.h>
 
 #include "tests/optimisers/snyman_problems.hpp"

@@ -1,5 +1,5 @@
 // LFOP and LFOPC: the pure cores on inline problems with closed-form minima, and the Lfopc
-// optimiser through the Harness on the analytic problem table (TEST_PROBLEMS.md).
+// optimiser through the Harness on the analytic problem table (docs/test_problems.md).
 #include <gtest/gtest.h>
 
 #include <cmath>

@@ -1,10 +1,10 @@
 // Every library adapter (NLopt, Ipopt, Ceres) on the Hock-Schittkowski rows of
 // optimisers/problems/ (exact gradients and residual Jacobians) its capabilities allow, scored as
-// TEST_PROBLEMS.md says: f re-evaluated at Summary.x_best, relative error |f - f*| / max(1, |f*|),
-// largest constraint violation. Then, for every adapter: the harness's count equals an independent
-// counter in the objective, the budget holds (overshoot recorded for the optimisers stopped at
-// iteration boundaries), exceptions from the objective propagate with their message, and
-// constrained problems are refused where they must be.
+// docs/test_problems.md says: f re-evaluated at Summary.x_best, relative error
+// |f - f*| / max(1, |f*|), largest constraint violation. Then, for every adapter: the harness's
+// count equals an independent counter in the objective, the budget holds (overshoot recorded for
+// the optimisers stopped at iteration boundaries), exceptions from the objective propagate with
+// their message, and constrained problems are refused where they must be.
 #include <gtest/gtest.h>
 
 #include <cctype>
@@ -306,7 +306,7 @@ TEST(LibraryAdapters, ReportsTheLibraryVersions) {
     EXPECT_EQ(std::sscanf(version.c_str(), "%d.%d.%d", &a, &b, &c), 3) << name << " " << version;
   }
   EXPECT_EQ(names, (std::vector<std::string>{"nlopt", "ipopt", "ceres", "eigen"}));
-  // Debian 12's versions (LIBRARIES.md); NLopt's is read from the library at run time.
+  // Debian 12's versions (docs/development.md); NLopt's is read from the library at run time.
   EXPECT_EQ(versions[0].second.substr(0, 4), "2.7.");
   EXPECT_EQ(versions[1].second, "3.11.9");
 }

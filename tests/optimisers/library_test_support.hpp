@@ -2,7 +2,7 @@
 // Shared by the library-adapter tests, which run the analytic problems of
 // optimisers/problems/ (problems::MakeProblem): a recording wrapper around any objective (an
 // independent evaluation counter, every x it sees, an exception on the k-th call) and a scorer
-// that re-evaluates f at the returned x (TEST_PROBLEMS.md).
+// that re-evaluates f at the returned x (docs/test_problems.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>

@@ -1,6 +1,6 @@
-// Self-consistency of the analytic test problems against TEST_PROBLEMS.md (Hock and Schittkowski,
-// 1981), typed here independently of the sources: dimensions, constraint kinds, x0, bounds,
-// f* = f(x*), feasibility of x*, exact gradients against central differences, residuals.
+// Self-consistency of the analytic test problems against docs/test_problems.md (Hock and
+// Schittkowski, 1981), typed here independently of the sources: dimensions, constraint kinds, x0,
+// bounds, f* = f(x*), feasibility of x*, exact gradients against central differences, residuals.
 #include "optimisers/problems/problems.hpp"
 
 #include <gtest/gtest.h>
@@ -146,7 +146,7 @@ TEST(Problems, PublishedOptimumIsConsistent) {
     const auto opt = p->known_optimum();
     ASSERT_TRUE(opt.has_value());
     EXPECT_FALSE(opt->source.empty());
-    // f* as typed from TEST_PROBLEMS.md, to its published digits.
+    // f* as typed from docs/test_problems.md, to its published digits.
     EXPECT_NEAR(opt->f, r.f_star, 1e-9 * std::max(1.0, std::abs(r.f_star)));
     ASSERT_EQ(opt->x.size(), p->dimension());
     const Evaluation e = p->Evaluate(opt->x);

@@ -1,6 +1,6 @@
 #pragma once
 // Shared by lfopc_test.cpp and dynamic_q_test.cpp: runs an optimiser on an analytic problem of
-// the table (TEST_PROBLEMS.md) from its published start, with exact gradients or the harness's
+// the table (docs/test_problems.md) from its published start, with exact gradients or the harness's
 // finite differences, and scores the result the NLopt/Ceres way: f re-evaluated at the returned
 // x, relative error |f − f*| / max(1, |f*|), largest constraint (and bound) violation.
 #include <gtest/gtest.h>

@@ -175,8 +175,8 @@ TEST(StudyFile, StopTableSetsTheSharedStoppingCriteria) {
               ::testing::HasSubstr("unknown"));
 }
 
-// The nine cases of the roads-and-speeds study: each road of the thesis at its ROADS.md speed and
-// the two around it, sharing three prepared roads; every case normalised.
+// The nine cases of the roads-and-speeds study: each road of the thesis at its docs/roads.md speed
+// and the two around it, sharing three prepared roads; every case normalised.
 TEST(StudyFile, RoadsAndSpeedsStudyHasNineCasesOnThreeRoads) {
   const Study s = LoadStudy(kThesis.parent_path() / "damper_roads_and_speeds.toml");
   ASSERT_EQ(s.cases.size(), 9u);

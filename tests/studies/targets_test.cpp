@@ -13,7 +13,7 @@ using model::Characteristic;
 using model::Vehicle;
 using ::testing::HasSubstr;
 
-// The apc6x6 of VEHICLES.md, built by hand (independent of the vehicle-file reader).
+// The apc6x6 of docs/vehicles.md, built by hand (independent of the vehicle-file reader).
 Vehicle Apc() {
   Vehicle v;
   v.name = "apc6x6";
