@@ -9,6 +9,7 @@
 #include "model/road_file.hpp"
 #include "model/toml_reader.hpp"
 #include "model/vehicle_file.hpp"
+#include "studies/design_rules.hpp"
 
 namespace vsopt::studies {
 namespace {
@@ -138,13 +139,9 @@ std::vector<StudyVariable> ReadVariables(const TableReader& top, const model::Ve
       if (before.variable.name == v.variable.name) {
         r.Fail("name", "duplicate variable name \"" + v.variable.name + "\"");
       }
-      // Two variables on the same parameter of the same axle would fight (or silently multiply).
-      const Target& a = v.target;
-      const Target& b = before.target;
-      const bool same_axle = a.axle == 0 || b.axle == 0 || a.axle == b.axle;
-      if (a.parameter == b.parameter && a.breakpoint == b.breakpoint && same_axle) {
-        r.Fail("target", "\"" + a.path + "\" sets the same parameter as variable \"" +
-                             before.variable.name + "\" (\"" + b.path + "\")");
+      if (v.target.Overlaps(before.target)) {
+        r.Fail("target", "\"" + v.target.path + "\" sets the same parameter as variable \"" +
+                             before.variable.name + "\" (\"" + before.target.path + "\")");
       }
     }
     variables.push_back(std::move(v));
@@ -204,7 +201,7 @@ std::vector<StudyConstraint> ReadConstraints(const TableReader& top, const Names
 }
 
 // The base vehicle and the initial design must be valid designs (DesignProblem is stricter than
-// the vehicle reader on purpose: see targets.hpp).
+// the vehicle reader on purpose: see design_rules.hpp).
 void CheckDesigns(const Study& study) {
   if (auto why = DesignProblem(study.vehicle)) {
     const auto colon = why->find(": ");

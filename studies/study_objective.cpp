@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include "studies/design_rules.hpp"
+
 namespace vsopt::studies {
 namespace {
 

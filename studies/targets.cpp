@@ -4,96 +4,31 @@
 #include <cmath>
 #include <utility>
 
+#include "model/toml_reader.hpp"
+
 namespace vsopt::studies {
-namespace {
 
 using model::Axle;
 using model::Characteristic;
 using model::Vehicle;
 
-struct AxleParameter {
-  std::string_view suffix;  // after "axles[A]."; a trailing "[]" means "force[i]"
-  TargetParameter parameter;
-  std::string_view unit;
-  std::string_view description;
+namespace {
+
+// --- What a target acts on ----------------------------------------------------------------------
+
+// A characteristic of an axle, by name ("bump stop" in messages); nullptr when the axle has none.
+struct AxleCurve {
+  std::string_view name;
+  Characteristic* (*of)(Axle& axle);
 };
 
-constexpr AxleParameter kAxleParameters[] = {
-    {"unsprung_mass", TargetParameter::kUnsprungMass, "kg", "unsprung mass of the axle"},
-    {"spring.scale", TargetParameter::kSpringScale, "1", "multiplies every spring force"},
-    {"spring.force[]", TargetParameter::kSpringForce, "N",
-     "spring force at breakpoint i (1-based)"},
-    {"damper.scale", TargetParameter::kDamperScale, "1", "multiplies every damper force"},
-    {"damper.bump_scale", TargetParameter::kDamperBumpScale, "1",
-     "multiplies the damper forces at positive (bump) velocities only"},
-    {"damper.rebound_scale", TargetParameter::kDamperReboundScale, "1",
-     "multiplies the damper forces at negative (rebound) velocities only"},
-    {"damper.force[]", TargetParameter::kDamperForce, "N",
-     "damper force at breakpoint i (1-based)"},
-    {"bump_stop.gap", TargetParameter::kBumpStopGap, "m",
-     "compression at bump-stop contact: the curve moves so that its first breakpoint is here"},
-    {"bump_stop.scale", TargetParameter::kBumpStopScale, "1", "multiplies every bump-stop force"},
-    {"bump_stop.force[]", TargetParameter::kBumpStopForce, "N",
-     "bump-stop force at breakpoint i (1-based)"},
-    {"tyre.scale", TargetParameter::kTyreScale, "1", "multiplies every tyre force"},
-    {"tyre.force[]", TargetParameter::kTyreForce, "N", "tyre force at breakpoint i (1-based)"},
-    {"tyre.damping", TargetParameter::kTyreDamping, "N s/m", "viscous tyre damping"},
-};
+constexpr AxleCurve kSpring{"spring", [](Axle& a) { return &a.spring; }};
+constexpr AxleCurve kDamper{"damper", [](Axle& a) { return &a.damper; }};
+constexpr AxleCurve kBumpStop{
+    "bump stop", [](Axle& a) -> Characteristic* { return a.bump_stop ? &*a.bump_stop : nullptr; }};
+constexpr AxleCurve kTyre{"tyre", [](Axle& a) { return &a.tyre.force; }};
 
-struct BodyParameter {
-  std::string_view path;
-  TargetParameter parameter;
-  std::string_view unit;
-  std::string_view description;
-};
-
-constexpr BodyParameter kBodyParameters[] = {
-    {"body.mass", TargetParameter::kBodyMass, "kg", "sprung mass"},
-    {"body.pitch_inertia", TargetParameter::kPitchInertia, "kg m^2",
-     "pitch inertia about the sprung-mass centre of gravity"},
-    {"driver.x", TargetParameter::kDriverX, "m", "driver seat ahead (+) of the centre of gravity"},
-};
-
-// A positive integer written in plain decimal digits, or nullopt.
-std::optional<int> ParseIndex(std::string_view text) {
-  if (text.empty() || text.size() > 6) return std::nullopt;
-  int value = 0;
-  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (ec != std::errc{} || end != text.data() + text.size() || value < 1) return std::nullopt;
-  return value;
-}
-
-std::string AxleKey(int axle) {
-  return "axles[" + (axle == 0 ? std::string("*") : std::to_string(axle)) + "]";
-}
-
-// The characteristic a per-axle force/scale target acts on (nullptr for scalars).
-const Characteristic* CharacteristicOf(const Axle& axle, TargetParameter p) {
-  switch (p) {
-    case TargetParameter::kSpringScale:
-    case TargetParameter::kSpringForce:
-      return &axle.spring;
-    case TargetParameter::kDamperScale:
-    case TargetParameter::kDamperBumpScale:
-    case TargetParameter::kDamperReboundScale:
-    case TargetParameter::kDamperForce:
-      return &axle.damper;
-    case TargetParameter::kBumpStopGap:
-    case TargetParameter::kBumpStopScale:
-    case TargetParameter::kBumpStopForce:
-      return axle.bump_stop ? &*axle.bump_stop : nullptr;
-    case TargetParameter::kTyreScale:
-    case TargetParameter::kTyreForce:
-      return &axle.tyre.force;
-    default:
-      return nullptr;
-  }
-}
-
-bool IsBumpStop(TargetParameter p) {
-  return p == TargetParameter::kBumpStopGap || p == TargetParameter::kBumpStopScale ||
-         p == TargetParameter::kBumpStopForce;
-}
+// --- How a target changes a characteristic ------------------------------------------------------
 
 Characteristic Rebuild(std::vector<double> x, std::vector<double> y, const std::string& key) {
   if (auto why = Characteristic::Problem(x, y)) throw InvalidDesign(key + ": " + *why);
@@ -123,172 +58,244 @@ Characteristic ScaleBranch(const Characteristic& c, double s, bool insert_zero, 
   return Rebuild(std::move(x), std::move(y), key);
 }
 
-void ApplyToAxle(const Target& t, double v, int axle_number, Axle* a) {
-  const std::string key = AxleKey(axle_number) + t.path.substr(t.path.find(']') + 1);
-  auto all = [](double) { return true; };
-  auto set_force = [&](const Characteristic& c) {
-    std::vector<double> y = c.y();
-    y[static_cast<std::size_t>(t.breakpoint - 1)] = v;
-    return Rebuild(c.x(), std::move(y), key);
-  };
-  switch (t.parameter) {
-    case TargetParameter::kUnsprungMass:
-      a->unsprung_mass_kg = v;
-      break;
-    case TargetParameter::kSpringScale:
-      a->spring = ScaleBranch(a->spring, v, false, all, key);
-      break;
-    case TargetParameter::kSpringForce:
-      a->spring = set_force(a->spring);
-      break;
-    case TargetParameter::kDamperScale:
-      a->damper = ScaleBranch(a->damper, v, false, all, key);
-      break;
-    case TargetParameter::kDamperBumpScale:
-      a->damper = ScaleBranch(
-          a->damper, v, true, [](double x) { return x > 0.0; }, key);
-      break;
-    case TargetParameter::kDamperReboundScale:
-      a->damper = ScaleBranch(
-          a->damper, v, true, [](double x) { return x < 0.0; }, key);
-      break;
-    case TargetParameter::kDamperForce:
-      a->damper = set_force(a->damper);
-      break;
-    case TargetParameter::kBumpStopGap: {
-      if (!std::isfinite(v)) throw InvalidDesign(key + ": not finite");
-      std::vector<double> x = a->bump_stop->x();
-      const double shift = v - x.front();
-      for (double& xi : x) xi += shift;
-      a->bump_stop = Rebuild(std::move(x), a->bump_stop->y(), key);
-      break;
-    }
-    case TargetParameter::kBumpStopScale:
-      a->bump_stop = ScaleBranch(*a->bump_stop, v, false, all, key);
-      break;
-    case TargetParameter::kBumpStopForce:
-      a->bump_stop = set_force(*a->bump_stop);
-      break;
-    case TargetParameter::kTyreScale:
-      a->tyre.force = ScaleBranch(a->tyre.force, v, false, all, key);
-      break;
-    case TargetParameter::kTyreForce:
-      a->tyre.force = set_force(a->tyre.force);
-      break;
-    case TargetParameter::kTyreDamping:
-      a->tyre.damping_n_s_per_m = v;
-      break;
-    default:
-      throw std::logic_error("ApplyToAxle: not an axle target: " + t.path);
+Characteristic ScaleAll(const Characteristic& c, int, double v, const std::string& key) {
+  return ScaleBranch(
+      c, v, false, [](double) { return true; }, key);
+}
+Characteristic ScaleBump(const Characteristic& c, int, double v, const std::string& key) {
+  return ScaleBranch(
+      c, v, true, [](double x) { return x > 0.0; }, key);
+}
+Characteristic ScaleRebound(const Characteristic& c, int, double v, const std::string& key) {
+  return ScaleBranch(
+      c, v, true, [](double x) { return x < 0.0; }, key);
+}
+Characteristic SetForce(const Characteristic& c, int i, double v, const std::string& key) {
+  std::vector<double> y = c.y();
+  y[static_cast<std::size_t>(i - 1)] = v;
+  return Rebuild(c.x(), std::move(y), key);
+}
+// Moves the curve along its coordinate so that its first breakpoint is at v, same shape.
+Characteristic MoveStart(const Characteristic& c, int, double v, const std::string& key) {
+  if (!std::isfinite(v)) throw InvalidDesign(key + ": not finite");
+  std::vector<double> x = c.x();
+  const double shift = v - x.front();
+  for (double& xi : x) xi += shift;
+  return Rebuild(std::move(x), c.y(), key);
+}
+
+std::size_t Points(const Characteristic& c) { return c.size(); }
+
+struct CurveChange {
+  bool scale;  // multiplies the base forces: applied after every absolute target
+  // The indices i a `[i]` target may take are 1..count(c), counted in `noun` ("points");
+  // count is nullptr when the target takes no index.
+  std::size_t (*count)(const Characteristic& c);
+  std::string_view noun;
+  Characteristic (*apply)(const Characteristic& c, int index, double value, const std::string& key);
+};
+
+constexpr CurveChange kScaleAll{true, nullptr, "", ScaleAll};
+constexpr CurveChange kScaleBump{true, nullptr, "", ScaleBump};
+constexpr CurveChange kScaleRebound{true, nullptr, "", ScaleRebound};
+constexpr CurveChange kSetForce{false, Points, "points", SetForce};
+constexpr CurveChange kMoveStart{false, nullptr, "", MoveStart};
+
+}  // namespace
+
+// --- The table ----------------------------------------------------------------------------------
+
+// One kind of target. Exactly one of vehicle_value, axle_value and curve is set; a pattern that
+// starts with "axles[*]." applies per axle.
+struct TargetKind {
+  std::string_view pattern;
+  std::string_view unit;
+  std::string_view description;
+  double* (*vehicle_value)(Vehicle& vehicle) = nullptr;
+  double* (*axle_value)(Axle& axle) = nullptr;
+  const AxleCurve* curve = nullptr;
+  const CurveChange* change = nullptr;
+};
+
+namespace {
+
+constexpr TargetKind VehicleValue(std::string_view pattern, std::string_view unit,
+                                  std::string_view description, double* (*value)(Vehicle&)) {
+  return {pattern, unit, description, value, nullptr, nullptr, nullptr};
+}
+constexpr TargetKind AxleValue(std::string_view pattern, std::string_view unit,
+                               std::string_view description, double* (*value)(Axle&)) {
+  return {pattern, unit, description, nullptr, value, nullptr, nullptr};
+}
+constexpr TargetKind Curve(std::string_view pattern, std::string_view unit,
+                           std::string_view description, const AxleCurve& curve,
+                           const CurveChange& change) {
+  return {pattern, unit, description, nullptr, nullptr, &curve, &change};
+}
+
+constexpr std::string_view kEveryAxle = "axles[*].";
+constexpr std::string_view kIndexed = "[i]";
+
+// Every target: a new one is a row (and, for a new way of changing a curve, a CurveChange above).
+constexpr TargetKind kTargets[] = {
+    VehicleValue("body.mass", "kg", "sprung mass", [](Vehicle& v) { return &v.body_mass_kg; }),
+    VehicleValue("body.pitch_inertia", "kg m^2",
+                 "pitch inertia about the sprung-mass centre of gravity",
+                 [](Vehicle& v) { return &v.pitch_inertia_kg_m2; }),
+    VehicleValue("driver.x", "m", "driver seat ahead (+) of the centre of gravity",
+                 [](Vehicle& v) { return &v.driver_x_m; }),
+    AxleValue("axles[*].unsprung_mass", "kg", "unsprung mass of the axle",
+              [](Axle& a) { return &a.unsprung_mass_kg; }),
+    Curve("axles[*].spring.scale", "1", "multiplies every spring force", kSpring, kScaleAll),
+    Curve("axles[*].spring.force[i]", "N", "spring force at breakpoint i (1-based)", kSpring,
+          kSetForce),
+    Curve("axles[*].damper.scale", "1", "multiplies every damper force", kDamper, kScaleAll),
+    Curve("axles[*].damper.bump_scale", "1",
+          "multiplies the damper forces at positive (bump) velocities only", kDamper, kScaleBump),
+    Curve("axles[*].damper.rebound_scale", "1",
+          "multiplies the damper forces at negative (rebound) velocities only", kDamper,
+          kScaleRebound),
+    Curve("axles[*].damper.force[i]", "N", "damper force at breakpoint i (1-based)", kDamper,
+          kSetForce),
+    Curve("axles[*].bump_stop.gap", "m",
+          "compression at bump-stop contact: the curve moves so that its first breakpoint is here",
+          kBumpStop, kMoveStart),
+    Curve("axles[*].bump_stop.scale", "1", "multiplies every bump-stop force", kBumpStop,
+          kScaleAll),
+    Curve("axles[*].bump_stop.force[i]", "N", "bump-stop force at breakpoint i (1-based)",
+          kBumpStop, kSetForce),
+    Curve("axles[*].tyre.scale", "1", "multiplies every tyre force", kTyre, kScaleAll),
+    Curve("axles[*].tyre.force[i]", "N", "tyre force at breakpoint i (1-based)", kTyre, kSetForce),
+    AxleValue("axles[*].tyre.damping", "N s/m", "viscous tyre damping",
+              [](Axle& a) { return &a.tyre.damping_n_s_per_m; }),
+};
+
+// Each row acts on one thing; per-axle rows are the axle and curve ones; a curve row takes an
+// index exactly when its pattern ends in [i].
+constexpr bool WellFormed(const TargetKind& k) {
+  const int set = (k.vehicle_value != nullptr) + (k.axle_value != nullptr) + (k.curve != nullptr);
+  const bool per_axle = k.pattern.starts_with(kEveryAxle);
+  const bool indexed = k.pattern.ends_with(kIndexed);
+  return set == 1 && per_axle == (k.vehicle_value == nullptr) &&
+         (k.curve == nullptr ? !indexed && k.change == nullptr
+                             : k.change != nullptr && indexed == (k.change->count != nullptr));
+}
+constexpr bool WellFormedTable() {
+  for (const TargetKind& k : kTargets) {
+    if (!WellFormed(k)) return false;
   }
+  return true;
+}
+static_assert(WellFormedTable(), "a row of kTargets is not well formed (see WellFormed)");
+
+bool PerAxle(const TargetKind& kind) { return kind.pattern.starts_with(kEveryAxle); }
+
+const TargetKind* FindKind(std::string_view pattern) {
+  for (const TargetKind& kind : kTargets) {
+    if (kind.pattern == pattern) return &kind;
+  }
+  return nullptr;
+}
+
+// A positive integer written in plain decimal digits, or nullopt.
+std::optional<int> ParseIndex(std::string_view text) {
+  if (text.empty() || text.size() > 6) return std::nullopt;
+  int value = 0;
+  const auto [end, ec] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (ec != std::errc{} || end != text.data() + text.size() || value < 1) return std::nullopt;
+  return value;
+}
+
+// The axles a target applies to, 1-based.
+std::vector<int> AxlesOf(const Target& t, const Vehicle& vehicle) {
+  if (t.axle != 0) return {t.axle};
+  std::vector<int> axles;
+  for (std::size_t k = 0; k < vehicle.axles.size(); ++k) axles.push_back(static_cast<int>(k + 1));
+  return axles;
 }
 
 void Apply(const Target& t, double v, Vehicle* vehicle) {
-  switch (t.parameter) {
-    case TargetParameter::kBodyMass:
-      vehicle->body_mass_kg = v;
-      return;
-    case TargetParameter::kPitchInertia:
-      vehicle->pitch_inertia_kg_m2 = v;
-      return;
-    case TargetParameter::kDriverX:
-      vehicle->driver_x_m = v;
-      return;
-    default:
-      break;
+  const TargetKind& kind = *t.kind;
+  if (kind.vehicle_value != nullptr) {
+    *kind.vehicle_value(*vehicle) = v;
+    return;
   }
-  if (t.axle == 0) {
-    for (std::size_t k = 0; k < vehicle->axles.size(); ++k) {
-      ApplyToAxle(t, v, static_cast<int>(k + 1), &vehicle->axles[k]);
-    }
-  } else {
-    ApplyToAxle(t, v, t.axle, &vehicle->axles[static_cast<std::size_t>(t.axle - 1)]);
-  }
-}
-
-// "decreases from point 3 to point 4" (1-based), or nullopt.
-std::optional<std::string> Decreasing(const Characteristic& c) {
-  const auto& y = c.y();
-  for (std::size_t i = 1; i < y.size(); ++i) {
-    if (y[i] < y[i - 1]) {
-      return "decreases from point " + std::to_string(i) + " to point " + std::to_string(i + 1) +
-             " (" + std::to_string(y[i - 1]) + " N to " + std::to_string(y[i]) + " N)";
+  for (const int n : AxlesOf(t, *vehicle)) {
+    Axle& axle = vehicle->axles[static_cast<std::size_t>(n - 1)];
+    if (kind.axle_value != nullptr) {
+      *kind.axle_value(axle) = v;
+    } else {
+      Characteristic& c = *kind.curve->of(axle);
+      const std::string key = model::IndexedKey("axles", static_cast<std::size_t>(n - 1)) +
+                              t.path.substr(t.path.find(']') + 1);
+      c = kind.change->apply(c, t.index, v, key);
     }
   }
-  return std::nullopt;
 }
 
 }  // namespace
 
-bool Target::is_scale() const {
-  switch (parameter) {
-    case TargetParameter::kSpringScale:
-    case TargetParameter::kDamperScale:
-    case TargetParameter::kDamperBumpScale:
-    case TargetParameter::kDamperReboundScale:
-    case TargetParameter::kBumpStopScale:
-    case TargetParameter::kTyreScale:
-      return true;
-    default:
-      return false;
-  }
+std::string_view Target::pattern() const { return kind->pattern; }
+
+bool Target::is_scale() const { return kind->change != nullptr && kind->change->scale; }
+
+bool Target::Overlaps(const Target& other) const {
+  const bool same_axle = axle == 0 || other.axle == 0 || axle == other.axle;
+  return kind == other.kind && index == other.index && same_axle;
 }
+
+namespace {
+
+[[noreturn]] void Refuse(const Target& t, const std::string& reason) {
+  throw std::invalid_argument("target \"" + t.path + "\": " + reason);
+}
+
+// The part after `axles[A].`: the pattern of its row, with the index of a [i] target split off
+// into t.index ("damper.force[5]" -> "axles[*].damper.force[i]", 5).
+std::string AxlePattern(std::string_view part, Target& t) {
+  if (!part.ends_with(']')) return std::string(kEveryAxle) + std::string(part);
+  const std::size_t open = part.rfind('[');
+  if (open == std::string_view::npos) Refuse(t, "unbalanced ']'");
+  const auto i = ParseIndex(part.substr(open + 1, part.size() - open - 2));
+  if (!i) Refuse(t, "the index must be a 1-based integer");
+  t.index = *i;
+  return std::string(kEveryAxle) + std::string(part.substr(0, open)) + std::string(kIndexed);
+}
+
+}  // namespace
 
 Target ParseTarget(std::string_view path) {
   Target t;
   t.path = std::string(path);
-  for (const auto& b : kBodyParameters) {
-    if (path == b.path) {
-      t.parameter = b.parameter;
-      return t;
-    }
-  }
   constexpr std::string_view kAxles = "axles[";
   if (!path.starts_with(kAxles)) {
-    throw std::invalid_argument("unknown target \"" + t.path +
-                                "\" (expected body.*, driver.x or axles[*|N].*; see `vsopt list "
-                                "targets`)");
+    t.kind = FindKind(path);
+    if (t.kind == nullptr || PerAxle(*t.kind)) {
+      throw std::invalid_argument("unknown target \"" + t.path +
+                                  "\" (expected body.*, driver.x or axles[*|N].*; see `vsopt "
+                                  "list targets`)");
+    }
+    return t;
   }
   const std::size_t close = path.find(']');
-  if (close == std::string_view::npos) {
-    throw std::invalid_argument("target \"" + t.path + "\": missing ']' after axles[");
-  }
-  const std::string_view index = path.substr(kAxles.size(), close - kAxles.size());
-  if (index != "*") {
-    const auto n = ParseIndex(index);
-    if (!n) {
-      throw std::invalid_argument("target \"" + t.path + "\": axle index \"" + std::string(index) +
-                                  "\" is neither * nor a 1-based integer");
-    }
+  if (close == std::string_view::npos) Refuse(t, "missing ']' after axles[");
+  const std::string_view axle = path.substr(kAxles.size(), close - kAxles.size());
+  if (axle != "*") {
+    const auto n = ParseIndex(axle);
+    if (!n)
+      Refuse(t, "axle index \"" + std::string(axle) + "\" is neither * nor a 1-based integer");
     t.axle = *n;
   }
   if (close + 1 >= path.size() || path[close + 1] != '.') {
-    throw std::invalid_argument("target \"" + t.path + "\": expected '.' after the axle index");
+    Refuse(t, "expected '.' after the axle index");
   }
-  std::string_view rest = path.substr(close + 2);
-  // force[i]: split off the breakpoint index.
-  std::string suffix(rest);
-  if (rest.ends_with(']')) {
-    const std::size_t open = rest.rfind('[');
-    if (open == std::string_view::npos) {
-      throw std::invalid_argument("target \"" + t.path + "\": unbalanced ']'");
-    }
-    const auto i = ParseIndex(rest.substr(open + 1, rest.size() - open - 2));
-    if (!i) {
-      throw std::invalid_argument("target \"" + t.path +
-                                  "\": breakpoint index must be a 1-based integer");
-    }
-    t.breakpoint = *i;
-    suffix = std::string(rest.substr(0, open)) + "[]";
+  const std::string_view part = path.substr(close + 2);
+  t.kind = FindKind(AxlePattern(part, t));
+  if (t.kind == nullptr || !PerAxle(*t.kind)) {
+    throw std::invalid_argument("unknown target \"" + t.path + "\": no axle parameter \"" +
+                                std::string(part) + "\" (see `vsopt list targets`)");
   }
-  for (const auto& a : kAxleParameters) {
-    if (suffix == a.suffix) {
-      t.parameter = a.parameter;
-      return t;
-    }
-  }
-  throw std::invalid_argument("unknown target \"" + t.path + "\": no axle parameter \"" +
-                              std::string(rest) + "\" (see `vsopt list targets`)");
+  return t;
 }
 
 std::optional<std::string> TargetProblem(const Target& t, const model::Vehicle& vehicle) {
@@ -296,19 +303,20 @@ std::optional<std::string> TargetProblem(const Target& t, const model::Vehicle& 
     return "target \"" + t.path + "\": the vehicle has " + std::to_string(vehicle.axles.size()) +
            " axles";
   }
-  for (std::size_t k = 0; k < vehicle.axles.size(); ++k) {
-    if (t.axle != 0 && static_cast<int>(k + 1) != t.axle) continue;
-    const Axle& a = vehicle.axles[k];
-    if (IsBumpStop(t.parameter) && !a.bump_stop) {
-      return "target \"" + t.path + "\": axle " + std::to_string(k + 1) + " has no bump stop";
+  if (t.kind->curve == nullptr) return std::nullopt;
+  for (const int n : AxlesOf(t, vehicle)) {
+    Axle axle =
+        vehicle.axles[static_cast<std::size_t>(n - 1)];  // a copy: `of` takes a mutable axle
+    const Characteristic* c = t.kind->curve->of(axle);
+    if (c == nullptr) {
+      return "target \"" + t.path + "\": axle " + std::to_string(n) + " has no " +
+             std::string(t.kind->curve->name);
     }
-    if (t.breakpoint > 0) {
-      const Characteristic* c = CharacteristicOf(a, t.parameter);
-      if (c == nullptr || t.breakpoint > static_cast<int>(c->size())) {
-        return "target \"" + t.path + "\": axle " + std::to_string(k + 1) +
-               "'s characteristic has " + std::to_string(c ? c->size() : 0) +
-               " points (indices are 1-based)";
-      }
+    const CurveChange& change = *t.kind->change;
+    if (change.count != nullptr && t.index > static_cast<int>(change.count(*c))) {
+      return "target \"" + t.path + "\": axle " + std::to_string(n) + "'s characteristic has " +
+             std::to_string(change.count(*c)) + " " + std::string(change.noun) +
+             " (indices are 1-based)";
     }
   }
   return std::nullopt;
@@ -329,48 +337,13 @@ model::Vehicle ApplyTargets(const model::Vehicle& base, std::span<const Target> 
   return vehicle;
 }
 
-std::optional<std::string> DesignProblem(const model::Vehicle& vehicle) {
-  if (auto why = model::Problem(vehicle)) return why;
-  for (std::size_t k = 0; k < vehicle.axles.size(); ++k) {
-    const Axle& a = vehicle.axles[k];
-    const std::string axle = AxleKey(static_cast<int>(k + 1));
-    if (auto why = Decreasing(a.spring)) return axle + ".spring.force: " + *why;
-    if (auto why = Decreasing(a.tyre.force)) return axle + ".tyre.force: " + *why;
-    if (auto why = Decreasing(a.damper)) return axle + ".damper.force: " + *why;
-    for (std::size_t i = 0; i < a.damper.size(); ++i) {
-      const double v = a.damper.x()[i];
-      const double f = a.damper.y()[i];
-      if ((v > 0.0 && f < 0.0) || (v < 0.0 && f > 0.0)) {
-        return axle + ".damper.force: point " + std::to_string(i + 1) +
-               " pushes with the motion (" + std::to_string(f) + " N at " + std::to_string(v) +
-               " m/s): not dissipative";
-      }
-    }
-    if (a.bump_stop) {
-      if (auto why = Decreasing(*a.bump_stop)) return axle + ".bump_stop.force: " + *why;
-      if (a.bump_stop->y().front() < 0.0) {
-        return axle + ".bump_stop.force: negative (a bump stop only pushes)";
-      }
-    }
-    if (!(a.tyre.damping_n_s_per_m >= 0.0)) {
-      return axle + ".tyre.damping: must be >= 0 (got " + std::to_string(a.tyre.damping_n_s_per_m) +
-             ")";
-    }
-  }
-  return std::nullopt;
-}
-
 std::vector<TargetInfo> TargetCatalogue() {
   std::vector<TargetInfo> out;
-  for (const auto& b : kBodyParameters) {
-    out.push_back({std::string(b.path), std::string(b.unit), std::string(b.description)});
-  }
-  for (const auto& a : kAxleParameters) {
-    std::string suffix(a.suffix);
-    if (suffix.ends_with("[]")) suffix.replace(suffix.size() - 2, 2, "[i]");
-    out.push_back({"axles[*]." + suffix, std::string(a.unit),
-                   std::string(a.description) +
-                       "; axles[*] every axle, axles[N] axle N (1-based, front first)"});
+  for (const TargetKind& kind : kTargets) {
+    std::string description(kind.description);
+    if (PerAxle(kind))
+      description += "; axles[*] every axle, axles[N] axle N (1-based, front first)";
+    out.push_back({std::string(kind.pattern), std::string(kind.unit), std::move(description)});
   }
   return out;
 }

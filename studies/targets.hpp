@@ -1,14 +1,14 @@
 #pragma once
 // Target paths: how a design variable names one vehicle parameter (docs/interface.md §5). A path is
 // parsed once, checked against the base vehicle once, and then applied to copies of it at every
-// evaluation.
+// evaluation. Every kind of target is one row of the table in targets.cpp (its pattern, unit,
+// description, what it acts on and how it changes it); `vsopt list targets`, ParseTarget,
+// TargetProblem and ApplyTargets all read that table.
 //
-// Grammar: `body.mass`, `body.pitch_inertia`, `driver.x`, or `axles[A].<part>` where A is `*`
-// (every axle) or a 1-based axle index (front first), and <part> is one of
-//   unsprung_mass, spring.scale, spring.force[i], damper.scale, damper.bump_scale,
-//   damper.rebound_scale, damper.force[i], bump_stop.gap, bump_stop.scale, bump_stop.force[i],
-//   tyre.scale, tyre.force[i], tyre.damping.
-// Breakpoint indices i are 1-based, like the axle indices (force[1] is the first point).
+// Grammar: a vehicle parameter (`body.mass`), or `axles[A].<part>` where A is `*` (every axle) or
+// a 1-based axle index (front first), and <part> is a pattern of the table without its
+// `axles[*].`; a pattern ending in `[i]` takes a 1-based index (`damper.force[5]` is the fifth
+// breakpoint's force).
 //
 // Semantics: a scale multiplies the base vehicle's forces (1 = unchanged); every other target sets
 // an absolute value in SI units. When several targets touch one characteristic, the absolute ones
@@ -25,38 +25,25 @@
 
 namespace vsopt::studies {
 
-enum class TargetParameter {
-  kBodyMass,
-  kPitchInertia,
-  kDriverX,
-  kUnsprungMass,
-  kSpringScale,
-  kSpringForce,
-  kDamperScale,
-  kDamperBumpScale,
-  kDamperReboundScale,
-  kDamperForce,
-  kBumpStopGap,
-  kBumpStopScale,
-  kBumpStopForce,
-  kTyreScale,
-  kTyreForce,
-  kTyreDamping,
-};
+struct TargetKind;  // a row of the target table (targets.cpp)
 
 struct Target {
-  std::string path;  // as written
-  TargetParameter parameter = TargetParameter::kBodyMass;
-  int axle = 0;        // 1-based axle; 0 = every axle ([*]) or not an axle parameter
-  int breakpoint = 0;  // 1-based breakpoint of a force[i] target, else 0
+  std::string path;                  // as written
+  const TargetKind* kind = nullptr;  // set by ParseTarget
+  int axle = 0;                      // 1-based axle; 0 = every axle ([*]) or not an axle parameter
+  int index = 0;                     // the 1-based i of a `[i]` target, else 0
+
+  std::string_view pattern() const;  // the row's pattern: "axles[*].damper.force[i]"
   bool is_scale() const;
+  // Whether both set one parameter of one axle (they would fight, or silently multiply).
+  bool Overlaps(const Target& other) const;
 };
 
 // Parses a path; throws std::invalid_argument with the reason when it names no parameter.
 Target ParseTarget(std::string_view path);
 
 // Why the target cannot apply to this vehicle (an axle index past the last axle, a bump-stop
-// target on a vehicle without bump stops, a breakpoint past the end), or nullopt.
+// target on a vehicle without bump stops, an index past the end), or nullopt.
 std::optional<std::string> TargetProblem(const Target& target, const model::Vehicle& vehicle);
 
 // Thrown by ApplyTargets when a value cannot make a vehicle at all (a breakpoint set to NaN, a
@@ -68,18 +55,9 @@ class InvalidDesign : public std::invalid_argument {
 
 // A copy of base with values[k] applied through targets[k] (absolute targets first, then scales,
 // see above). The targets must have passed TargetProblem for base. Does not check the result for
-// physical validity: DesignProblem does.
+// physical validity: DesignProblem (design_rules.hpp) does.
 model::Vehicle ApplyTargets(const model::Vehicle& base, std::span<const Target> targets,
                             std::span<const double> values);
-
-// The first reason the vehicle is not a valid design, as "key: reason": model::Problem, then the
-// rules a passive suspension obeys, which a design can break even when the vehicle file could not:
-//  - spring, tyre and bump-stop forces never decrease with compression/deflection (a falling
-//    force is a negative stiffness, statically unstable), and bump-stop forces are >= 0;
-//  - damper forces never decrease with velocity and have the sign of the velocity (bump >= 0,
-//    rebound <= 0): a damper that pushes with the motion generates energy;
-//  - tyre damping >= 0.
-std::optional<std::string> DesignProblem(const model::Vehicle& vehicle);
 
 struct TargetInfo {
   std::string pattern;      // "axles[*].damper.bump_scale"

@@ -117,7 +117,7 @@ case = "ditch-20"
   EXPECT_EQ(s.cases[0].road_index, 0u);
   EXPECT_EQ(s.cases[1].road_index, 0u);
   ASSERT_EQ(s.variables.size(), 2u);
-  EXPECT_EQ(s.variables[0].target.parameter, TargetParameter::kDamperBumpScale);
+  EXPECT_EQ(s.variables[0].target.pattern(), "axles[*].damper.bump_scale");
   EXPECT_DOUBLE_EQ(s.variables[0].variable.fd_step, 0.02);  // [gradient] step
   EXPECT_DOUBLE_EQ(s.variables[1].variable.fd_step, 0.005);
   EXPECT_EQ(s.variables[1].target.axle, 2);
@@ -140,8 +140,8 @@ TEST(StudyFile, ShippedThesisStudiesLoad) {
        {"damper_dirt_road", "damper_belgian_paving", "damper_ditch_bump", "damper_all_roads"}) {
     const Study s = LoadStudy(kThesis / (std::string(name) + ".toml"));
     ASSERT_EQ(s.variables.size(), 2u) << name;
-    EXPECT_EQ(s.variables[0].target.parameter, TargetParameter::kDamperBumpScale);
-    EXPECT_EQ(s.variables[1].target.parameter, TargetParameter::kDamperReboundScale);
+    EXPECT_EQ(s.variables[0].target.pattern(), "axles[*].damper.bump_scale");
+    EXPECT_EQ(s.variables[1].target.pattern(), "axles[*].damper.rebound_scale");
     EXPECT_EQ(s.objective.at(0).criterion, "wk_rms_driver_acceleration");
   }
   const Study all = LoadStudy(kThesis / "damper_all_roads.toml");

@@ -1,6 +1,8 @@
 // Target paths: parsing, applicability, and that every kind changes exactly what it names.
 #include "studies/targets.hpp"
 
+#include "studies/design_rules.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -105,9 +107,12 @@ TEST(TargetParse, AcceptsEveryCataloguePatternWithStarAndIndex) {
     }
   }
   const Target t = ParseTarget("axles[2].damper.force[5]");
-  EXPECT_EQ(t.parameter, TargetParameter::kDamperForce);
+  EXPECT_EQ(t.pattern(), "axles[*].damper.force[i]");
   EXPECT_EQ(t.axle, 2);
-  EXPECT_EQ(t.breakpoint, 5);
+  EXPECT_EQ(t.index, 5);
+  EXPECT_FALSE(t.is_scale());
+  EXPECT_TRUE(ParseTarget("axles[1].damper.rebound_scale").is_scale());
+  EXPECT_EQ(ParseTarget("body.mass").pattern(), "body.mass");
   EXPECT_EQ(ParseTarget("axles[*].spring.scale").axle, 0);
 }
 
@@ -150,6 +155,20 @@ TEST(TargetParse, RefusesBadPathsWithAReason) {
       EXPECT_THAT(e.what(), HasSubstr(c.reason)) << c.path;
     }
   }
+}
+
+// Two targets overlap when they set one parameter (same kind, same index) of an axle they share.
+TEST(TargetParse, OverlapIsOneParameterOfOneAxle) {
+  const auto overlap = [](const char* a, const char* b) {
+    return ParseTarget(a).Overlaps(ParseTarget(b));
+  };
+  EXPECT_TRUE(overlap("axles[*].damper.scale", "axles[2].damper.scale"));
+  EXPECT_TRUE(overlap("axles[2].damper.force[3]", "axles[2].damper.force[3]"));
+  EXPECT_TRUE(overlap("body.mass", "body.mass"));
+  EXPECT_FALSE(overlap("axles[1].damper.scale", "axles[2].damper.scale"));
+  EXPECT_FALSE(overlap("axles[2].damper.force[3]", "axles[2].damper.force[4]"));
+  EXPECT_FALSE(overlap("axles[*].damper.scale", "axles[*].damper.bump_scale"));
+  EXPECT_FALSE(overlap("body.mass", "body.pitch_inertia"));
 }
 
 TEST(TargetProblemTest, NamesWhatTheVehicleLacks) {
