@@ -75,7 +75,9 @@ pid_t Spawn(const fs::path& exe, const std::vector<std::string>& arguments, cons
   const int error = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (error != 0) {
-    throw std::system_error(error, std::generic_category(), "suite: cannot start " + exe.string());
+    throw std::system_error(error, std::generic_category(),
+                            "suite: cannot start " + exe.string() + " with its output in " +
+                                r.stdout_log.parent_path().string());
   }
   return pid;
 }
@@ -114,6 +116,9 @@ int RunSuite(const SuiteArgs& args) {
   const std::vector<studies::SuiteTask> tasks = studies::TasksOfShard(suite.tasks, shard);
 
   const fs::path out = fs::absolute(args.out);
+  // The tasks' stdout and stderr while they run; a failed or stopped task's stay. The folder
+  // stays too, even empty: the suites of an array's tasks share it, and one removing it as it
+  // ends would pull it from under a task another is starting.
   const fs::path logs = out / ".logs";
   fs::create_directories(logs);
   // The running binary itself, so that every task runs the same build as the suite.
@@ -221,8 +226,6 @@ int RunSuite(const SuiteArgs& args) {
             << " tasks recorded" << (counts.empty() ? "" : " (" + counts + ")") << ", " << failed
             << " failed, " << tasks.size() - pending.size() << " skipped (already done), "
             << FormatNumber(wall) << " s\n";
-  std::error_code ignored;
-  fs::remove(logs, ignored);  // only when empty: the logs of failed tasks stay
   return failed > 0 ? 1 : 0;
 }
 

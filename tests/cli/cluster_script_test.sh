@@ -28,6 +28,9 @@ SLURM_ARRAY_TASK_ID=2 SLURM_ARRAY_TASK_COUNT=2 VSOPT_BIN="$vsopt" \
 all=$(count)
 [ "$first" -eq 3 ] || { echo "shard 1 wrote $first result files, expected 3" >&2; exit 1; }
 [ "$all" -eq 6 ] || { echo "both shards wrote $all result files, expected 6" >&2; exit 1; }
+# The shards share the folder of the tasks' logs: the first to end must not remove it (empty)
+# while another is starting a task in it.
+[ -d "$work/out/.logs" ] || { echo "a shard removed $work/out/.logs" >&2; exit 1; }
 # A resubmitted task finds its runs done.
 rerun=$(SLURM_ARRAY_TASK_ID=2 SLURM_ARRAY_TASK_COUNT=2 VSOPT_BIN="$vsopt" \
   bash bench/cluster/suite_array.sbatch "$work/suite.toml" "$work/out" 2>&1)
