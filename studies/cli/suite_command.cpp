@@ -1,8 +1,13 @@
 // vsopt suite: every task of a benchmark suite (docs/interface.md §1, §7), each in its own
 // `vsopt optimise` process (docs/development.md: Ipopt's MUMPS is not thread-safe, and a crash
 // stays in its task), J at a time. A task whose result file exists is done, so a rerun on the same
-// folder runs only what is missing; --shard I/N runs every N-th task for job arrays.
+// folder runs only what is missing; --shard I/N runs every N-th task for job arrays. SIGTERM or
+// SIGINT (scancel, a Slurm time limit or pre-emption, kill, Ctrl-C) stops it: no new task starts,
+// the running ones get SIGTERM, and the suite ends once they have, so that no task outlives it
+// and writes its run later (Slurm's proctrack/linuxproc, or a plain kill of the suite, would miss
+// a task started in the meantime).
 #include <fcntl.h>
+#include <signal.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -56,8 +61,9 @@ std::string ReadText(const fs::path& file) {
   return text.str();
 }
 
-// Starts `exe optimise ...` with stdout and stderr to the task's log files.
-pid_t Spawn(const fs::path& exe, const std::vector<std::string>& arguments, const Running& r) {
+// Starts `exe optimise ...` with stdout and stderr to the task's log files and the signal mask.
+pid_t Spawn(const fs::path& exe, const std::vector<std::string>& arguments, const Running& r,
+            const sigset_t& mask) {
   std::vector<std::string> argv_text{exe.string()};
   argv_text.insert(argv_text.end(), arguments.begin(), arguments.end());
   std::vector<char*> argv;
@@ -71,8 +77,14 @@ pid_t Spawn(const fs::path& exe, const std::vector<std::string>& arguments, cons
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, r.stderr_log.c_str(),
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  // The suite blocks the signals it waits for (BlockedSignals); its tasks start without that.
+  posix_spawnattr_t attributes;
+  posix_spawnattr_init(&attributes);
+  posix_spawnattr_setsigmask(&attributes, &mask);
+  posix_spawnattr_setflags(&attributes, POSIX_SPAWN_SETSIGMASK);
   pid_t pid = 0;
-  const int error = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ);
+  const int error = posix_spawn(&pid, exe.c_str(), &actions, &attributes, argv.data(), environ);
+  posix_spawnattr_destroy(&attributes);
   posix_spawn_file_actions_destroy(&actions);
   if (error != 0) {
     throw std::system_error(error, std::generic_category(),
@@ -94,6 +106,45 @@ std::string ExitText(int wait_status) {
   }
   return "ended abnormally";
 }
+
+// Blocks SIGCHLD and the stop signals, SIGTERM and SIGINT (unless the suite was started with
+// one of them ignored), for the life of the object, so that the suite takes them one at a time
+// with sigwaitinfo: no signal can fall between a check and a wait.
+class BlockedSignals {
+ public:
+  BlockedSignals() {
+    sigemptyset(&set_);
+    sigaddset(&set_, SIGCHLD);
+    for (const int s : {SIGTERM, SIGINT}) {
+      struct sigaction action {};
+      if (sigaction(s, nullptr, &action) == 0 && action.sa_handler != SIG_IGN) sigaddset(&set_, s);
+    }
+    // An inherited SIG_IGN would reap the tasks unseen.
+    struct sigaction child {};
+    child.sa_handler = SIG_DFL;
+    sigemptyset(&child.sa_mask);
+    sigaction(SIGCHLD, &child, &previous_child_);
+    pthread_sigmask(SIG_BLOCK, &set_, &previous_);
+  }
+  ~BlockedSignals() {
+    // A stop signal still pending (a second one, after the first) is dropped, not delivered.
+    const timespec zero{};
+    sigset_t stops = set_;
+    sigdelset(&stops, SIGCHLD);
+    while (sigtimedwait(&stops, nullptr, &zero) > 0) {
+    }
+    pthread_sigmask(SIG_SETMASK, &previous_, nullptr);
+    sigaction(SIGCHLD, &previous_child_, nullptr);
+  }
+  BlockedSignals(const BlockedSignals&) = delete;
+  BlockedSignals& operator=(const BlockedSignals&) = delete;
+  const sigset_t& set() const { return set_; }
+  const sigset_t& previous() const { return previous_; }  // the mask the tasks start with
+
+ private:
+  sigset_t set_{}, previous_{};
+  struct sigaction previous_child_ {};
+};
 
 int RunSuite(const SuiteArgs& args) {
   const studies::Suite suite = studies::LoadSuite(args.suite);
@@ -144,11 +195,14 @@ int RunSuite(const SuiteArgs& args) {
             << out.string() << '\n';
 
   const auto t0 = Clock::now();
+  const BlockedSignals signals;
+  int stop_signal = 0;  // SIGTERM or SIGINT once one has come
   std::map<pid_t, Running> running;
-  std::size_t next = 0, finished = 0, refused = 0, failed = 0;
+  std::size_t next = 0, finished = 0, refused = 0, failed = 0, stopped = 0;
   std::map<std::string, int> statuses;
   while (next < pending.size() || !running.empty()) {
-    while (running.size() < static_cast<std::size_t>(args.jobs) && next < pending.size()) {
+    while (stop_signal == 0 && running.size() < static_cast<std::size_t>(args.jobs) &&
+           next < pending.size()) {
       Running r;
       r.task = pending[next++];
       r.result = out / (r.task.run_id + ".h5");
@@ -161,59 +215,79 @@ int RunSuite(const SuiteArgs& args) {
       }
       if (args.jobs > 1 && !threads_given) r.task.settings.push_back("harness.threads=1");
       r.start = Clock::now();
-      const pid_t pid = Spawn(exe, r.task.OptimiseArguments(r.result), r);
+      const pid_t pid = Spawn(exe, r.task.OptimiseArguments(r.result), r, signals.previous());
       running.emplace(pid, std::move(r));
     }
-    int wait_status = 0;
-    const pid_t pid = ::waitpid(-1, &wait_status, 0);
-    if (pid < 0) {
+    if (running.empty()) break;  // stopped before the next task
+    const int signal = sigwaitinfo(&signals.set(), nullptr);
+    if (signal < 0) {
       if (errno == EINTR) continue;
-      throw std::system_error(errno, std::generic_category(), "suite: waitpid");
+      throw std::system_error(errno, std::generic_category(), "suite: sigwaitinfo");
     }
-    const auto it = running.find(pid);
-    if (it == running.end()) continue;  // not one of ours
-    const Running r = std::move(it->second);
-    running.erase(it);
-    ++finished;
-    const double seconds = std::chrono::duration<double>(Clock::now() - r.start).count();
-    const std::string why = ExitText(wait_status);
-    std::string line = "[" + std::to_string(finished) + "/" + std::to_string(pending.size()) +
-                       "] " + r.task.run_id + std::string(id_width - r.task.run_id.size(), ' ');
+    if (signal != SIGCHLD) {
+      if (stop_signal == 0) {
+        stop_signal = signal;
+        std::cerr << "suite " << suite.name << ": " << strsignal(signal) << ": stopping the "
+                  << running.size() << " running task" << (running.size() == 1 ? "" : "s")
+                  << ", starting no more\n";
+        for (const auto& entry : running) ::kill(entry.first, SIGTERM);
+      }
+      continue;
+    }
+    // One SIGCHLD may stand for several tasks that ended.
+    int wait_status = 0;
+    pid_t pid = 0;
+    while ((pid = ::waitpid(-1, &wait_status, WNOHANG)) > 0) {
+      const auto it = running.find(pid);
+      if (it == running.end()) continue;  // not one of ours
+      const Running r = std::move(it->second);
+      running.erase(it);
+      ++finished;
+      const double seconds = std::chrono::duration<double>(Clock::now() - r.start).count();
+      const std::string why = ExitText(wait_status);
+      std::string line = "[" + std::to_string(finished) + "/" + std::to_string(pending.size()) +
+                         "] " + r.task.run_id + std::string(id_width - r.task.run_id.size(), ' ');
 
-    // A task is done when its result file exists: its status is data (a run that ended in
-    // failure, exit status 1, is recorded like any other). Anything else is a failed task.
-    nlohmann::json j;
-    bool parsed = false;
-    if (fs::exists(r.result)) {
-      try {
-        j = nlohmann::json::parse(ReadText(r.stdout_log));
-        parsed = j.is_object();
-      } catch (const nlohmann::json::exception&) {
+      // A task is done when its result file exists: its status is data (a run that ended in
+      // failure, exit status 1, is recorded like any other). Anything else is a failed task.
+      nlohmann::json j;
+      bool parsed = false;
+      if (fs::exists(r.result)) {
+        try {
+          j = nlohmann::json::parse(ReadText(r.stdout_log));
+          parsed = j.is_object();
+        } catch (const nlohmann::json::exception&) {
+        }
       }
-    }
-    if (parsed) {
-      const std::string status = j.value("status", "?");
-      ++statuses[status];
-      line += "  " + status;
-      if (status == "refused") {
-        ++refused;
-        line += ": " + j.value("message", std::string());
+      if (parsed) {
+        const std::string status = j.value("status", "?");
+        ++statuses[status];
+        line += "  " + status;
+        if (status == "refused") {
+          ++refused;
+          line += ": " + j.value("message", std::string());
+        } else {
+          const auto& f = j["f_best"];
+          line += "  f_best " +
+                  (f.is_number() ? FormatNumber(f.get<double>()) : std::string("nan")) +
+                  "  evaluations " + std::to_string(j.value("n_evaluations", -1L));
+        }
+        line += "  " + FormatNumber(seconds) + " s";
+        std::cerr << line << '\n';
+        fs::remove(r.stdout_log);
+        fs::remove(r.stderr_log);
+      } else if (stop_signal != 0 && WIFSIGNALED(wait_status) && WTERMSIG(wait_status) == SIGTERM) {
+        ++stopped;
+        line += "  stopped after " + FormatNumber(seconds) + " s (no run recorded)";
+        std::cerr << line << '\n';
       } else {
-        const auto& f = j["f_best"];
-        line += "  f_best " + (f.is_number() ? FormatNumber(f.get<double>()) : std::string("nan")) +
-                "  evaluations " + std::to_string(j.value("n_evaluations", -1L));
+        ++failed;
+        line += "  FAILED (" + (why.empty() ? std::string("no result file written") : why) +
+                ") after " + FormatNumber(seconds) + " s; its output: " + r.stderr_log.string();
+        std::cerr << line << '\n';
+        std::istringstream err(ReadText(r.stderr_log));
+        for (std::string text; std::getline(err, text);) std::cerr << "    | " << text << '\n';
       }
-      line += "  " + FormatNumber(seconds) + " s";
-      std::cerr << line << '\n';
-      fs::remove(r.stdout_log);
-      fs::remove(r.stderr_log);
-    } else {
-      ++failed;
-      line += "  FAILED (" + (why.empty() ? std::string("no result file written") : why) +
-              ") after " + FormatNumber(seconds) + " s; its output: " + r.stderr_log.string();
-      std::cerr << line << '\n';
-      std::istringstream err(ReadText(r.stderr_log));
-      for (std::string text; std::getline(err, text);) std::cerr << "    | " << text << '\n';
     }
   }
 
@@ -222,10 +296,16 @@ int RunSuite(const SuiteArgs& args) {
   for (const auto& [status, n] : statuses) {
     counts += (counts.empty() ? "" : ", ") + std::to_string(n) + " " + status;
   }
-  std::cerr << "suite " << suite.name << ": " << finished - failed << " of " << pending.size()
-            << " tasks recorded" << (counts.empty() ? "" : " (" + counts + ")") << ", " << failed
-            << " failed, " << tasks.size() - pending.size() << " skipped (already done), "
-            << FormatNumber(wall) << " s\n";
+  std::cerr << "suite " << suite.name << ": " << finished - failed - stopped << " of "
+            << pending.size() << " tasks recorded" << (counts.empty() ? "" : " (" + counts + ")")
+            << ", " << failed << " failed, " << tasks.size() - pending.size()
+            << " skipped (already done), " << FormatNumber(wall) << " s";
+  if (stop_signal != 0) {
+    std::cerr << "; stopped by " << strsignal(stop_signal) << " (" << stopped << " stopped, "
+              << pending.size() - finished << " not started)";
+  }
+  std::cerr << '\n';
+  if (stop_signal != 0) return 128 + stop_signal;  // as a shell reports a process it signalled
   return failed > 0 ? 1 : 0;
 }
 
@@ -239,7 +319,8 @@ void AddSuite(CLI::App& app, int& status) {
       "its own `vsopt optimise` process writing DIR/<run_id>.h5. Rerunning on the same DIR runs\n"
       "only the tasks without a result file. Pairs an optimiser cannot take are recorded as\n"
       "refused. Exit status 1 when a task failed (crashed or wrote no result), 2 for a bad suite\n"
-      "file.");
+      "file, 128+N when signal N (SIGTERM, SIGINT) stopped it: its running tasks are stopped\n"
+      "first.");
   sub->add_option("--suite", args->suite, "suite file (TOML), e.g. bench/suites/ci.toml")
       ->required();
   sub->add_option("--out", args->out, "folder of the result files (created)")->required();

@@ -175,8 +175,10 @@ ended() {
 }
 # The run files of a folder with their inode and modification time.
 snapshot() { find "$1" -maxdepth 1 -name '*.h5' -printf '%f %i %T@\n' | sort; }
-# Each completed run's progress line ("[2/3] <run_id>  converged ...") in the array's logs.
-completions() { cat "$@" | grep -o '^\[[0-9]*/[0-9]*\] [^ ]*' | cut -d' ' -f2 | sort | uniq -c; }
+# The progress lines of the runs recorded ("[2/3] <run_id>  converged  f_best ..."; not those of
+# a task that failed or was stopped) in array task logs, and how often each run was recorded.
+recorded() { cat "$@" 2> /dev/null | grep '^\[[0-9]*/[0-9]*\] ' | grep -v '  stopped after \|  FAILED ' || true; }
+completions() { recorded "$@" | cut -d' ' -f2 | sort | uniq -c; }
 
 cd "$source_dir"
 export VSOPT_BIN="$vsopt"
@@ -227,7 +229,8 @@ step "local run: $n_runs runs ($(tail -n 1 "$m/local.log"))"
 # 2. The array cancelled as soon as one of its tasks has finished its first run.
 ids="$(bench/cluster/submit.sh "$m/suite.toml" "$m/out" "$m/merged.h5" 3)"
 read -r array1 merge1 <<< "$ids"
-wait_for 300 "a first finished run" grep -qs '^\[1/' "$m/out/slurm-${array1}_"{1,2,3}.log
+first_run() { [ -n "$(recorded "$m/out/slurm-${array1}_"{1,2,3}.log)" ]; }
+wait_for 300 "a first finished run" first_run
 scancel "$array1"
 wait_for 300 "the merge after the cancelled array" ended "$merge1"
 step "cancelled: array $array1: $(states "$array1"); merge $merge1: $(state "$merge1")"
@@ -250,7 +253,7 @@ midway() {
   local i log
   for i in 1 2 3; do
     log="$m/out/slurm-${array2}_$i.log"
-    [ -f "$log" ] && grep -q 'running [2-9]' "$log" && grep -q '^\[1/' "$log" || continue
+    [ -f "$log" ] && grep -q 'running [2-9]' "$log" && [ -n "$(recorded "$log")" ] || continue
     grep -q 'tasks recorded' "$log" && continue
     snapshot "$m/out" > "$m/done2"
     scontrol requeue "${array2}_$i"

@@ -1,9 +1,16 @@
 // The benchmark-suite commands end to end (docs/interface.md §1, §7): `vsopt suite` (task list, one
 // process per task, resume, shards, refusals), `merge`, `compare` and `report`; and the task plan
 // of studies/suite.hpp.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -11,6 +18,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "model/input_error.hpp"
@@ -18,6 +26,8 @@
 #include "results/run_file.hpp"
 #include "studies/suite.hpp"
 #include "tests/cli/run_vsopt.hpp"
+
+extern char** environ;
 
 namespace {
 
@@ -420,6 +430,73 @@ TEST(Suite, EveryKindOfRefusalNamesTheKeyPath) {
     EXPECT_EQ(e.key(), "(file)");
     EXPECT_EQ(e.reason(), "cannot open the suite file");
   }
+}
+
+// The processes whose parent is `parent` (from /proc/<pid>/stat: pid (comm) state ppid ...).
+std::vector<pid_t> ChildrenOf(pid_t parent) {
+  std::vector<pid_t> children;
+  for (const auto& entry : fs::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.find_first_not_of("0123456789") != std::string::npos) continue;
+    std::ifstream stat(entry.path() / "stat");
+    std::string text((std::istreambuf_iterator<char>(stat)), {});
+    const auto paren = text.rfind(')');
+    if (paren == std::string::npos) continue;
+    std::istringstream rest(text.substr(paren + 1));
+    std::string state;
+    pid_t ppid = 0;
+    if (rest >> state >> ppid && ppid == parent) children.push_back(std::stoi(name));
+  }
+  return children;
+}
+
+TEST(Suite, SigtermStopsTheRunningTaskStartsNoMoreAndLeavesNothingBehind) {
+  // What scancel, a Slurm time limit or `kill` does to an array task: the suite's running task
+  // must end with it (not run on and write its run after the suite, and the job, have ended),
+  // and the tasks after it must not start. Three runs of a few seconds each, one at a time.
+  const fs::path dir = TempDir();
+  Write(dir / "slow.toml", "name = \"slow\"\nbudget = 150\nstudies = [\"" +
+                               std::string(VSOPT_SOURCE_DIR) +
+                               "/studies/thesis/damper_ditch_bump.toml\"]\noptimisers = "
+                               "[\"lfopc\", \"dynamic-q\", \"ipopt\"]\n");
+  const fs::path out = dir / "out", err = dir / "suite.stderr";
+  std::vector<std::string> words = {
+      VSOPT_BINARY, "suite",      "--suite", (dir / "slow.toml").string(),
+      "--out",      out.string(), "--jobs",  "1"};
+  std::vector<char*> argv;
+  for (std::string& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, err.c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t suite = 0;
+  ASSERT_EQ(posix_spawn(&suite, VSOPT_BINARY, &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  // The first task has started when the suite has made its log files and its process.
+  std::vector<pid_t> tasks;
+  for (int i = 0; i < 600 && tasks.empty(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (fs::exists(out / ".logs")) tasks = ChildrenOf(suite);
+  }
+  ASSERT_EQ(tasks.size(), 1u) << "no running task seen";
+  ASSERT_EQ(::kill(suite, SIGTERM), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(suite, &status, 0), suite);
+  std::ifstream err_file(err);
+  const std::string text((std::istreambuf_iterator<char>(err_file)), {});
+  ASSERT_TRUE(WIFEXITED(status)) << text;
+  EXPECT_EQ(WEXITSTATUS(status), 128 + SIGTERM) << text;
+  // The task is gone (its pid no longer exists: the suite reaped it), no run was written, and
+  // the suite says so.
+  EXPECT_EQ(::kill(tasks[0], 0), -1);
+  EXPECT_EQ(errno, ESRCH);
+  EXPECT_TRUE(RunIdsIn(out).empty());
+  for (const char* line : {"stopping the 1 running task, starting no more", "stopped after",
+                           "(1 stopped, 2 not started)"}) {
+    EXPECT_NE(text.find(line), std::string::npos) << line << " in\n" << text;
+  }
+  fs::remove_all(dir);
 }
 
 TEST(Suite, ShippedSuitesAreValid) {
