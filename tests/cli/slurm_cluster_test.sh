@@ -211,14 +211,17 @@ grep -q "  failing__ceres__s1: failed or stopped, its output: $f/out/.logs/faili
 grep -q "cannot normalise" "$f/out/.logs/failing__ceres__s1.stderr" || fail "the failed run's log"
 [ ! -e "$f/merged.h5" ] || fail "the merge wrote $f/merged.h5 without the failed run"
 
-# 2. and 3. The suite the cluster runs, and the same suite run here for reference.
+# 2. and 3. The suite the cluster runs, and the same suite run here for reference: six runs of a
+# second or two, every one to its budget (none stops early), so that the second run of a shard,
+# while which the test cancels or requeues, is not over before it can.
 m="$tmp/main"
 mkdir -p "$m"
 cat > "$m/suite.toml" << SUITE
 name = "slurm-main"
 budget = 150
+seeds = [1]
 studies = ["$source_dir/studies/thesis/damper_ditch_bump.toml"]
-optimisers = ["lfopc", "dynamic-q", "nlopt:LN_BOBYQA", "nlopt:LD_SLSQP", "ipopt", "ceres"]
+optimisers = ["lfopc", "dynamic-q", "ipopt", "ceres", "ceres:dogleg", "nlopt:GN_ISRES"]
 SUITE
 "$vsopt" suite --suite "$m/suite.toml" --out "$m/local" --jobs 2 2> "$m/local.log" ||
   fail "the local run: $(cat "$m/local.log")"
