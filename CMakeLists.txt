@@ -24,6 +24,7 @@ include(cmake/Dependencies.cmake)
 add_subdirectory(model)
 add_subdirectory(optimisers)
 add_subdirectory(results)
+add_subdirectory(python)
 add_subdirectory(studies)
 
 if(VSOPT_BUILD_TESTS)

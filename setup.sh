@@ -19,8 +19,9 @@ packages=(
   libbenchmark-dev libgtest-dev libgmock-dev
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
   python3 python3-h5py python3-numpy python3-scipy python3-matplotlib python3-pandas
-  python3-nbclient python3-nbformat python3-ipykernel jupyter-nbconvert
+  python3-nbclient python3-nbformat python3-ipykernel jupyter-nbconvert python3-pytest
   slurm-wlm munge
+  chromium  # headless: the HTML report's browser test (tests/python/test_report_browser.py)
 )
 
 case "$mode" in

@@ -15,11 +15,16 @@ add_custom_target(vsopt_git_commit
 target_sources(vsopt_studies PRIVATE ${git_commit_source})
 add_dependencies(vsopt_studies vsopt_git_commit)
 target_compile_definitions(vsopt_studies PRIVATE VSOPT_VERSION="${PROJECT_VERSION}"
-                           VSOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+                           VSOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           VSOPT_PYTHON="${VSOPT_PYTHON_RUNTIME}"
+                           VSOPT_PYTHON_BUILD_DIR="${PROJECT_BINARY_DIR}/python"
+                           VSOPT_PYTHON_SOURCE_DIR="${PROJECT_SOURCE_DIR}/python")
 target_compile_options(vsopt_studies PRIVATE ${VSOPT_WARNINGS})
 
 add_executable(vsopt cli/main.cpp)
 target_link_libraries(vsopt PRIVATE vsopt_studies)
+# `vsopt report --html` runs the Python package from <build>/python.
+add_dependencies(vsopt vsopt_python)
 target_compile_options(vsopt PRIVATE ${VSOPT_WARNINGS})
 # The binary sits at the top of the build tree: `build/vsopt`.
 set_target_properties(vsopt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

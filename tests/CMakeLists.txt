@@ -73,10 +73,11 @@ set_tests_properties(cli.slurm_cluster PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 90
 
 # The notebooks (notebooks/*.ipynb), executed headless in quick mode with this build's vsopt, each
 # from an empty work folder; a failing cell (a failed command or one of their checks of the
-# thesis's findings) fails the test. Debian's Python, where setup.sh installs h5py and nbclient.
-find_program(VSOPT_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+# thesis's findings) fails the test. Debian's Python (VSOPT_PYTHON, python/CMakeLists.txt), where
+# setup.sh installs h5py and nbclient.
 if(NOT VSOPT_PYTHON)
-  find_program(VSOPT_PYTHON python3 REQUIRED)
+  message(FATAL_ERROR "vsopt: the tests need python3; install it with: apt-get install python3 "
+                      "(or run ./setup.sh, which installs everything)")
 endif()
 # The repository documents itself (docs/): every citation of docs/<page>.md and of
 # docs/interface.md §N resolves, the links in docs/ and the README resolve, and no tracked file cites
@@ -93,4 +94,18 @@ foreach(notebook ${notebooks})
                    --work ${CMAKE_CURRENT_BINARY_DIR}/notebook_work/${name} --fresh ${notebook})
   set_tests_properties(notebooks.${name} PROPERTIES
                        ENVIRONMENT "VSOPT_BIN=$<TARGET_FILE:vsopt>" TIMEOUT 900)
+endforeach()
+
+# The Python package's tests (tests/python/test_*.py, pytest), one CTest entry per file, under
+# Debian's python3 with the build tree's package (<build>/python) and this build's vsopt. What a
+# test keeps (the browser test's screenshot) goes to <build>/tests/python/<name>/.
+file(GLOB python_tests CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py")
+foreach(python_test ${python_tests})
+  get_filename_component(name ${python_test} NAME_WE)
+  string(REGEX REPLACE "^test_" "" name ${name})
+  add_test(NAME python.${name}
+           COMMAND ${VSOPT_PYTHON} -m pytest -q -p no:cacheprovider ${python_test}
+           WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python.${name} PROPERTIES TIMEOUT 300 ENVIRONMENT
+    "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg;VSOPT_BIN=$<TARGET_FILE:vsopt>;VSOPT_SOURCE_DIR=${PROJECT_SOURCE_DIR};VSOPT_TEST_OUT=${CMAKE_CURRENT_BINARY_DIR}/python/${name}")
 endforeach()

@@ -14,6 +14,7 @@
 #include "results/compare.hpp"
 #include "results/run_file.hpp"
 #include "studies/cli/commands.hpp"
+#include "studies/cli/python_module.hpp"
 #include "studies/suite.hpp"
 
 namespace vsopt::cli {
@@ -156,28 +157,47 @@ void AddCompare(CLI::App& app, int& status) {
 }
 
 void AddReport(CLI::App& app, int& status) {
-  auto path = std::make_shared<std::string>();
-  CLI::App* sub =
-      app.add_subcommand("report",
-                         "Markdown tables of the runs of a file or of a suite's folder: one table "
-                         "per study, a row per run sorted by f_best.");
-  sub->add_option("file", *path, "run file, or folder of run files")->required();
-  sub->callback([path, &status] {
-    if (!fs::exists(*path))
-      throw std::invalid_argument("report: no file or folder '" + *path + "'");
-    if (!fs::is_directory(*path)) {
-      std::cout << results::ReportRuns(*path);
+  struct Args {
+    std::string path, html, csv, title;
+  };
+  auto args = std::make_shared<Args>();
+  CLI::App* sub = app.add_subcommand(
+      "report",
+      "Markdown tables of the runs of a file or of a suite's folder: one table per study, a row\n"
+      "per run sorted by f_best. --html DIR makes a static page instead (DIR/index.html: the\n"
+      "tables, runtime distributions, ERT, data and performance profiles, fixed budgets, tests\n"
+      "between optimisers, fronts, provenance); --csv DIR writes tidy CSV tables (runs.csv,\n"
+      "history.csv). Both run Debian's python3 with the vsopt Python package (python/vsopt).");
+  sub->add_option("file", args->path, "run file, or folder of run files")->required();
+  sub->add_option("--html", args->html, "folder of the HTML page (index.html), made if missing");
+  sub->add_option("--csv", args->csv, "folder of the CSV tables, made if missing");
+  sub->add_option("--title", args->title, "title of the HTML page (default: the file's name)");
+  sub->callback([args, &status] {
+    if (!fs::exists(args->path))
+      throw std::invalid_argument("report: no file or folder '" + args->path + "'");
+    if (!args->html.empty() || !args->csv.empty()) {
+      std::vector<std::string> arguments = {args->path};
+      for (const auto& [flag, value] : {std::pair<std::string, std::string>{"--html", args->html},
+                                        {"--csv", args->csv},
+                                        {"--title", args->title}}) {
+        if (!value.empty()) arguments.insert(arguments.end(), {flag, value});
+      }
+      status = RunPythonModule("report", "vsopt.report", arguments);
+      return;
+    }
+    if (!fs::is_directory(args->path)) {
+      std::cout << results::ReportRuns(args->path);
       status = 0;
       return;
     }
     // A folder: its files merged into a temporary file named after the folder.
-    const fs::path dir = fs::absolute(*path).lexically_normal();
+    const fs::path dir = fs::absolute(args->path).lexically_normal();
     const std::string name = (dir.has_filename() ? dir : dir.parent_path()).filename().string();
     const fs::path tmp = fs::temp_directory_path() / ("vsopt_report_" + std::to_string(::getpid()));
     fs::create_directories(tmp);
     const fs::path merged = tmp / (name + ".h5");
     try {
-      results::MergeRunFiles(RunFiles({*path}, "report"), merged);
+      results::MergeRunFiles(RunFiles({args->path}, "report"), merged);
       std::cout << results::ReportRuns(merged);
     } catch (...) {
       fs::remove_all(tmp);

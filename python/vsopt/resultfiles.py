@@ -1,0 +1,297 @@
+"""Result files (docs/interface.md §6, §10, §11) as tidy pandas frames.
+
+    results = vsopt.resultfiles.read("ci.h5")         # a file, or a suite's folder of them
+    results.runs       # one row per run: every attribute of /runs/<id>, x_best, ..., file
+    results.history    # one row per history row: run_id, evaluation (1-based), f, kind, ...
+    results.fronts     # one row per point of a run's front (multi-objective runs; else empty)
+
+A run's problem is its (study, case, instance): `instance` is 1 when the run does not record it
+(§10). In a multi-objective run (§11) `history/f` has one column per objective: the history has
+them as f1..fk (names in the run's `objective_names`) and `f` is the first, as `f_best` is.
+Nothing here computes a result; vsopt.stats does.
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pandas as pd
+
+# The columns that name a run and its problem, first in every table.
+PROBLEM = ["study", "case", "instance"]
+RUN_COLUMNS = ["run_id", "study", "case", "instance", "optimiser", "seed", "status"]
+# §6's attributes of a run, in the order `vsopt report` prints them; other attributes follow.
+SUMMARY_ATTRIBUTES = ["f_initial", "f_best", "max_constraint_violation", "n_evaluations",
+                      "n_gradient_evaluations", "n_iterations", "wall_time_s"]
+# The datasets of a run group that are read into the runs table (one value per variable).
+VECTORS = ["lower", "upper", "x_initial", "x_best"]
+# The members of a run group that the tables hold; anything else is provenance (issue 10 adds
+# more), kept as it is found.
+_TABLE_MEMBERS = {"history", "iterations", "front", "variable_names", "criterion_names",
+                  "criteria_best", *VECTORS}
+
+
+class ResultFileError(ValueError):
+    """A file that is not a §6 result file: names the file, the object and the reason."""
+
+    def __init__(self, path, obj: str, reason: str):
+        super().__init__(f"{path}: {obj}: {reason}")
+        self.path, self.obj, self.reason = Path(path), obj, reason
+
+
+@dataclass
+class Results:
+    runs: pd.DataFrame
+    history: pd.DataFrame
+    fronts: pd.DataFrame
+    # Root attributes of each file read, by path.
+    files: dict[str, dict] = field(default_factory=dict)
+    # Per run id, everything else the file holds about the run: {"/runs/<id>": attributes,
+    # "/runs/<id>/options": attributes, ...} plus small datasets that are not tables.
+    provenance: dict[str, dict[str, dict]] = field(default_factory=dict)
+
+    def histories(self) -> dict[str, pd.DataFrame]:
+        """The history of every run, by run id (runs without evaluations have an empty one)."""
+        if not hasattr(self, "_histories"):
+            groups = dict(iter(self.history.groupby("run_id", sort=False)))
+            empty = self.history.iloc[0:0]
+            self._histories = {r: groups.get(r, empty) for r in self.runs.run_id}
+        return self._histories
+
+    def select(self, mask) -> "Results":
+        """The runs where `mask` (a boolean per row of runs) holds, with their histories."""
+        runs = self.runs[np.asarray(mask, bool)]
+        keep = set(runs.run_id)
+        chosen = Results(runs, self.history, self.fronts[self.fronts.run_id.isin(keep)],
+                         self.files, {r: p for r, p in self.provenance.items() if r in keep})
+        all_histories = self.histories()
+        chosen._histories = {r: all_histories[r] for r in runs.run_id}
+        return chosen
+
+    def objective_names(self) -> list[str]:
+        """The objectives of the multi-objective runs (empty when every run has one)."""
+        names: list[str] = []
+        for value in self.runs.get("objective_names", pd.Series(dtype=object)).dropna():
+            for name in value:
+                if name not in names:
+                    names.append(name)
+        return names
+
+
+def run_files(path) -> list[Path]:
+    """`path` itself when it is a file, else every *.h5 file below it, sorted (as the command
+    line's merge and report take a suite's folder)."""
+    path = Path(path)
+    if not path.exists():
+        raise FileNotFoundError(f"{path}: no such file or folder")
+    if path.is_dir():
+        files = sorted(p for p in path.rglob("*.h5") if p.is_file())
+        if not files:
+            raise ResultFileError(path, "*.h5", "no result files in this folder")
+        return files
+    return [path]
+
+
+def _text(value):
+    if isinstance(value, bytes):
+        return value.decode()
+    if isinstance(value, np.ndarray):
+        return [_text(v) for v in value.tolist()]
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+def _strings(dataset) -> list[str]:
+    return [v.decode() if isinstance(v, bytes) else str(v) for v in dataset[()]]
+
+
+def _attributes(obj) -> dict:
+    return {key: _text(value) for key, value in obj.attrs.items()}
+
+
+def _read_provenance(group, run_path: str) -> dict[str, dict]:
+    """Every attribute of a run group and of its groups, by object path, and the datasets that no
+    table holds (text of input files, settings): what the report's provenance section shows."""
+    out: dict[str, dict] = {run_path: _attributes(group)}
+    for name in group:
+        if name in ("history", "iterations") or name in _TABLE_MEMBERS - {"front"}:
+            continue
+        obj, path = group[name], f"{run_path}/{name}"
+        if isinstance(obj, h5py.Group):
+            if name == "front":
+                out[path] = _attributes(obj)
+            else:
+                out.update(_read_provenance(obj, path))
+            continue
+        entry = _attributes(obj)
+        if obj.size <= 4096 or h5py.check_string_dtype(obj.dtype) is not None:
+            entry["value"] = _text(obj[()])
+        else:
+            entry["value"] = f"<{obj.dtype} dataset of shape {obj.shape}>"
+        out[path] = entry
+    return out
+
+
+def _read_run(file: Path, run_id: str, run, with_history: bool, with_criteria: bool):
+    where = f"/runs/{run_id}"
+    attrs = _attributes(run)
+    for key in ("study", "optimiser", "status"):
+        if key not in attrs:
+            raise ResultFileError(file, where, f"attribute '{key}' missing")
+    row = {"run_id": run_id, **attrs}
+    row.setdefault("case", "")
+    row.setdefault("instance", 1)
+    row.setdefault("seed", 0)
+    for key in SUMMARY_ATTRIBUTES:
+        row.setdefault(key, np.nan)
+    names = _strings(run["variable_names"]) if "variable_names" in run else []
+    row["variable_names"] = names
+    row["n_variables"] = len(names)
+    for key in VECTORS:
+        row[key] = run[key][()].astype(float) if key in run else np.full(len(names), np.nan)
+    if "options" in run:
+        row["options"] = _attributes(run["options"])
+    else:
+        row["options"] = {}
+
+    history = None
+    if "history" in run:
+        h = run["history"]
+        if "f" not in h:
+            raise ResultFileError(file, f"{where}/history", "dataset 'f' missing")
+        if h["f"].ndim == 2:  # multi-objective (§11): one column per objective
+            k = h["f"].shape[1]
+            row["objective_names"] = list(_text(h["f"].attrs.get(
+                "names", np.array([f"f{i + 1}" for i in range(k)], dtype=object))))
+    if "history" in run and with_history:
+        f = h["f"][()].astype(float)
+        rows = f.shape[0]
+        columns = {"run_id": np.full(rows, run_id, dtype=object),
+                   "evaluation": np.arange(1, rows + 1)}
+        if f.ndim == 2:
+            columns["f"] = f[:, 0] if f.shape[1] else np.full(rows, np.nan)
+            for i in range(f.shape[1]):
+                columns[f"f{i + 1}"] = f[:, i]
+        else:
+            columns["f"] = f
+        for key, kind in (("kind", "text"), ("iteration", int), ("constraint_violation", float),
+                          ("ok", bool), ("failure_reason", "text"), ("time_s", float)):
+            if key not in h:
+                continue
+            if kind == "text":
+                columns[key] = np.asarray(h[key].asstr()[()], dtype=object)
+            else:
+                columns[key] = h[key][()].astype(kind)
+        x = h["x"][()] if "x" in h else np.zeros((rows, 0))
+        for i in range(x.shape[1] if x.ndim == 2 else 0):
+            columns[f"x{i + 1}"] = x[:, i].astype(float)
+        if with_criteria and "criteria" in h:
+            criteria = h["criteria"][()]
+            for i, name in enumerate(_text(h["criteria"].attrs.get("names", []))):
+                columns[name] = criteria[:, i]
+        n = row.get("n_evaluations")
+        if n is not None and not pd.isna(n) and int(n) != rows:
+            raise ResultFileError(file, f"{where}/history",
+                                  f"{rows} rows but n_evaluations is {int(n)} (§6: one row per "
+                                  f"evaluation)")
+        history = pd.DataFrame(columns)
+
+    front = None
+    if "front" in run:
+        g = run["front"]
+        row["hypervolume"] = _text(g.attrs["hypervolume"]) if "hypervolume" in g.attrs else np.nan
+        if "reference_point" in g.attrs:
+            row["reference_point"] = np.asarray(g.attrs["reference_point"], dtype=float)
+        pf = g["f"][()].astype(float) if "f" in g else np.zeros((0, 0))
+        px = g["x"][()].astype(float) if "x" in g else np.zeros((len(pf), 0))
+        columns = {"run_id": np.full(len(pf), run_id, dtype=object),
+                   "point": np.arange(1, len(pf) + 1)}
+        for i in range(pf.shape[1] if pf.ndim == 2 else 0):
+            columns[f"f{i + 1}"] = pf[:, i]
+        for i in range(px.shape[1] if px.ndim == 2 else 0):
+            columns[f"x{i + 1}"] = px[:, i]
+        front = pd.DataFrame(columns)
+    return row, history, front, _read_provenance(run, where)
+
+
+def read(path, history: bool = True, criteria: bool = False) -> Results:
+    """Every run of a result file, or of every *.h5 below a folder.
+
+    history=False reads the summaries only (fast); criteria=True adds the criteria of every
+    history row as columns named by the criterion ("ditch-20/wk_rms_driver_acceleration").
+    Raises ResultFileError (file, object, reason) for a file that is not a §6 result file and for
+    a run id found twice."""
+    rows, histories, fronts, files, provenance, owner = [], [], [], {}, {}, {}
+    for file in run_files(path):
+        try:
+            handle = h5py.File(file, "r")
+        except OSError as error:
+            raise ResultFileError(file, "/", f"not an HDF5 file ({error})") from None
+        with handle:
+            if "runs" not in handle:
+                raise ResultFileError(file, "/runs", "missing: not a vsopt result file (§6)")
+            files[str(file)] = _attributes(handle)
+            for run_id, run in handle["runs"].items():
+                if run_id in owner:
+                    raise ResultFileError(file, f"/runs/{run_id}",
+                                          f"duplicate run id, also in {owner[run_id]}")
+                owner[run_id] = file
+                row, h, front, prov = _read_run(file, run_id, run, history, criteria)
+                row["file"] = str(file)
+                rows.append(row)
+                provenance[run_id] = prov
+                if h is not None:
+                    histories.append(h)
+                if front is not None:
+                    fronts.append(front)
+    runs = pd.DataFrame(rows)
+    if runs.empty:
+        runs = pd.DataFrame(columns=RUN_COLUMNS + SUMMARY_ATTRIBUTES)
+    runs["instance"] = runs["instance"].astype(int)
+    runs["seed"] = runs["seed"].astype(int)
+    others = [c for c in runs.columns if c not in RUN_COLUMNS + SUMMARY_ATTRIBUTES]
+    runs = runs[RUN_COLUMNS + SUMMARY_ATTRIBUTES + others]
+    runs = runs.sort_values("run_id", kind="stable").reset_index(drop=True)
+    history_frame = (pd.concat(histories, ignore_index=True) if histories else
+                     pd.DataFrame(columns=["run_id", "evaluation", "f", "kind", "iteration",
+                                           "constraint_violation", "ok"]))
+    front_frame = (pd.concat(fronts, ignore_index=True) if fronts else
+                   pd.DataFrame(columns=["run_id", "point"]))
+    return Results(runs, history_frame, front_frame, files, provenance)
+
+
+def _cell(value):
+    """A cell of a CSV file: lists joined by ';', settings as key=value;..."""
+    if isinstance(value, dict):
+        return ";".join(f"{k}={v}" for k, v in value.items())
+    if isinstance(value, (list, tuple, np.ndarray)):
+        return ";".join(repr(float(v)) if isinstance(v, (float, np.floating)) else str(v)
+                        for v in value)
+    return value
+
+
+def write_csv(results: Results, folder) -> list[Path]:
+    """The tidy tables as CSV files in `folder`: runs.csv (one row per run: every attribute,
+    vectors and settings joined by ';'), history.csv (one row per evaluation) and fronts.csv
+    (one row per front point, only when a run has a front). Numbers keep 17 significant digits:
+    pandas.read_csv(path, float_precision="round_trip") gives the file's doubles back."""
+    folder = Path(folder)
+    folder.mkdir(parents=True, exist_ok=True)
+    written = []
+    runs = results.runs.copy()
+    for column in runs.columns:
+        if runs[column].dtype == object:
+            runs[column] = runs[column].map(_cell)
+    tables = [("runs.csv", runs), ("history.csv", results.history)]
+    if len(results.fronts):
+        tables.append(("fronts.csv", results.fronts))
+    for name, table in tables:
+        path = folder / name
+        table.to_csv(path, index=False, float_format="%.17g", quoting=csv.QUOTE_MINIMAL)
+        written.append(path)
+    return written
