@@ -3,8 +3,11 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <sstream>
+
+#include "results/rank_sum.hpp"
 
 namespace vsopt::results {
 namespace {
@@ -42,6 +45,107 @@ RunComparison Compare(const RunRecord& b, const RunRecord& c, const CompareToler
                " x " + std::to_string(r.n_baseline);
   }
   return r;
+}
+
+// The group of a run for the stochastic gate: its id without the seed segment "__s<seed>", so
+// the seeds of one (study, case, optimiser, instance) share it (run ids: run_file.hpp; an
+// instance adds "__i<k>", docs/interface.md §10).
+std::string GroupKey(const RunRecord& r) {
+  const std::string seed = "__s" + std::to_string(r.seed);
+  for (std::size_t at = r.run_id.rfind(seed); at != std::string::npos;
+       at = at == 0 ? std::string::npos : r.run_id.rfind(seed, at - 1)) {
+    const std::size_t end = at + seed.size();
+    if (end == r.run_id.size() || r.run_id.compare(end, 2, "__") == 0) {
+      return r.run_id.substr(0, at) + r.run_id.substr(end);
+    }
+  }
+  return r.run_id;
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2.0;
+}
+
+// A run without a best f (NaN) counts as worse than any: +inf in the ranks.
+std::vector<double> BestValues(const std::vector<const RunRecord*>& runs) {
+  std::vector<double> f;
+  for (const RunRecord* r : runs) {
+    f.push_back(std::isnan(r->summary.f_best) ? std::numeric_limits<double>::infinity()
+                                              : r->summary.f_best);
+  }
+  return f;
+}
+
+// The gate on stochastic optimisers (CompareTolerances::rank_sum_level): groups with enough
+// seeds on both sides are judged as samples; their runs' own verdicts (other than missing)
+// give way to the group's.
+void StochasticGate(const std::vector<RunRecord>& baseline, const std::vector<RunRecord>& candidate,
+                    const CompareTolerances& tol, Comparison& out) {
+  using Runs = std::vector<const RunRecord*>;
+  std::map<std::string, std::pair<Runs, Runs>> groups;
+  for (const RunRecord& r : baseline) groups[GroupKey(r)].first.push_back(&r);
+  for (const RunRecord& r : candidate) groups[GroupKey(r)].second.push_back(&r);
+  const auto min_seeds = static_cast<std::size_t>(std::max(tol.min_seeds, 2));
+  std::map<std::string, std::string> group_of;  // run id -> group key
+  std::vector<double> p;
+  for (const auto& [key, members] : groups) {
+    const auto& [base, cand] = members;
+    if (base.size() < min_seeds || cand.size() < min_seeds) continue;
+    GroupComparison g;
+    g.group = key;
+    g.n_baseline = base.size();
+    g.n_candidate = cand.size();
+    const std::vector<double> fb = BestValues(base), fc = BestValues(cand);
+    g.median_f_baseline = Median(fb);
+    g.median_f_candidate = Median(fc);
+    const RankSumResult test = RankSumGreater(fc, fb);
+    g.u = test.u;
+    g.p = test.p;
+    std::vector<double> nb, nc;
+    int feasible_b = 0, feasible_c = 0;
+    for (const RunRecord* r : base) {
+      nb.push_back(static_cast<double>(r->summary.n_evaluations));
+      feasible_b += !(r->summary.constraint_violation_best > tol.feasibility_tolerance);
+      group_of[r->run_id] = key;
+    }
+    for (const RunRecord* r : cand) {
+      nc.push_back(static_cast<double>(r->summary.n_evaluations));
+      feasible_c += !(r->summary.constraint_violation_best > tol.feasibility_tolerance);
+      group_of[r->run_id] = key;
+    }
+    const double median_nb = Median(nb), median_nc = Median(nc);
+    if (median_nc > tol.evaluations_factor * median_nb) {
+      g.verdict = Verdict::kMoreEvaluations;
+      g.detail = "median " + Number(median_nc) + " evaluations > " +
+                 Number(tol.evaluations_factor) + " x " + Number(median_nb);
+    } else if (feasible_c * static_cast<long>(base.size()) <
+               feasible_b * static_cast<long>(cand.size())) {
+      g.verdict = Verdict::kInfeasible;
+      g.detail = std::to_string(feasible_c) + " of " + std::to_string(cand.size()) +
+                 " best points feasible, baseline " + std::to_string(feasible_b) + " of " +
+                 std::to_string(base.size());
+    }
+    p.push_back(g.p);
+    out.groups.push_back(g);
+  }
+  const std::vector<double> holm = HolmAdjusted(p);
+  for (std::size_t i = 0; i < out.groups.size(); ++i) {
+    GroupComparison& g = out.groups[i];
+    g.p_holm = holm[i];
+    if (g.p_holm < tol.rank_sum_level) {
+      g.verdict = Verdict::kWorseF;
+      g.detail =
+          "f_best larger: Holm-adjusted p " + Number(g.p_holm) + " < " + Number(tol.rank_sum_level);
+    }
+  }
+  for (RunComparison& r : out.runs) {
+    const auto it = group_of.find(r.run_id);
+    if (it == group_of.end() || r.verdict == Verdict::kMissing) continue;
+    r.verdict = r.verdict == Verdict::kNew ? Verdict::kNew : Verdict::kOk;
+    r.detail = "judged with its seeds: " + it->second;
+  }
 }
 
 std::string Cell(std::string s) {
@@ -106,9 +210,14 @@ Comparison CompareRuns(const std::vector<RunRecord>& baseline,
   }
   std::sort(out.runs.begin(), out.runs.end(),
             [](const RunComparison& a, const RunComparison& b) { return a.run_id < b.run_id; });
+  if (tolerances.rank_sum_level > 0.0) {
+    out.rank_sum_level = tolerances.rank_sum_level;
+    StochasticGate(baseline, candidate, tolerances, out);
+  }
   for (const RunComparison& r : out.runs) {
     out.passed = out.passed && (r.verdict == Verdict::kOk || r.verdict == Verdict::kNew);
   }
+  for (const GroupComparison& g : out.groups) out.passed = out.passed && g.verdict == Verdict::kOk;
   return out;
 }
 
@@ -131,9 +240,26 @@ std::string Comparison::Table() const {
         << " |\n";
     regressions += (r.verdict != Verdict::kOk && r.verdict != Verdict::kNew) ? 1 : 0;
   }
-  out << "\n"
-      << (passed ? "PASS" : "FAIL") << ": " << runs.size() << " runs, " << regressions
-      << " regressions\n";
+  if (rank_sum_level > 0.0) {
+    out << "\nStochastic gate: the runs of each (study, case, optimiser, instance) with enough "
+           "seeds in both files, as samples: f_best by a one-sided Wilcoxon rank-sum test "
+           "(candidate larger), Holm-adjusted over the "
+        << groups.size() << " groups, level " << Number(rank_sum_level)
+        << "; n_evaluations by the medians.\n\n"
+           "| group | verdict | runs baseline | runs candidate | median f_best baseline | "
+           "median f_best candidate | U | p | p Holm | detail |\n"
+           "|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const GroupComparison& g : groups) {
+      out << "| " << Cell(g.group) << " | " << VerdictName(g.verdict) << " | " << g.n_baseline
+          << " | " << g.n_candidate << " | " << Number(g.median_f_baseline) << " | "
+          << Number(g.median_f_candidate) << " | " << Number(g.u) << " | " << Number(g.p) << " | "
+          << Number(g.p_holm) << " | " << Cell(g.detail) << " |\n";
+      regressions += g.verdict != Verdict::kOk ? 1 : 0;
+    }
+  }
+  out << "\n" << (passed ? "PASS" : "FAIL") << ": " << runs.size() << " runs";
+  if (rank_sum_level > 0.0) out << " (" << groups.size() << " groups of seeds)";
+  out << ", " << regressions << " regressions\n";
   return out.str();
 }
 

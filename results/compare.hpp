@@ -19,6 +19,15 @@ struct CompareTolerances {
   // A candidate whose best point violates the constraints by more than this, where the
   // baseline's did not, is a regression.
   double feasibility_tolerance = 1e-6;
+  // The gate on stochastic optimisers, off at 0: the runs of one (study, case, optimiser,
+  // instance) over at least min_seeds seeds in both files are judged as samples instead of run
+  // by run. Their f_best is a regression when a one-sided Wilcoxon rank-sum test (candidate
+  // larger) rejects at this level after Holm's adjustment over every group tested; their
+  // n_evaluations when the candidate's median exceeds evaluations_factor times the baseline's;
+  // their feasibility when fewer of the candidate's best points are feasible. A run missing from
+  // the candidate stays a regression.
+  double rank_sum_level = 0.0;
+  int min_seeds = 3;
 };
 
 enum class Verdict {
@@ -39,10 +48,22 @@ struct RunComparison {
   std::string detail;  // why, for people
 };
 
+// One group of the stochastic gate: a (study, case, optimiser, instance) over seeds.
+struct GroupComparison {
+  std::string group;  // the run id without its seed ("problem:hs071__nlopt:GN_ISRES")
+  Verdict verdict = Verdict::kOk;
+  std::size_t n_baseline = 0, n_candidate = 0;
+  double median_f_baseline = 0.0, median_f_candidate = 0.0;
+  double u = 0.0, p = 1.0, p_holm = 1.0;  // rank-sum test of f_best, candidate larger
+  std::string detail;
+};
+
 struct Comparison {
-  std::vector<RunComparison> runs;  // in run-id order
-  bool passed = true;               // no regression
-  std::string Table() const;        // markdown, one row per run, then the verdict
+  std::vector<RunComparison> runs;      // in run-id order
+  std::vector<GroupComparison> groups;  // the stochastic gate's groups, in key order
+  double rank_sum_level = 0.0;          // 0: no stochastic gate
+  bool passed = true;                   // no regression
+  std::string Table() const;            // markdown, one row per run (and group), then the verdict
 };
 
 Comparison CompareRuns(const std::vector<RunRecord>& baseline,

@@ -148,6 +148,17 @@ void AddCompare(CLI::App& app, int& status) {
                   "largest constraint violation of the best point counted as feasible")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
+  sub->add_option(
+         "--rank-sum-level", args->tolerances.rank_sum_level,
+         "gate stochastic optimisers at this level (e.g. 0.05; default: off): the runs\n"
+         "of one (study, case, optimiser, instance) over --min-seeds seeds or more in both\n"
+         "files are judged as samples: f_best by a one-sided Wilcoxon rank-sum test,\n"
+         "Holm-adjusted over the groups; n_evaluations by the medians")
+      ->check(CLI::Range(0.0, 1.0));
+  sub->add_option("--min-seeds", args->tolerances.min_seeds,
+                  "seeds a group needs in both files for --rank-sum-level")
+      ->check(CLI::Range(2, 1000000))
+      ->capture_default_str();
   sub->callback([args, &status] {
     const results::Comparison c =
         results::CompareRuns(ReadAll(args->baseline), ReadAll(args->candidate), args->tolerances);

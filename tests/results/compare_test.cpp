@@ -99,5 +99,80 @@ TEST(CompareTest, FromFilesAndReport) {
   EXPECT_LT(ipopt, lfopc);
 }
 
+// Runs of one seeded optimiser on hs071, one per seed with these f_best.
+std::vector<RunRecord> Seeds(const std::string& optimiser, const std::vector<double>& f,
+                             long n_evaluations = 100) {
+  std::vector<RunRecord> runs;
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    RunRecord r = MakeRun(optimiser, f[i], n_evaluations);
+    r.seed = i + 1;
+    r.run_id = MakeRunId(r.study, "", r.optimiser, r.seed);
+    runs.push_back(r);
+  }
+  return runs;
+}
+
+std::vector<RunRecord> Join(std::vector<RunRecord> a, const std::vector<RunRecord>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
+}
+
+TEST(CompareTest, StochasticGateJudgesSeedsAsSamples) {
+  // The same spread over five seeds, each seed's value moved: run by run four are worse; as
+  // samples they are not: U = 1 + 2 + 3 + 4 + 0.5 (the tie at 1.0) = 10.5 of 25, below its
+  // mean 12.5 under the null hypothesis.
+  const std::vector<RunRecord> base = Seeds("nlopt:GN_ISRES", {1.0, 1.1, 1.2, 1.3, 1.4});
+  const std::vector<RunRecord> cand = Seeds("nlopt:GN_ISRES", {1.05, 1.15, 1.25, 1.35, 1.0});
+  EXPECT_FALSE(CompareRuns(base, cand).passed);
+  CompareTolerances tol;
+  tol.rank_sum_level = 0.05;
+  Comparison c = CompareRuns(base, cand, tol);
+  EXPECT_TRUE(c.passed) << c.Table();
+  ASSERT_EQ(c.groups.size(), 1u);
+  EXPECT_EQ(c.groups[0].group, "problem:hs071__nlopt:GN_ISRES");
+  EXPECT_EQ(c.groups[0].u, 10.5);
+  EXPECT_GT(c.groups[0].p, 0.5);
+  EXPECT_THAT(c.Table(), HasSubstr("PASS: 5 runs (1 groups of seeds), 0 regressions"));
+  // Clearly worse: every candidate above every baseline, U = 25, exact p = 1 / C(10, 5).
+  c = CompareRuns(base, Seeds("nlopt:GN_ISRES", {2.0, 2.1, 2.2, 2.3, 2.4}), tol);
+  EXPECT_FALSE(c.passed);
+  EXPECT_EQ(c.groups[0].verdict, Verdict::kWorseF);
+  EXPECT_NEAR(c.groups[0].p, 1.0 / 252.0, 1e-15);
+  // A seed missing from the candidate stays a regression.
+  std::vector<RunRecord> four = cand;
+  four.pop_back();
+  c = CompareRuns(base, four, tol);
+  EXPECT_FALSE(c.passed);
+  EXPECT_EQ(c.runs.back().verdict, Verdict::kMissing);
+  // More evaluations: the medians, 120 > 1.1 x 100.
+  c = CompareRuns(base, Seeds("nlopt:GN_ISRES", {1.05, 1.15, 1.25, 1.35, 1.0}, 120), tol);
+  EXPECT_EQ(c.groups[0].verdict, Verdict::kMoreEvaluations);
+  // Fewer seeds than min_seeds: run by run, as without the gate.
+  tol.min_seeds = 6;
+  EXPECT_FALSE(CompareRuns(base, cand, tol).passed);
+}
+
+TEST(CompareTest, StochasticGateAdjustsForManyGroups) {
+  // Two groups each with U = 22 of 25: P(U >= 22) = 7 / 252 (the partitions of 0..3 in a 5 x 5
+  // box: 1 + 1 + 2 + 3), below 0.05 alone; Holm over the two doubles it to 0.0556: no regression.
+  const std::vector<double> base_f = {1, 2, 3, 4, 5}, cand_f = {2.5, 5.5, 5.6, 5.7, 5.8};
+  const std::vector<RunRecord> base =
+      Join(Seeds("nlopt:GN_ISRES", base_f), Seeds("nlopt:GN_ESCH", base_f));
+  const std::vector<RunRecord> cand =
+      Join(Seeds("nlopt:GN_ISRES", cand_f), Seeds("nlopt:GN_ESCH", cand_f));
+  CompareTolerances tol;
+  tol.rank_sum_level = 0.05;
+  const Comparison c = CompareRuns(base, cand, tol);
+  ASSERT_EQ(c.groups.size(), 2u);
+  for (const GroupComparison& g : c.groups) {
+    EXPECT_EQ(g.u, 22.0);
+    EXPECT_NEAR(g.p, 7.0 / 252.0, 1e-15);
+    EXPECT_NEAR(g.p_holm, 14.0 / 252.0, 1e-15);
+    EXPECT_EQ(g.verdict, Verdict::kOk);
+  }
+  EXPECT_TRUE(c.passed) << c.Table();
+  EXPECT_THAT(c.Table(), HasSubstr("Holm-adjusted over the 2 groups, level 0.05"));
+}
+
 }  // namespace
 }  // namespace vsopt::results
