@@ -558,7 +558,7 @@ class Page:
                      f"× = finite-difference probes, ■ = x0, ★ = best", fontsize=8)
         return "<h3>Paths through the design space</h3>" + image(fig, f"{title}: paths")
 
-    # -- multi-objective runs (§11) ------------------------------------------------------------
+    # -- multi-objective runs (docs/interface.md §11) -------------------------------------
 
     def multi_objective(self, study, case, runs, numbers) -> str:
         title = group_title(study, case)

@@ -6,8 +6,9 @@
     results.fronts     # one row per point of a run's front (multi-objective runs; else empty)
 
 A run's problem is its (study, case, instance): `instance` is 1 when the run does not record it
-(§10). In a multi-objective run (§11) `history/f` has one column per objective: the history has
-them as f1..fk (names in the run's `objective_names`) and `f` is the first, as `f_best` is.
+(docs/interface.md §10). In a multi-objective run (§11) `history/f` has one column per
+objective: the history has them as f1..fk (names in the run's `objective_names`) and `f` is the
+first, as `f_best` is.
 Nothing here computes a result; vsopt.stats does.
 """
 
@@ -24,7 +25,8 @@ import pandas as pd
 # The columns that name a run and its problem, first in every table.
 PROBLEM = ["study", "case", "instance"]
 RUN_COLUMNS = ["run_id", "study", "case", "instance", "optimiser", "seed", "status"]
-# §6's attributes of a run, in the order `vsopt report` prints them; other attributes follow.
+# The attributes of a run (docs/interface.md §6) in the order `vsopt report` prints them; the
+# others follow.
 SUMMARY_ATTRIBUTES = ["f_initial", "f_best", "max_constraint_violation", "n_evaluations",
                       "n_gradient_evaluations", "n_iterations", "wall_time_s"]
 # The datasets of a run group that are read into the runs table (one value per variable).
@@ -36,7 +38,8 @@ _TABLE_MEMBERS = {"history", "iterations", "front", "variable_names", "criterion
 
 
 class ResultFileError(ValueError):
-    """A file that is not a §6 result file: names the file, the object and the reason."""
+    """A file that is not a result file (docs/interface.md §6): names the file, the object and
+    the reason."""
 
     def __init__(self, path, obj: str, reason: str):
         super().__init__(f"{path}: {obj}: {reason}")
@@ -197,8 +200,8 @@ def _read_run(file: Path, run_id: str, run, with_history: bool, with_criteria: b
         n = row.get("n_evaluations")
         if n is not None and not pd.isna(n) and int(n) != rows:
             raise ResultFileError(file, f"{where}/history",
-                                  f"{rows} rows but n_evaluations is {int(n)} (§6: one row per "
-                                  f"evaluation)")
+                                  f"{rows} rows but n_evaluations is {int(n)} (one row per "
+                                  f"evaluation, docs/interface.md §6)")
         history = pd.DataFrame(columns)
 
     front = None
@@ -224,7 +227,7 @@ def read(path, history: bool = True, criteria: bool = False) -> Results:
 
     history=False reads the summaries only (fast); criteria=True adds the criteria of every
     history row as columns named by the criterion ("ditch-20/wk_rms_driver_acceleration").
-    Raises ResultFileError (file, object, reason) for a file that is not a §6 result file and for
+    Raises ResultFileError (file, object, reason) for a file that is not a result file and for
     a run id found twice."""
     rows, histories, fronts, files, provenance, owner = [], [], [], {}, {}, {}
     for file in run_files(path):
@@ -234,7 +237,8 @@ def read(path, history: bool = True, criteria: bool = False) -> Results:
             raise ResultFileError(file, "/", f"not an HDF5 file ({error})") from None
         with handle:
             if "runs" not in handle:
-                raise ResultFileError(file, "/runs", "missing: not a vsopt result file (§6)")
+                raise ResultFileError(file, "/runs", "missing: not a vsopt result file "
+                                      "(docs/interface.md §6)")
             files[str(file)] = _attributes(handle)
             for run_id, run in handle["runs"].items():
                 if run_id in owner:

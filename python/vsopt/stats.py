@@ -90,7 +90,8 @@ def ran(runs: pd.DataFrame) -> pd.DataFrame:
 
 
 def reference_values(results: Results, tolerance: float = FEASIBILITY_TOLERANCE) -> pd.DataFrame:
-    """Per problem (study, case, instance): f_initial (f(x0)), f_low (f_L) and the number of runs."""
+    """Per problem (study, case, instance): f_initial (f(x0)), f_low (f_L) and the number of
+    runs."""
     runs = ran(results.runs)
     histories = results.histories()
     final = pd.Series({r: (lambda b: b[-1] if len(b) else np.nan)(

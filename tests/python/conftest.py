@@ -31,10 +31,10 @@ def strings(values):
 
 
 def write_result_file(path, runs, root=None):
-    """A §6 result file written with h5py, independently of vsopt's writer. Each run: a dict
-    with run_id, attrs (study, optimiser, ...), variable_names, and history columns f (1-D, or
-    2-D for several objectives with objective_names), x, kind, ok, constraint_violation;
-    optional front (f, x, hypervolume, reference_point) and options."""
+    """A result file (docs/interface.md §6) written with h5py, independently of vsopt's writer.
+    Each run: a dict with run_id, attrs (study, optimiser, ...), variable_names, and history
+    columns f (1-D, or 2-D for several objectives with objective_names), x, kind, ok,
+    constraint_violation; optional front (f, x, hypervolume, reference_point) and options."""
     with h5py.File(path, "w") as f:
         attrs = {"schema_version": 1, "vsopt_version": "test", "git_commit": "test",
                  "created_utc": "2026-01-01T00:00:00Z", "content": "runs"}

@@ -5,7 +5,7 @@ import numpy as np
 import pandas as pd
 import pytest
 
-from conftest import CI_FILE, simple_run, strings, write_result_file
+from conftest import CI_FILE, simple_run, write_result_file
 from vsopt import resultfiles
 
 
