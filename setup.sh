@@ -17,7 +17,7 @@ packages=(
   g++ cmake make pkg-config
   libeigen3-dev libnlopt-cxx-dev coinor-libipopt-dev libceres-dev libhdf5-dev
   libbenchmark-dev libgtest-dev libgmock-dev
-  libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
+  libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev libhwy-dev
   python3 python3-h5py python3-numpy python3-scipy python3-matplotlib python3-pandas
   python3-nbclient python3-nbformat python3-ipykernel jupyter-nbconvert python3-pytest
   slurm-wlm munge

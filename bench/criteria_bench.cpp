@@ -158,3 +158,57 @@ void BM_CriteriaCaseRatio(benchmark::State& state) {
 BENCHMARK(BM_CriteriaCaseRatio)->Unit(benchmark::kMillisecond);
 
 }  // namespace
+
+namespace {
+
+// Streaming (SimulateCriteria, the studies' path since the criteria update per sample): no time
+// history, every criterion. After the loop its values equal the recorded path's.
+void BM_CriteriaCaseStreaming(benchmark::State& state) {
+  const DirtRun run = MakeDirtRun();
+  const vsopt::model::CriteriaPlan plan =
+      vsopt::model::PlanCriteria(3, run.road, run.speed_mps, {});
+  vsopt::model::Criteria c;
+  for (auto _ : state) {
+    c = vsopt::model::SimulateCriteria(run.vehicle, run.road, run.speed_mps, {}, plan);
+    benchmark::DoNotOptimize(c.values.data());
+  }
+  const Response r = vsopt::model::Simulate(run.vehicle, run.road, run.speed_mps);
+  CheckDirtRun(state, r, c);
+  if (c.values != vsopt::model::ComputeCriteria(r).values) {
+    state.SkipWithError("streamed criteria differ from the recorded run's");
+  }
+  state.counters["x_real_time"] = benchmark::Counter(90.0 * static_cast<double>(state.iterations()),
+                                                     benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_CriteriaCaseStreaming)->Unit(benchmark::kMillisecond);
+
+// The streamed run against the recorded run plus ComputeCriteria (thread CPU time, interleaved in
+// each iteration): counter "streaming_over_recorded".
+void BM_CriteriaCaseStreamingRatio(benchmark::State& state) {
+  const DirtRun run = MakeDirtRun();
+  const vsopt::model::CriteriaPlan plan =
+      vsopt::model::PlanCriteria(3, run.road, run.speed_mps, {});
+  Response r;
+  vsopt::model::Criteria streamed, recorded;
+  double streaming_s = 0.0, recorded_s = 0.0;
+  for (auto _ : state) {
+    const double t0 = ThreadCpuSeconds();
+    streamed = vsopt::model::SimulateCriteria(run.vehicle, run.road, run.speed_mps, {}, plan);
+    const double t1 = ThreadCpuSeconds();
+    vsopt::model::SimulateInto(run.vehicle, run.road, run.speed_mps, {}, r);
+    recorded = vsopt::model::ComputeCriteria(r);
+    const double t2 = ThreadCpuSeconds();
+    streaming_s += t1 - t0;
+    recorded_s += t2 - t1;
+    benchmark::DoNotOptimize(streamed.values.data());
+  }
+  CheckDirtRun(state, r, streamed);
+  if (streamed.values != recorded.values) state.SkipWithError("streamed and recorded differ");
+  const auto n = static_cast<double>(state.iterations());
+  state.counters["streaming_ms"] = 1e3 * streaming_s / n;
+  state.counters["recorded_ms"] = 1e3 * recorded_s / n;
+  state.counters["streaming_over_recorded"] = streaming_s / recorded_s;
+}
+BENCHMARK(BM_CriteriaCaseStreamingRatio)->Unit(benchmark::kMillisecond);
+
+}  // namespace

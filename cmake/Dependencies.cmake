@@ -32,6 +32,9 @@ vsopt_require(Ceres_FOUND libceres-dev "Ceres Solver")
 find_package(HDF5 QUIET COMPONENTS C)
 vsopt_require(HDF5_FOUND libhdf5-dev "HDF5")
 find_package(Threads REQUIRED)
+# Highway: the SIMD time loops, compiled per target and chosen at run time (model/time_loops.cpp).
+find_package(hwy QUIET)
+vsopt_require(hwy_FOUND libhwy-dev "Highway")
 
 if(VSOPT_BUILD_TESTS)
   find_package(GTest QUIET)

@@ -16,37 +16,47 @@ void Check(std::span<const double> x, double dt_s, const char* what) {
   }
 }
 
-// Trapezoidal integral of f(x) dt. Four partial sums break the add latency chain (the sum is
-// deterministic: the same order on every run).
+// Trapezoidal integral of f(x) dt in TrapezoidSums' order.
 template <typename F>
-double Trapezoid(std::span<const double> x, double dt_s, F f) {
-  double s0 = 0.0, s1 = 0.0, s2 = 0.0, s3 = 0.0;
+TrapezoidSums Trapezoid(std::span<const double> x, F f) {
+  TrapezoidSums t;
   const std::size_t n = x.size(), n4 = n - n % 4;
   for (std::size_t i = 0; i < n4; i += 4) {
-    s0 += f(x[i]);
-    s1 += f(x[i + 1]);
-    s2 += f(x[i + 2]);
-    s3 += f(x[i + 3]);
+    t.sum[0] += f(x[i]);
+    t.sum[1] += f(x[i + 1]);
+    t.sum[2] += f(x[i + 2]);
+    t.sum[3] += f(x[i + 3]);
   }
-  for (std::size_t i = n4; i < n; ++i) s0 += f(x[i]);
-  const double sum = (s0 + s1) + (s2 + s3);
-  return (sum - 0.5 * (f(x.front()) + f(x.back()))) * dt_s;
+  for (std::size_t i = n4; i < n; ++i) t.sum[0] += f(x[i]);
+  t.first = f(x.front());
+  t.last = f(x.back());
+  t.n = n;
+  return t;
 }
 
 }  // namespace
 
+double TrapezoidSums::Integral(double dt_s) const {
+  const double total = (sum[0] + sum[1]) + (sum[2] + sum[3]);
+  return (total - 0.5 * (first + last)) * dt_s;
+}
+
+double TrapezoidSums::Mean(double dt_s) const {
+  if (n == 1) return first;
+  return Integral(dt_s) / (static_cast<double>(n - 1) * dt_s);
+}
+
 double MeanSquare(std::span<const double> x, double dt_s) {
   Check(x, dt_s, "MeanSquare");
-  if (x.size() == 1) return x[0] * x[0];
-  return Trapezoid(x, dt_s, [](double v) { return v * v; }) /
-         (static_cast<double>(x.size() - 1) * dt_s);
+  return Trapezoid(x, [](double v) { return v * v; }).Mean(dt_s);
 }
 
 double Rms(std::span<const double> x, double dt_s) { return std::sqrt(MeanSquare(x, dt_s)); }
 
 double Vdv(std::span<const double> x, double dt_s) {
   Check(x, dt_s, "Vdv");
-  return std::sqrt(std::sqrt(Trapezoid(x, dt_s, [](double v) { return (v * v) * (v * v); })));
+  return std::sqrt(
+      std::sqrt(Trapezoid(x, [](double v) { return (v * v) * (v * v); }).Integral(dt_s)));
 }
 
 double Mtvv(std::span<const double> x, double dt_s, double tau_s) {
@@ -62,7 +72,11 @@ double Mtvv(std::span<const double> x, double dt_s, double tau_s) {
     sum += x[i] * x[i] - x[i - m] * x[i - m];
     best = std::max(best, sum);
   }
-  return std::sqrt(std::max(best, 0.0) / static_cast<double>(m));
+  return MtvvFromSum(best, m);
+}
+
+double MtvvFromSum(double largest_sum, std::size_t m) {
+  return std::sqrt(std::max(largest_sum, 0.0) / static_cast<double>(m));
 }
 
 double MaxAbs(std::span<const double> x) {
@@ -78,8 +92,9 @@ double MaxAbs(std::span<const double> x) {
 }
 
 double CrestFactor(std::span<const double> x, double dt_s) {
-  const double rms = Rms(x, dt_s);
-  return rms > 0.0 ? MaxAbs(x) / rms : 0.0;
+  return CrestFactor(MaxAbs(x), Rms(x, dt_s));
 }
+
+double CrestFactor(double max_abs, double rms) { return rms > 0.0 ? max_abs / rms : 0.0; }
 
 }  // namespace vsopt::model

@@ -10,6 +10,7 @@
 
 #include "model/absorbed_power.hpp"
 #include "model/comfort_measures.hpp"
+#include "model/streaming_criteria.hpp"
 #include "model/weighting.hpp"
 
 namespace vsopt::model {
@@ -19,41 +20,6 @@ namespace {
 constexpr const char* kStandardWk = "ISO 2631-1:1997 Wk";
 constexpr const char* kStandardWb = "BS 6841:1987 Wb";
 constexpr const char* kStandardWe = "ISO 2631-1:1997 We";
-
-// Filters are designed once per (kind, sample rate): the design search costs a few ms.
-enum class FilterKind { kWk, kWb, kWe, kAbsorbedPower };
-
-std::shared_ptr<const WeightingFilter> CachedFilter(FilterKind kind, double sample_rate_hz) {
-  struct Entry {
-    FilterKind kind;
-    double rate;
-    std::shared_ptr<const WeightingFilter> filter;
-  };
-  static std::mutex mutex;
-  static std::vector<Entry> cache;
-  std::lock_guard<std::mutex> lock(mutex);
-  for (const Entry& e : cache) {
-    if (e.kind == kind && e.rate == sample_rate_hz) return e.filter;
-  }
-  std::shared_ptr<const WeightingFilter> filter;
-  switch (kind) {
-    case FilterKind::kWk:
-      filter = std::make_shared<const WeightingFilter>(WeightingFilter::Wk(sample_rate_hz));
-      break;
-    case FilterKind::kWb:
-      filter = std::make_shared<const WeightingFilter>(WeightingFilter::Wb(sample_rate_hz));
-      break;
-    case FilterKind::kWe:
-      filter = std::make_shared<const WeightingFilter>(WeightingFilter::We(sample_rate_hz));
-      break;
-    case FilterKind::kAbsorbedPower:
-      filter = std::make_shared<const WeightingFilter>(AbsorbedPowerFilter(sample_rate_hz));
-      break;
-  }
-  // A study uses one or two output rates; past 32 entries filters are built but not kept.
-  if (cache.size() < 32) cache.push_back({kind, sample_rate_hz, filter});
-  return filter;
-}
 
 void CheckLength(const std::vector<double>& v, std::size_t n, const std::string& name) {
   if (v.size() != n) {
@@ -65,6 +31,39 @@ void CheckLength(const std::vector<double>& v, std::size_t n, const std::string&
 std::string AxleSuffix(int k) { return "_axle_" + std::to_string(k); }
 
 }  // namespace
+
+std::shared_ptr<const WeightingFilter> CachedCriteriaFilter(CriteriaFilter kind,
+                                                            double sample_rate_hz) {
+  struct Entry {
+    CriteriaFilter kind;
+    double rate;
+    std::shared_ptr<const WeightingFilter> filter;
+  };
+  static std::mutex mutex;
+  static std::vector<Entry> cache;
+  std::lock_guard<std::mutex> lock(mutex);
+  for (const Entry& e : cache) {
+    if (e.kind == kind && e.rate == sample_rate_hz) return e.filter;
+  }
+  std::shared_ptr<const WeightingFilter> filter;
+  switch (kind) {
+    case CriteriaFilter::kWk:
+      filter = std::make_shared<const WeightingFilter>(WeightingFilter::Wk(sample_rate_hz));
+      break;
+    case CriteriaFilter::kWb:
+      filter = std::make_shared<const WeightingFilter>(WeightingFilter::Wb(sample_rate_hz));
+      break;
+    case CriteriaFilter::kWe:
+      filter = std::make_shared<const WeightingFilter>(WeightingFilter::We(sample_rate_hz));
+      break;
+    case CriteriaFilter::kAbsorbedPower:
+      filter = std::make_shared<const WeightingFilter>(AbsorbedPowerFilter(sample_rate_hz));
+      break;
+  }
+  // A study uses one or two output rates; past 32 entries filters are built but not kept.
+  if (cache.size() < 32) cache.push_back({kind, sample_rate_hz, filter});
+  return filter;
+}
 
 std::vector<CriterionInfo> CriteriaCatalogue(int n_axles) {
   if (n_axles < 1) throw std::invalid_argument("CriteriaCatalogue: n_axles must be >= 1");
@@ -182,20 +181,21 @@ Criteria ComputeCriteria(const Response& response, const CriteriaWindow& window)
   // only the window's samples are measured.
   std::vector<double> work(n);
   const std::span<const double> wk_win(work.data() + i0, m);
-  CachedFilter(FilterKind::kWk, rate)->Filter(response.driver_acceleration, work);
+  CachedCriteriaFilter(CriteriaFilter::kWk, rate)->Filter(response.driver_acceleration, work);
   const double wk_rms = Rms(wk_win, dt);
   const double wk_vdv = Vdv(wk_win, dt);
   const double wk_mtvv = Mtvv(wk_win, dt, 1.0);
   const double wk_crest = CrestFactor(wk_win, dt);
 
-  CachedFilter(FilterKind::kWb, rate)->Filter(response.driver_acceleration, work);
+  CachedCriteriaFilter(CriteriaFilter::kWb, rate)->Filter(response.driver_acceleration, work);
   const double wb_rms = Rms(wk_win, dt);
   const double wb_vdv = Vdv(wk_win, dt);
 
-  CachedFilter(FilterKind::kAbsorbedPower, rate)->Filter(response.driver_acceleration, work);
+  CachedCriteriaFilter(CriteriaFilter::kAbsorbedPower, rate)
+      ->Filter(response.driver_acceleration, work);
   const double absorbed_power = MeanSquare(wk_win, dt);
 
-  CachedFilter(FilterKind::kWe, rate)->Filter(response.pitch_acceleration, work);
+  CachedCriteriaFilter(CriteriaFilter::kWe, rate)->Filter(response.pitch_acceleration, work);
   const double we_pitch = Rms(wk_win, dt);
 
   Criteria out;

@@ -7,8 +7,10 @@
 #include <utility>
 #include <vector>
 
+#include "model/criteria.hpp"
 #include "model/response.hpp"
 #include "model/road_profile.hpp"
+#include "model/streaming_criteria.hpp"
 #include "model/vehicle.hpp"
 
 namespace vsopt::model {
@@ -52,6 +54,26 @@ Response Simulate(const Vehicle& vehicle, const RoadProfile& road, double speed_
 // costs about as much as the integration). For callers that run many simulations.
 void SimulateInto(const Vehicle& vehicle, const PreparedRoad& road, double speed_mps,
                   const SimulationOptions& options, Response& out);
+
+// The criteria of one run, computed as it goes (streaming_criteria.hpp): no time history is
+// kept unless `history` is given (it is then filled as SimulateInto fills it), so memory does not
+// grow with the road's length. Equal bit for bit to ComputeCriteria(Simulate(...),
+// request.window) for the criteria asked for (the others are NaN). Throws as SimulateInto, and
+// std::invalid_argument for a window or sample rate the criteria cannot take, before any step.
+Criteria SimulateCriteria(const Vehicle& vehicle, const PreparedRoad& road, double speed_mps,
+                          const SimulationOptions& options = {},
+                          const CriteriaRequest& request = {}, Response* history = nullptr);
+
+// The criteria plan of a run over `road` at `speed_mps` with `options` for a vehicle of n_axles
+// axles: built once and reused by every run of that case (studies). Throws as SimulateCriteria
+// for the options, the speed and the request.
+CriteriaPlan PlanCriteria(int n_axles, const PreparedRoad& road, double speed_mps,
+                          const SimulationOptions& options, const CriteriaRequest& request = {});
+// SimulateCriteria with a plan from PlanCriteria for the same road, speed and options
+// (std::logic_error when its run length differs).
+Criteria SimulateCriteria(const Vehicle& vehicle, const PreparedRoad& road, double speed_mps,
+                          const SimulationOptions& options, const CriteriaPlan& plan,
+                          Response* history = nullptr);
 
 class SimulationDiverged : public std::runtime_error {
  public:

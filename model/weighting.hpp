@@ -89,10 +89,15 @@ class WeightingFilter {
   };
   const std::vector<StageDesign>& stage_designs() const { return designs_; }
 
- private:
+  // The digital cascade Filter applies: per stage, in transposed direct form II from a zero
+  // state, out = b0 v + s1, s1 = b1 v - a1 out + s2, s2 = b2 v - a2 out; the output is gain times
+  // the last stage's (streaming criteria run the same recurrence sample by sample).
   struct Biquad {  // y = b0 x + b1 x1 + b2 x2 - a1 y1 - a2 y2
     double b0, b1, b2, a1, a2;
   };
+  const std::vector<Biquad>& biquads() const { return biquads_; }
+
+ private:
   static Biquad Bilinear(const AnalogStage& stage, double prewarp_hz, double sample_rate_hz);
   // false when the magnitude match has no real solution at this frequency.
   static bool Matched(const AnalogStage& stage, double match_hz, double high_hz,

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <cmath>
 #include <limits>
+#include <optional>
 
 #include "studies/design_rules.hpp"
 
@@ -34,7 +35,20 @@ StudyObjective::StudyObjective(Study study) : study_(std::move(study)) {
   for (const auto& road : study_.roads) {
     prepared_.push_back(std::make_unique<model::PreparedRoad>(road, study_.vehicle));
   }
-  const auto catalogue = model::CriteriaCatalogue(static_cast<int>(study_.vehicle.axles.size()));
+  // Each case's run length, window and criteria, fixed for every evaluation: their errors (a window
+  // holding no sample of the run) are the study's and are thrown here, before any simulation.
+  const int n_axles = static_cast<int>(study_.vehicle.axles.size());
+  for (std::size_t i = 0; i < study_.cases.size(); ++i) {
+    const StudyCase& c = study_.cases[i];
+    model::SimulationOptions options;
+    options.dt_s = study_.dt_s;
+    options.output_every = study_.output_every;
+    options.duration_s = c.duration_s;
+    options_.push_back(options);
+    plans_.push_back(model::PlanCriteria(n_axles, prepared_road(i), model::KmhToMps(c.speed_kmh),
+                                         options, {c.window, {}}));
+  }
+  const auto catalogue = model::CriteriaCatalogue(n_axles);
   for (const auto& c : study_.cases) {
     for (const auto& info : catalogue) criterion_names_.push_back(c.name + "/" + info.name);
   }
@@ -132,30 +146,23 @@ StudyObjective::Outcome StudyObjective::Run(std::span<const double> x,
   out.criteria.reserve(study_.cases.size());
   for (std::size_t i = 0; i < study_.cases.size(); ++i) {
     const StudyCase& c = study_.cases[i];
-    model::SimulationOptions options;
-    options.dt_s = study_.dt_s;
-    options.output_every = study_.output_every;
-    options.duration_s = c.duration_s;
-    // One response buffer per thread, reused by every evaluation on it: fresh 20 MB outputs per
-    // simulation cost as much as the integration (bench/README.md). The response never leaves
-    // this function; only its criteria do.
-    thread_local model::Response response;
+    // The criteria stream as the case runs: no time history unless `keep` wants it.
+    std::optional<model::Response> history;
+    if (keep) history.emplace();
     try {
-      model::SimulateInto(vehicle, prepared_road(i), model::KmhToMps(c.speed_kmh), options,
-                          response);
+      out.criteria.push_back(model::SimulateCriteria(vehicle, prepared_road(i),
+                                                     model::KmhToMps(c.speed_kmh), options_[i],
+                                                     plans_[i], history ? &*history : nullptr));
     } catch (const model::SimulationDiverged& e) {
       out.failure_reason = "case \"" + c.name + "\": simulation diverged: " + e.what();
       return out;
     } catch (const std::invalid_argument& e) {
-      // The study's own settings were checked when it was read, so what is left is the design:
-      // a vehicle without a static equilibrium.
+      // The study's settings and the criteria's were checked at construction (plans_), so what
+      // is left is the design: a vehicle without a static equilibrium.
       out.failure_reason = "case \"" + c.name + "\": " + e.what();
       return out;
     }
-    if (keep) keep(i, response);
-    // Errors of the criteria are the study's settings (window, sampling), not the design: they
-    // propagate.
-    out.criteria.push_back(model::ComputeCriteria(response, c.window));
+    if (keep) keep(i, *history);
     const model::Criteria& criteria = out.criteria.back();
     for (std::size_t k = 0; k < criteria.values.size(); ++k) {
       if (!std::isfinite(criteria.values[k])) {

@@ -99,6 +99,8 @@ class StudyObjective final : public optimisers::Objective {
   std::vector<ConstraintTerm> constraint_terms_;
   std::vector<std::string> criterion_names_;
   std::vector<std::unique_ptr<model::PreparedRoad>> prepared_;  // by study_.roads index
+  std::vector<model::SimulationOptions> options_;               // per case
+  std::vector<model::CriteriaPlan> plans_;                      // per case
   std::vector<std::vector<double>> normalisers_;                // [case][term]
   std::size_t n_residuals_ = 0;
 };

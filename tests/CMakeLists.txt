@@ -46,7 +46,9 @@ function(vsopt_sanitized_tests folder library_sources)
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 endfunction()
 if(VSOPT_SANITIZED_MODEL_TESTS)
-  vsopt_sanitized_tests(model "${VSOPT_MODEL_SOURCES}" Eigen3::Eigen tomlplusplus::tomlplusplus)
+  vsopt_sanitized_tests(model "${VSOPT_MODEL_SOURCES}" Eigen3::Eigen tomlplusplus::tomlplusplus
+                        hwy::hwy)
+  target_compile_options(test_model_sanitized PRIVATE ${VSOPT_MODEL_OPTIONS})
 endif()
 if(VSOPT_SANITIZED_OPTIMISER_TESTS)
   vsopt_sanitized_tests(optimisers "${VSOPT_OPTIMISER_SOURCES}" Eigen3::Eigen Threads::Threads

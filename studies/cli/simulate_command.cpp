@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "model/criteria.hpp"
+#include "model/equilibrium.hpp"
 #include "model/modes.hpp"
 #include "model/road_file.hpp"
 #include "model/simulation.hpp"
@@ -31,7 +32,8 @@ struct SimulateArgs {
 struct RoadCase {
   std::string label;  // "dirt_road @ 40 km/h"
   double speed_kmh = 0.0;
-  model::Response response;
+  std::size_t samples = 0;
+  model::Response response;  // the time histories, with --out only
   model::Criteria criteria;
 };
 
@@ -74,9 +76,20 @@ int RunSimulate(const SimulateArgs& args) {
     c.label = std::filesystem::path(args.roads[i]).stem().string() + " @ " +
               SpeedLabel(c.speed_kmh) + " km/h";
     const model::PreparedRoad prepared(roads[i], vehicle);
-    c.response = model::Simulate(vehicle, prepared, model::KmhToMps(c.speed_kmh), options);
-    c.criteria = model::ComputeCriteria(c.response);
+    const double speed = model::KmhToMps(c.speed_kmh);
+    const model::CriteriaPlan plan =
+        model::PlanCriteria(static_cast<int>(vehicle.axles.size()), prepared, speed, options);
+    // The criteria stream as the run goes; the histories are kept only to be written.
+    c.criteria = model::SimulateCriteria(vehicle, prepared, speed, options, plan,
+                                         args.out.empty() ? nullptr : &c.response);
+    c.samples = plan.samples();
     cases.push_back(std::move(c));
+  }
+  const model::StaticEquilibrium equilibrium = model::SolveStaticEquilibrium(vehicle);
+  std::string tyre_models;
+  for (const model::Axle& a : vehicle.axles) {
+    tyre_models += (tyre_models.empty() ? "" : ",") +
+                   std::string(a.tyre.model == model::TyreModel::kDisc ? "disc" : "point");
   }
 
   if (!args.out.empty()) {
@@ -96,15 +109,15 @@ int RunSimulate(const SimulateArgs& args) {
     j["road"] = roads[0].description();
     j["speed_kmh"] = cases[0].speed_kmh;
     j["dt"] = args.dt_s;
-    j["samples"] = cases[0].response.samples();
-    j["tyre_models"] = cases[0].response.tyre_models;
+    j["samples"] = cases[0].samples;
+    j["tyre_models"] = tyre_models;
     auto& criteria = j["criteria"] = nlohmann::ordered_json::object();
     for (std::size_t k = 0; k < cases[0].criteria.names.size(); ++k) {
       criteria[cases[0].criteria.names[k]] = cases[0].criteria.values[k];
     }
     // What the text form prints above the table, front axle first.
-    j["static_tyre_force_N"] = cases[0].response.static_tyre_force;
-    j["static_suspension_force_N"] = cases[0].response.static_suspension_force;
+    j["static_tyre_force_N"] = equilibrium.tyre_force;
+    j["static_suspension_force_N"] = equilibrium.suspension_force;
     j["modes"] = nlohmann::ordered_json::array();
     for (const model::Mode& mode : model::LinearModes(vehicle)) {
       j["modes"].push_back({{"name", mode.name},
@@ -120,13 +133,11 @@ int RunSimulate(const SimulateArgs& args) {
             << " ms\n";
   for (std::size_t i = 0; i < cases.size(); ++i) {
     std::cout << "  " << cases[i].label << ": " << roads[i].description() << ", "
-              << cases[i].response.samples() << " samples, tyres " << cases[i].response.tyre_models
-              << '\n';
+              << cases[i].samples << " samples, tyres " << tyre_models << '\n';
   }
   std::cout << "  static suspension loads:";
   for (std::size_t k = 0; k < vehicle.axles.size(); ++k) {
-    std::cout << (k ? ", " : " ")
-              << FormatNumber(cases[0].response.static_suspension_force[k] / 1e3);
+    std::cout << (k ? ", " : " ") << FormatNumber(equilibrium.suspension_force[k] / 1e3);
   }
   std::cout << " kN (front first)\n  modes:";
   const auto modes = model::LinearModes(vehicle);
