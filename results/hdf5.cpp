@@ -548,13 +548,33 @@ void File::Abandon() noexcept {
   temporary_path_.clear();
 }
 
+namespace {
+
+// The temporaries of `path`: "<path>.tmp<pid>", beside the final file (a rename stays on one file
+// system), unique per process; not ending in .h5, so a folder scan for results never picks one up.
+constexpr std::string_view kTemporaryMark = ".tmp";
+
+}  // namespace
+
+void File::RemoveTemporaries(const std::filesystem::path& path) {
+  const std::filesystem::path folder =
+      path.parent_path().empty() ? std::filesystem::path(".") : path.parent_path();
+  const std::string prefix = path.filename().string() + std::string(kTemporaryMark);
+  std::error_code error;
+  for (const auto& entry : std::filesystem::directory_iterator(folder, error)) {
+    const std::string name = entry.path().filename().string();
+    const bool digits = name.size() > prefix.size() &&
+                        std::all_of(name.begin() + static_cast<std::ptrdiff_t>(prefix.size()),
+                                    name.end(), [](char c) { return c >= '0' && c <= '9'; });
+    if (name.rfind(prefix, 0) == 0 && digits) std::filesystem::remove(entry.path(), error);
+  }
+}
+
 File File::Create(const std::filesystem::path& path) {
   SilenceHdf5();
   auto name = std::make_shared<const std::string>(path.string());
-  // Beside the final file (a rename stays on one file system), unique per process; it does not
-  // end in .h5, so a folder scan for results never picks it up.
   std::filesystem::path temporary = path;
-  temporary += ".tmp" + std::to_string(::getpid());
+  temporary += std::string(kTemporaryMark) + std::to_string(::getpid());
   Temp access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
   // Closing the file closes every object still open in it, so Commit() renames a complete file.
   H5Pset_fclose_degree(access.get(), H5F_CLOSE_STRONG);

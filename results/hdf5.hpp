@@ -133,6 +133,9 @@ class File : public Group {
   // leaves a half-written file under the final name). An existing file at `path` is replaced.
   static File Create(const std::filesystem::path& path);
   static File Open(const std::filesystem::path& path);  // read-only
+  // Removes the temporaries that writers of `path` killed before Commit left beside it (a suite
+  // does before it runs the task again); nothing else in the folder is touched.
+  static void RemoveTemporaries(const std::filesystem::path& path);
 
   File(File&& other) noexcept;
   File& operator=(File&& other) noexcept;

@@ -182,6 +182,18 @@ std::vector<std::string> SuiteTask::OptimiseArguments(const std::filesystem::pat
   return args;
 }
 
+std::filesystem::path LogFolder(const std::filesystem::path& dir) { return dir / ".logs"; }
+
+std::filesystem::path SuiteTask::ResultFile(const std::filesystem::path& dir) const {
+  return dir / (run_id + ".h5");
+}
+std::filesystem::path SuiteTask::StdoutLog(const std::filesystem::path& dir) const {
+  return LogFolder(dir) / (run_id + ".json");
+}
+std::filesystem::path SuiteTask::StderrLog(const std::filesystem::path& dir) const {
+  return LogFolder(dir) / (run_id + ".stderr");
+}
+
 Suite LoadSuite(const std::filesystem::path& file) {
   return ParseSuite(model::ReadInputFile(file, "suite"), file, file.parent_path());
 }

@@ -37,7 +37,16 @@ struct SuiteTask {
   // The arguments of `vsopt optimise` (without the program name) that run this task and write
   // its run, refused or not, to `out`.
   std::vector<std::string> OptimiseArguments(const std::filesystem::path& out) const;
+
+  // The task's files in a suite's output folder `dir`: its result <dir>/<run_id>.h5 (the task is
+  // done when it exists), and the stdout and stderr of its process, <dir>/.logs/<run_id>.json and
+  // .stderr (kept when the task failed).
+  std::filesystem::path ResultFile(const std::filesystem::path& dir) const;
+  std::filesystem::path StdoutLog(const std::filesystem::path& dir) const;
+  std::filesystem::path StderrLog(const std::filesystem::path& dir) const;
 };
+// The folder of the logs in a suite's output folder.
+std::filesystem::path LogFolder(const std::filesystem::path& dir);
 
 struct Suite {
   std::filesystem::path file;

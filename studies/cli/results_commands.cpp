@@ -50,8 +50,8 @@ std::vector<results::RunRecord> ReadAll(const std::string& argument) {
 }
 
 // The tasks of a suite without a run in the files, each with the log its failed or killed
-// attempt left in an input folder (suite_command.cpp keeps <out>/.logs/<run_id>.stderr), one line
-// each; empty when every task has its run.
+// attempt left in an input folder (SuiteTask::StderrLog), one line each; empty when every task
+// has its run.
 std::vector<std::string> MissingTasks(const studies::Suite& suite,
                                       const std::vector<fs::path>& files,
                                       const std::vector<std::string>& inputs) {
@@ -65,7 +65,7 @@ std::vector<std::string> MissingTasks(const studies::Suite& suite,
     std::string line = task.run_id + ": ";
     fs::path log;
     for (const std::string& input : inputs) {
-      const fs::path candidate = fs::path(input) / ".logs" / (task.run_id + ".stderr");
+      const fs::path candidate = task.StderrLog(input);
       if (fs::is_directory(input) && fs::exists(candidate)) log = candidate;
     }
     line += log.empty() ? "not run" : "failed or stopped, its output: " + log.string();

@@ -17,10 +17,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <map>
 #include <memory>
-#include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <system_error>
@@ -30,6 +31,8 @@
 #include "model/toml_reader.hpp"
 #include "optimisers/harness.hpp"
 #include "optimisers/registry.hpp"
+#include "results/hdf5.hpp"
+#include "results/run_file.hpp"
 #include "studies/cli/commands.hpp"
 #include "studies/suite.hpp"
 
@@ -48,34 +51,74 @@ struct SuiteArgs {
   std::string shard = "1/1";
 };
 
-struct Running {
-  studies::SuiteTask task;
-  fs::path result, stdout_log, stderr_log;
-  Clock::time_point start;
+// --- Planning: what this run of the suite does, decided and checked before any task starts ---
+
+struct SuitePlan {
+  studies::Suite suite;
+  studies::Shard shard;
+  std::vector<studies::SuiteTask> tasks;    // of the shard
+  std::vector<studies::SuiteTask> pending;  // those without a result file, as they will run
+  fs::path out;                             // absolute
 };
 
-std::string ReadText(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
+// The harness./stop. values exactly as `optimise --set` takes them (LoadSuite checked the
+// optimisers' own), so that a bad one stops the suite before any task rather than failing each.
+void CheckSharedSettings(const studies::Suite& suite) {
+  for (std::size_t i = 0; i < suite.settings.size(); ++i) {
+    const std::string& setting = suite.settings[i];
+    const std::string prefix = setting.substr(0, setting.find('.'));
+    if (prefix != "harness" && prefix != "stop") continue;
+    auto optimiser = optimisers::MakeOptimiser(suite.optimisers.front());
+    optimisers::HarnessOptions harness;
+    try {
+      ApplySetting(setting, Family(suite.optimisers.front()), *optimiser, harness);
+    } catch (const std::exception& e) {
+      throw InputError(suite.file.string(), model::IndexedKey("settings", i), e.what());
+    }
+  }
 }
 
+SuitePlan PlanSuite(const SuiteArgs& args) {
+  SuitePlan plan;
+  plan.suite = studies::LoadSuite(args.suite);
+  CheckSharedSettings(plan.suite);
+  plan.shard = studies::ParseShard(args.shard);
+  if (args.jobs < 1) throw std::invalid_argument("suite: --jobs must be at least 1");
+  plan.tasks = studies::TasksOfShard(plan.suite.tasks, plan.shard);
+  plan.out = fs::absolute(args.out);
+  // J processes share the cores: one thread each for finite-difference probes unless the suite
+  // says otherwise (the results do not depend on the thread count).
+  bool threads_given = false;
+  for (const std::string& s : plan.suite.settings) {
+    threads_given |= s.rfind("harness.threads=", 0) == 0;
+  }
+  for (studies::SuiteTask task : plan.tasks) {
+    if (fs::exists(task.ResultFile(plan.out))) continue;
+    if (args.jobs > 1 && !threads_given) task.settings.push_back("harness.threads=1");
+    plan.pending.push_back(std::move(task));
+  }
+  return plan;
+}
+
+// --- Running: one `vsopt optimise` process per task, J at a time, stopped by SIGTERM/SIGINT ---
+
 // Starts `exe optimise ...` with stdout and stderr to the task's log files and the signal mask.
-pid_t Spawn(const fs::path& exe, const std::vector<std::string>& arguments, const Running& r,
+pid_t Spawn(const fs::path& exe, const studies::SuiteTask& task, const fs::path& out,
             const sigset_t& mask) {
   std::vector<std::string> argv_text{exe.string()};
-  argv_text.insert(argv_text.end(), arguments.begin(), arguments.end());
+  for (std::string& a : task.OptimiseArguments(task.ResultFile(out))) argv_text.push_back(a);
   std::vector<char*> argv;
   for (std::string& a : argv_text) argv.push_back(a.data());
   argv.push_back(nullptr);
 
+  const fs::path stdout_log = task.StdoutLog(out);
+  const fs::path stderr_log = task.StderrLog(out);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, r.stdout_log.c_str(),
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, stdout_log.c_str(),
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, r.stderr_log.c_str(),
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, stderr_log.c_str(),
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
   // The suite blocks the signals it waits for (BlockedSignals); its tasks start without that.
   posix_spawnattr_t attributes;
@@ -89,22 +132,9 @@ pid_t Spawn(const fs::path& exe, const std::vector<std::string>& arguments, cons
   if (error != 0) {
     throw std::system_error(error, std::generic_category(),
                             "suite: cannot start " + exe.string() + " with its output in " +
-                                r.stdout_log.parent_path().string());
+                                stdout_log.parent_path().string());
   }
   return pid;
-}
-
-// Why a process ended, for people: "" when it exited 0.
-std::string ExitText(int wait_status) {
-  if (WIFEXITED(wait_status)) {
-    const int code = WEXITSTATUS(wait_status);
-    return code == 0 ? "" : "exit status " + std::to_string(code);
-  }
-  if (WIFSIGNALED(wait_status)) {
-    const int signal = WTERMSIG(wait_status);
-    return "killed by signal " + std::to_string(signal) + " (" + strsignal(signal) + ")";
-  }
-  return "ended abnormally";
 }
 
 // Blocks SIGCHLD and the stop signals, SIGTERM and SIGINT (unless the suite was started with
@@ -146,77 +176,41 @@ class BlockedSignals {
   struct sigaction previous_child_ {};
 };
 
-int RunSuite(const SuiteArgs& args) {
-  const studies::Suite suite = studies::LoadSuite(args.suite);
-  // The harness./stop. values exactly as `optimise --set` takes them (LoadSuite checked the
-  // optimisers' own), so that a bad one stops the suite before any task rather than failing each.
-  for (std::size_t i = 0; i < suite.settings.size(); ++i) {
-    const std::string& setting = suite.settings[i];
-    const std::string prefix = setting.substr(0, setting.find('.'));
-    if (prefix != "harness" && prefix != "stop") continue;
-    auto optimiser = optimisers::MakeOptimiser(suite.optimisers.front());
-    optimisers::HarnessOptions harness;
-    try {
-      ApplySetting(setting, Family(suite.optimisers.front()), *optimiser, harness);
-    } catch (const std::exception& e) {
-      throw InputError(args.suite, model::IndexedKey("settings", i), e.what());
-    }
-  }
-  const studies::Shard shard = studies::ParseShard(args.shard);
-  if (args.jobs < 1) throw std::invalid_argument("suite: --jobs must be at least 1");
-  const std::vector<studies::SuiteTask> tasks = studies::TasksOfShard(suite.tasks, shard);
+struct FinishedTask {
+  studies::SuiteTask task;
+  int wait_status = 0;  // of waitpid
+  double seconds = 0.0;
+  int stop_signal = 0;  // the signal the suite was stopping for when the task ended, else 0
+};
 
-  const fs::path out = fs::absolute(args.out);
+// Runs the tasks `jobs` at a time, each writing into `out`, and calls `finished` as each ends.
+// Returns 0, or the SIGTERM/SIGINT that stopped the run: no task starts after it, the running
+// ones get SIGTERM and are waited for (and reported) before this returns.
+int RunTasks(const std::vector<studies::SuiteTask>& tasks, const fs::path& out, int jobs,
+             const std::string& suite_name,
+             const std::function<void(const FinishedTask&)>& finished) {
   // The tasks' stdout and stderr while they run; a failed or stopped task's stay. The folder
   // stays too, even empty: the suites of an array's tasks share it, and one removing it as it
   // ends would pull it from under a task another is starting.
-  const fs::path logs = out / ".logs";
-  fs::create_directories(logs);
+  fs::create_directories(studies::LogFolder(out));
   // The running binary itself, so that every task runs the same build as the suite.
   const fs::path exe = fs::read_symlink("/proc/self/exe");
-
-  std::vector<studies::SuiteTask> pending;
-  for (const studies::SuiteTask& task : tasks) {
-    if (!fs::exists(out / (task.run_id + ".h5"))) pending.push_back(task);
-  }
-  // J processes share the cores: one thread each for finite-difference probes unless the suite
-  // says otherwise (the results do not depend on the thread count).
-  bool threads_given = false;
-  for (const std::string& s : suite.settings) threads_given |= s.rfind("harness.threads=", 0) == 0;
-
-  std::size_t id_width = 0;
-  for (const auto& task : pending) id_width = std::max(id_width, task.run_id.size());
-  std::cerr << "suite " << suite.name << ": " << tasks.size() << " tasks"
-            << (shard.count > 1
-                    ? " in shard " + args.shard + " of " + std::to_string(suite.tasks.size())
-                    : "")
-            << ", " << tasks.size() - pending.size() << " already done, running " << pending.size()
-            << " with " << args.jobs << " job" << (args.jobs > 1 ? "s" : "") << " into "
-            << out.string() << '\n';
-
-  const auto t0 = Clock::now();
+  struct Running {
+    studies::SuiteTask task;
+    Clock::time_point start;
+  };
   const BlockedSignals signals;
   int stop_signal = 0;  // SIGTERM or SIGINT once one has come
   std::map<pid_t, Running> running;
-  std::size_t next = 0, finished = 0, refused = 0, failed = 0, stopped = 0;
-  std::map<std::string, int> statuses;
-  while (next < pending.size() || !running.empty()) {
-    while (stop_signal == 0 && running.size() < static_cast<std::size_t>(args.jobs) &&
-           next < pending.size()) {
-      Running r;
-      r.task = pending[next++];
-      r.result = out / (r.task.run_id + ".h5");
-      r.stdout_log = logs / (r.task.run_id + ".json");
-      r.stderr_log = logs / (r.task.run_id + ".stderr");
-      // A temporary left by a killed run of this task (results/hdf5.cpp: "<file>.tmp<pid>").
-      const std::string stale = r.result.filename().string() + ".tmp";
-      for (const auto& entry : fs::directory_iterator(out)) {
-        if (entry.path().filename().string().rfind(stale, 0) == 0) fs::remove(entry.path());
-      }
-      if (args.jobs > 1 && !threads_given) r.task.settings.push_back("harness.threads=1");
-      r.start = Clock::now();
-      const pid_t pid = Spawn(exe, r.task.OptimiseArguments(r.result), r, signals.previous());
-      running.emplace(pid, std::move(r));
+  std::size_t next = 0;
+  while (next < tasks.size() || !running.empty()) {
+    while (stop_signal == 0 && running.size() < static_cast<std::size_t>(jobs) &&
+           next < tasks.size()) {
+      const studies::SuiteTask& task = tasks[next++];
+      // What a killed earlier run of this task may have left.
+      results::hdf5::File::RemoveTemporaries(task.ResultFile(out));
+      const Clock::time_point start = Clock::now();
+      running.emplace(Spawn(exe, task, out, signals.previous()), Running{task, start});
     }
     if (running.empty()) break;  // stopped before the next task
     const int signal = sigwaitinfo(&signals.set(), nullptr);
@@ -227,7 +221,7 @@ int RunSuite(const SuiteArgs& args) {
     if (signal != SIGCHLD) {
       if (stop_signal == 0) {
         stop_signal = signal;
-        std::cerr << "suite " << suite.name << ": " << strsignal(signal) << ": stopping the "
+        std::cerr << "suite " << suite_name << ": " << strsignal(signal) << ": stopping the "
                   << running.size() << " running task" << (running.size() == 1 ? "" : "s")
                   << ", starting no more\n";
         for (const auto& entry : running) ::kill(entry.first, SIGTERM);
@@ -240,73 +234,134 @@ int RunSuite(const SuiteArgs& args) {
     while ((pid = ::waitpid(-1, &wait_status, WNOHANG)) > 0) {
       const auto it = running.find(pid);
       if (it == running.end()) continue;  // not one of ours
-      const Running r = std::move(it->second);
+      const double seconds = std::chrono::duration<double>(Clock::now() - it->second.start).count();
+      const FinishedTask done{std::move(it->second.task), wait_status, seconds, stop_signal};
       running.erase(it);
-      ++finished;
-      const double seconds = std::chrono::duration<double>(Clock::now() - r.start).count();
-      const std::string why = ExitText(wait_status);
-      std::string line = "[" + std::to_string(finished) + "/" + std::to_string(pending.size()) +
-                         "] " + r.task.run_id + std::string(id_width - r.task.run_id.size(), ' ');
+      finished(done);
+    }
+  }
+  return stop_signal;
+}
 
-      // A task is done when its result file exists: its status is data (a run that ended in
-      // failure, exit status 1, is recorded like any other). Anything else is a failed task.
-      nlohmann::json j;
-      bool parsed = false;
-      if (fs::exists(r.result)) {
-        try {
-          j = nlohmann::json::parse(ReadText(r.stdout_log));
-          parsed = j.is_object();
-        } catch (const nlohmann::json::exception&) {
-        }
-      }
-      if (parsed) {
-        const std::string status = j.value("status", "?");
-        ++statuses[status];
-        line += "  " + status;
-        if (status == "refused") {
-          ++refused;
-          line += ": " + j.value("message", std::string());
-        } else {
-          const auto& f = j["f_best"];
-          line += "  f_best " +
-                  (f.is_number() ? FormatNumber(f.get<double>()) : std::string("nan")) +
-                  "  evaluations " + std::to_string(j.value("n_evaluations", -1L));
-        }
-        line += "  " + FormatNumber(seconds) + " s";
-        std::cerr << line << '\n';
-        fs::remove(r.stdout_log);
-        fs::remove(r.stderr_log);
-      } else if (stop_signal != 0 && WIFSIGNALED(wait_status) && WTERMSIG(wait_status) == SIGTERM) {
-        ++stopped;
-        line += "  stopped after " + FormatNumber(seconds) + " s (no run recorded)";
-        std::cerr << line << '\n';
-      } else {
-        ++failed;
-        line += "  FAILED (" + (why.empty() ? std::string("no result file written") : why) +
-                ") after " + FormatNumber(seconds) + " s; its output: " + r.stderr_log.string();
-        std::cerr << line << '\n';
-        std::istringstream err(ReadText(r.stderr_log));
-        for (std::string text; std::getline(err, text);) std::cerr << "    | " << text << '\n';
-      }
+// --- Reading: what a finished task recorded ---
+
+// The run in a task's result file; nullopt when there is none or it cannot be read. The run's
+// status is data: a run that ended in failure (exit status 1) is recorded like any other.
+std::optional<results::RunRecord> ReadTaskRun(const fs::path& result) {
+  if (!fs::exists(result)) return std::nullopt;
+  try {
+    std::vector<results::RunRecord> runs = results::ReadRuns(result, false);
+    if (runs.size() == 1) return std::move(runs.front());
+  } catch (const std::exception&) {
+  }
+  return std::nullopt;
+}
+
+std::string ReadText(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// Why a process ended, for people: "" when it exited 0.
+std::string ExitText(int wait_status) {
+  if (WIFEXITED(wait_status)) {
+    const int code = WEXITSTATUS(wait_status);
+    return code == 0 ? "" : "exit status " + std::to_string(code);
+  }
+  if (WIFSIGNALED(wait_status)) {
+    const int signal = WTERMSIG(wait_status);
+    return "killed by signal " + std::to_string(signal) + " (" + strsignal(signal) + ")";
+  }
+  return "ended abnormally";
+}
+
+// The line on stderr for each finished task, and the closing line with the counts.
+class SuiteProgress {
+ public:
+  explicit SuiteProgress(const SuitePlan& plan) : plan_(plan) {
+    for (const auto& task : plan.pending) id_width_ = std::max(id_width_, task.run_id.size());
+  }
+
+  // "[3/8] <run id>  converged  f_best 1.234  evaluations 40  0.52 s" for a recorded run (its
+  // logs removed), "stopped" for a task the suite stopped, else FAILED and the task's stderr (its
+  // logs kept).
+  void Finished(const FinishedTask& f) {
+    ++finished_;
+    const std::string line = "[" + std::to_string(finished_) + "/" +
+                             std::to_string(plan_.pending.size()) + "] " + f.task.run_id +
+                             std::string(id_width_ - f.task.run_id.size(), ' ');
+    const fs::path stderr_log = f.task.StderrLog(plan_.out);
+    if (const auto run = ReadTaskRun(f.task.ResultFile(plan_.out))) {
+      const optimisers::Summary& s = run->summary;
+      const std::string status(results::TerminationName(s.termination));
+      ++statuses_[status];
+      const std::string outcome = s.termination == optimisers::Termination::kRefused
+                                      ? ": " + s.message
+                                      : "  f_best " + FormatNumber(s.f_best) + "  evaluations " +
+                                            std::to_string(s.n_evaluations);
+      std::cerr << line << "  " << status << outcome << "  " << FormatNumber(f.seconds) << " s\n";
+      fs::remove(f.task.StdoutLog(plan_.out));
+      fs::remove(stderr_log);
+    } else if (f.stop_signal != 0 && WIFSIGNALED(f.wait_status) &&
+               WTERMSIG(f.wait_status) == SIGTERM) {
+      ++stopped_;
+      std::cerr << line << "  stopped after " << FormatNumber(f.seconds)
+                << " s (no run recorded)\n";
+    } else {
+      ++failed_;
+      const std::string why = ExitText(f.wait_status);
+      std::cerr << line << "  FAILED (" << (why.empty() ? "no result file written" : why)
+                << ") after " << FormatNumber(f.seconds)
+                << " s; its output: " << stderr_log.string() << '\n';
+      std::istringstream err(ReadText(stderr_log));
+      for (std::string text; std::getline(err, text);) std::cerr << "    | " << text << '\n';
     }
   }
 
-  const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-  std::string counts;
-  for (const auto& [status, n] : statuses) {
-    counts += (counts.empty() ? "" : ", ") + std::to_string(n) + " " + status;
+  // The closing line; returns the suite's exit status.
+  int Close(double wall_s, int stop_signal) const {
+    std::string counts;
+    for (const auto& [status, n] : statuses_) {
+      counts += (counts.empty() ? "" : ", ") + std::to_string(n) + " " + status;
+    }
+    std::cerr << "suite " << plan_.suite.name << ": " << finished_ - failed_ - stopped_ << " of "
+              << plan_.pending.size() << " tasks recorded"
+              << (counts.empty() ? "" : " (" + counts + ")") << ", " << failed_ << " failed, "
+              << plan_.tasks.size() - plan_.pending.size() << " skipped (already done), "
+              << FormatNumber(wall_s) << " s";
+    if (stop_signal != 0) {
+      std::cerr << "; stopped by " << strsignal(stop_signal) << " (" << stopped_ << " stopped, "
+                << plan_.pending.size() - finished_ << " not started)";
+    }
+    std::cerr << '\n';
+    if (stop_signal != 0) return 128 + stop_signal;  // as a shell reports a process it signalled
+    return failed_ > 0 ? 1 : 0;
   }
-  std::cerr << "suite " << suite.name << ": " << finished - failed - stopped << " of "
-            << pending.size() << " tasks recorded" << (counts.empty() ? "" : " (" + counts + ")")
-            << ", " << failed << " failed, " << tasks.size() - pending.size()
-            << " skipped (already done), " << FormatNumber(wall) << " s";
-  if (stop_signal != 0) {
-    std::cerr << "; stopped by " << strsignal(stop_signal) << " (" << stopped << " stopped, "
-              << pending.size() - finished << " not started)";
-  }
-  std::cerr << '\n';
-  if (stop_signal != 0) return 128 + stop_signal;  // as a shell reports a process it signalled
-  return failed > 0 ? 1 : 0;
+
+ private:
+  const SuitePlan& plan_;
+  std::size_t id_width_ = 0;
+  std::size_t finished_ = 0, failed_ = 0, stopped_ = 0;
+  std::map<std::string, int> statuses_;
+};
+
+int RunSuite(const SuiteArgs& args) {
+  const SuitePlan plan = PlanSuite(args);
+  const bool sharded = plan.shard.count > 1;
+  std::cerr << "suite " << plan.suite.name << ": " << plan.tasks.size() << " tasks"
+            << (sharded
+                    ? " in shard " + args.shard + " of " + std::to_string(plan.suite.tasks.size())
+                    : "")
+            << ", " << plan.tasks.size() - plan.pending.size() << " already done, running "
+            << plan.pending.size() << " with " << args.jobs << " job" << (args.jobs > 1 ? "s" : "")
+            << " into " << plan.out.string() << '\n';
+  const auto t0 = Clock::now();
+  SuiteProgress progress(plan);
+  const int stop_signal = RunTasks(plan.pending, plan.out, args.jobs, plan.suite.name,
+                                   [&progress](const FinishedTask& f) { progress.Finished(f); });
+  return progress.Close(std::chrono::duration<double>(Clock::now() - t0).count(), stop_signal);
 }
 
 }  // namespace

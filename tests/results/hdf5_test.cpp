@@ -1,6 +1,7 @@
 #include "results/hdf5.hpp"
 
 #include <cmath>
+#include <fstream>
 #include <limits>
 
 #include <gmock/gmock.h>
@@ -123,6 +124,25 @@ TEST(Hdf5Test, CreateIsAtomic) {
   EXPECT_TRUE(std::filesystem::exists(path));
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1);
   EXPECT_THAT(File::Open(path).ReadDoubles("d"), ElementsAre(2.0));
+}
+
+// What a killed writer leaves (its temporary) is found by the naming Create uses, and nothing else
+// in the folder is touched.
+TEST(Hdf5Test, RemoveTemporariesRemovesOnlyThoseOfTheFile) {
+  const auto dir = FreshDir();
+  const auto path = dir / "c.h5";
+  const std::vector<std::filesystem::path> kept = {dir / "c.h5", dir / "d.h5", dir / "d.h5.tmp7",
+                                                   dir / "c.h5.tmpx", dir / "c.h5.tmp"};
+  for (const auto& f : kept) std::ofstream(f) << "x";
+  std::ofstream(dir / "c.h5.tmp12345") << "a temporary of another process, killed";
+  File writing = File::Create(path);  // a temporary of this process
+  ASSERT_TRUE(std::filesystem::exists(writing.temporary_path()));
+  File::RemoveTemporaries(path);
+  EXPECT_FALSE(std::filesystem::exists(writing.temporary_path()));
+  EXPECT_FALSE(std::filesystem::exists(dir / "c.h5.tmp12345"));
+  for (const auto& f : kept) EXPECT_TRUE(std::filesystem::exists(f)) << f;
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}),
+            static_cast<std::ptrdiff_t>(kept.size()));
 }
 
 TEST(Hdf5Test, LongDatasetsAreCompressed) {
