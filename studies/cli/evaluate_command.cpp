@@ -10,10 +10,13 @@
 #include <thread>
 #include <vector>
 
-#include "model/vehicle_file.hpp"
+#include "model/format.hpp"
 #include "optimisers/parallel_for.hpp"
 #include "results/simulation_file.hpp"
 #include "studies/cli/commands.hpp"
+#include "studies/cli/design.hpp"
+#include "studies/cli/format.hpp"
+#include "studies/cli/run_metadata.hpp"
 #include "studies/study.hpp"
 #include "studies/study_objective.hpp"
 
@@ -112,8 +115,10 @@ std::vector<studies::StudyEvaluation> EvaluateAll(const studies::StudyObjective&
   return results;
 }
 
-int RunEvaluate(const EvaluateArgs& args) {
-  const studies::StudyObjective objective(studies::LoadStudy(args.study));
+// The designs of --x (or the initial design), each with one value per variable; a warning on
+// stderr for a value outside its bounds (it is evaluated all the same).
+std::vector<std::vector<double>> CheckedDesigns(const EvaluateArgs& args,
+                                                const studies::StudyObjective& objective) {
   const auto& variables = objective.variables();
   std::vector<std::vector<double>> designs = args.designs;
   if (designs.empty()) designs.push_back(objective.initial());
@@ -133,66 +138,52 @@ int RunEvaluate(const EvaluateArgs& args) {
     }
     for (std::size_t i = 0; i < x.size(); ++i) {
       if (x[i] < variables[i].lower || x[i] > variables[i].upper) {
-        std::cerr << "vsopt: warning" << which << ": " << variables[i].name << " = " << x[i]
-                  << " is outside its bounds [" << variables[i].lower << ", " << variables[i].upper
-                  << "]\n";
+        std::cerr << "vsopt: warning" << which << ": " << variables[i].name << " = "
+                  << model::FormatShortest(x[i]) << " is outside its bounds ["
+                  << model::FormatShortest(variables[i].lower) << ", "
+                  << model::FormatShortest(variables[i].upper) << "]\n";
       }
     }
   }
-  // One design with --out: its simulations are kept as they run (no second simulation).
-  std::vector<model::Response> responses;
-  const std::vector<studies::StudyEvaluation> evaluations =
-      args.out.empty() ? EvaluateAll(objective, designs, args.threads)
-                       : std::vector<studies::StudyEvaluation>{objective.EvaluateStudy(
-                             designs.front(), [&responses](std::size_t, const model::Response& r) {
-                               responses.push_back(r);
-                             })};
+  return designs;
+}
+
+// Several designs: one JSON array, or a table with a row per design.
+int PrintDesigns(const EvaluateArgs& args, const studies::StudyObjective& objective,
+                 const std::vector<std::vector<double>>& designs,
+                 const std::vector<studies::StudyEvaluation>& evaluations) {
   const bool all_ok = std::all_of(evaluations.begin(), evaluations.end(),
                                   [](const studies::StudyEvaluation& e) { return e.ok; });
-
-  if (designs.size() > 1) {
-    if (args.json) {
-      nlohmann::ordered_json j = nlohmann::ordered_json::array();
-      for (std::size_t k = 0; k < designs.size(); ++k) {
-        j.push_back(EvaluationJson(objective, designs[k], evaluations[k], {}));
-      }
-      std::cout << j.dump(2) << '\n';
-      return all_ok ? 0 : 1;
-    }
-    std::cout << "study " << objective.name() << " (" << args.study << "), " << designs.size()
-              << " designs\n\n";
-    std::vector<std::string> header{"design"};
-    for (const auto& v : variables) header.push_back(v.name);
-    header.insert(header.end(), {"objective", "status"});
-    Table table(header);
+  if (args.json) {
+    nlohmann::ordered_json j = nlohmann::ordered_json::array();
     for (std::size_t k = 0; k < designs.size(); ++k) {
-      std::vector<std::string> row{std::to_string(k + 1)};
-      for (double v : designs[k]) row.push_back(FormatNumber(v));
-      row.push_back(FormatNumber(evaluations[k].objective));
-      row.push_back(evaluations[k].ok ? "ok" : "failed: " + evaluations[k].failure_reason);
-      table.Add(std::move(row));
+      j.push_back(EvaluationJson(objective, designs[k], evaluations[k], {}));
     }
-    table.Print(std::cout);
+    std::cout << j.dump(2) << '\n';
     return all_ok ? 0 : 1;
   }
+  std::cout << "study " << objective.name() << " (" << args.study << "), " << designs.size()
+            << " designs\n\n";
+  std::vector<std::string> header{"design"};
+  for (const auto& v : objective.variables()) header.push_back(v.name);
+  header.insert(header.end(), {"objective", "status"});
+  Table table(header);
+  for (std::size_t k = 0; k < designs.size(); ++k) {
+    std::vector<std::string> row{std::to_string(k + 1)};
+    for (double v : designs[k]) row.push_back(FormatNumber(v));
+    row.push_back(FormatNumber(evaluations[k].objective));
+    row.push_back(evaluations[k].ok ? "ok" : "failed: " + evaluations[k].failure_reason);
+    table.Add(std::move(row));
+  }
+  table.Print(std::cout);
+  return all_ok ? 0 : 1;
+}
 
-  const std::vector<double>& x = designs.front();
-  const studies::StudyEvaluation& e = evaluations.front();
-  std::vector<std::filesystem::path> files;
-  if (!args.out.empty() && e.ok) {
-    files = WriteCaseFiles(objective, x, e, responses, args.out);
-    if (!args.json) {
-      for (const auto& f : files) std::cerr << "wrote " << f.string() << '\n';
-    }
-  }
-  if (!args.write_vehicle.empty()) {
-    WriteDesignVehicle(objective, x, "a design evaluated", args.write_vehicle, args.json);
-  }
-  if (args.json) {
-    std::cout << EvaluationJson(objective, x, e, files).dump(2) << '\n';
-    return e.ok ? 0 : 1;
-  }
-
+// One design for people: the design, the objective and constraints, a table of every criterion
+// with a column per case.
+int PrintDesign(const EvaluateArgs& args, const studies::StudyObjective& objective,
+                const std::vector<double>& x, const studies::StudyEvaluation& e) {
+  const auto& variables = objective.variables();
   std::cout << "study " << objective.name() << " (" << args.study << ")\n  design:";
   for (std::size_t i = 0; i < x.size(); ++i) {
     std::cout << (i ? ", " : " ") << variables[i].name << " = " << FormatNumber(x[i]);
@@ -222,34 +213,38 @@ int RunEvaluate(const EvaluateArgs& args) {
   return 0;
 }
 
-}  // namespace
-
-std::string DesignText(const std::vector<optimisers::Variable>& variables,
-                       const std::vector<double>& x) {
-  std::string design;
-  for (std::size_t i = 0; i < x.size() && i < variables.size(); ++i) {
-    design += (i ? "," : "") + variables[i].name + "=" + PreciseNumber(x[i]);
+int RunEvaluate(const EvaluateArgs& args) {
+  const studies::StudyObjective objective(studies::LoadStudy(args.study));
+  const std::vector<std::vector<double>> designs = CheckedDesigns(args, objective);
+  if (designs.size() > 1) {
+    return PrintDesigns(args, objective, designs, EvaluateAll(objective, designs, args.threads));
   }
-  return design;
+  // One design: with --out its simulations are kept as they run (no second simulation).
+  const std::vector<double>& x = designs.front();
+  std::vector<model::Response> responses;
+  const studies::StudyEvaluation e =
+      args.out.empty()
+          ? EvaluateAll(objective, designs, args.threads).front()
+          : objective.EvaluateStudy(
+                x, [&responses](std::size_t, const model::Response& r) { responses.push_back(r); });
+  std::vector<std::filesystem::path> files;
+  if (!args.out.empty() && e.ok) {
+    files = WriteCaseFiles(objective, x, e, responses, args.out);
+    if (!args.json) {
+      for (const auto& f : files) std::cerr << "wrote " << f.string() << '\n';
+    }
+  }
+  if (!args.write_vehicle.empty()) {
+    WriteDesignVehicle(objective, x, "a design evaluated", args.write_vehicle, args.json);
+  }
+  if (args.json) {
+    std::cout << EvaluationJson(objective, x, e, files).dump(2) << '\n';
+    return e.ok ? 0 : 1;
+  }
+  return PrintDesign(args, objective, x, e);
 }
 
-void WriteDesignVehicle(const studies::StudyObjective& objective, const std::vector<double>& x,
-                        const std::string& what, const std::filesystem::path& file, bool quiet) {
-  const studies::Study& study = objective.study();
-  const std::string header = "Written by vsopt " + std::string(VSOPT_VERSION) + " (commit " +
-                             RunMetadata().git_commit + "): " + what + " of study " + study.name +
-                             " (" + study.file.string() + "),\n" +
-                             DesignText(objective.variables(), x) + ", from " +
-                             study.vehicle_file.lexically_normal().string() + ".";
-  model::WriteVehicle(file, objective.VehicleAt(x), header);
-  if (!quiet) std::cerr << "wrote " << file.string() << '\n';
-}
-
-std::string VariableList(const std::vector<optimisers::Variable>& variables) {
-  std::string list;
-  for (const auto& v : variables) list += (list.empty() ? "" : ", ") + v.name;
-  return list;
-}
+}  // namespace
 
 void AddEvaluate(CLI::App& app, int& status) {
   auto args = std::make_shared<EvaluateArgs>();

@@ -9,6 +9,7 @@
 #include "optimisers/problems/problems.hpp"
 #include "optimisers/registry.hpp"
 #include "studies/cli/commands.hpp"
+#include "studies/cli/format.hpp"
 #include "studies/study.hpp"
 #include "studies/targets.hpp"
 

@@ -18,6 +18,10 @@
 #include "optimisers/registry.hpp"
 #include "results/run_file.hpp"
 #include "studies/cli/commands.hpp"
+#include "studies/cli/design.hpp"
+#include "studies/cli/format.hpp"
+#include "studies/cli/run_metadata.hpp"
+#include "studies/cli/settings.hpp"
 #include "studies/study.hpp"
 #include "studies/study_objective.hpp"
 
@@ -149,7 +153,6 @@ const optimisers::OptionTable<optimisers::StoppingCriteria>& StoppingTable() {
 
 }  // namespace
 
-// "nlopt:LN_BOBYQA" -> "nlopt", "ceres:lm" -> "ceres", "dynamic-q" -> "dynamic-q".
 std::string Family(const std::string& optimiser) {
   return optimiser.substr(0, optimiser.find(':'));
 }

@@ -15,6 +15,8 @@
 #include "model/vehicle_file.hpp"
 #include "results/simulation_file.hpp"
 #include "studies/cli/commands.hpp"
+#include "studies/cli/format.hpp"
+#include "studies/cli/run_metadata.hpp"
 
 namespace vsopt::cli {
 namespace {
@@ -44,7 +46,7 @@ std::string SpeedLabel(double speed_kmh) {
   return out.str();
 }
 
-int RunSimulate(const SimulateArgs& args) {
+void CheckArguments(const SimulateArgs& args) {
   if (args.speeds_kmh.size() != args.roads.size() && args.speeds_kmh.size() != 1) {
     throw std::invalid_argument("simulate: give one --speed for every --road (" +
                                 std::to_string(args.roads.size()) + " roads, " +
@@ -59,85 +61,65 @@ int RunSimulate(const SimulateArgs& args) {
   if (!(args.dt_s > 0.0) || args.dt_s > 0.01) {
     throw std::invalid_argument("simulate: --dt must be in (0, 0.01] s");
   }
+}
 
-  // Every input is read and checked before any simulation runs.
-  const model::Vehicle vehicle = model::LoadVehicle(args.vehicle);
-  std::vector<model::RoadProfile> roads;
-  for (const auto& road : args.roads) roads.push_back(model::LoadRoad(road));
+// What simulate says about the vehicle beside the criteria.
+struct VehicleFacts {
+  model::StaticEquilibrium equilibrium;
+  std::string tyre_models;  // "disc,disc,disc", front first
+};
 
-  model::SimulationOptions options;
-  options.dt_s = args.dt_s;
-  if (args.duration_s > 0.0) options.duration_s = args.duration_s;
-
-  std::vector<RoadCase> cases;
-  for (std::size_t i = 0; i < roads.size(); ++i) {
-    RoadCase c;
-    c.speed_kmh = args.speeds_kmh.size() == 1 ? args.speeds_kmh[0] : args.speeds_kmh[i];
-    c.label = std::filesystem::path(args.roads[i]).stem().string() + " @ " +
-              SpeedLabel(c.speed_kmh) + " km/h";
-    const model::PreparedRoad prepared(roads[i], vehicle);
-    const double speed = model::KmhToMps(c.speed_kmh);
-    const model::CriteriaPlan plan =
-        model::PlanCriteria(static_cast<int>(vehicle.axles.size()), prepared, speed, options);
-    // The criteria stream as the run goes; the histories are kept only to be written.
-    c.criteria = model::SimulateCriteria(vehicle, prepared, speed, options, plan,
-                                         args.out.empty() ? nullptr : &c.response);
-    c.samples = plan.samples();
-    cases.push_back(std::move(c));
-  }
-  const model::StaticEquilibrium equilibrium = model::SolveStaticEquilibrium(vehicle);
-  std::string tyre_models;
+VehicleFacts FactsOf(const model::Vehicle& vehicle) {
+  VehicleFacts facts{model::SolveStaticEquilibrium(vehicle), ""};
   for (const model::Axle& a : vehicle.axles) {
-    tyre_models += (tyre_models.empty() ? "" : ",") +
-                   std::string(a.tyre.model == model::TyreModel::kDisc ? "disc" : "point");
+    facts.tyre_models += (facts.tyre_models.empty() ? "" : ",") +
+                         std::string(a.tyre.model == model::TyreModel::kDisc ? "disc" : "point");
   }
+  return facts;
+}
 
-  if (!args.out.empty()) {
-    results::SimulationMetadata metadata;
-    metadata.vehicle = vehicle.name;
-    metadata.vehicle_file = args.vehicle;
-    metadata.road = roads[0].description();
-    metadata.road_file = args.roads[0];
-    metadata.file = RunMetadata();
-    results::WriteSimulation(args.out, cases[0].response, cases[0].criteria, metadata);
-    if (!args.json) std::cerr << "wrote " << args.out << '\n';
+// The one road case of --json.
+nlohmann::ordered_json SimulationJson(const SimulateArgs& args, const model::Vehicle& vehicle,
+                                      const VehicleFacts& facts, const model::RoadProfile& road,
+                                      const RoadCase& c) {
+  nlohmann::ordered_json j;
+  j["vehicle"] = vehicle.name;
+  j["road"] = road.description();
+  j["speed_kmh"] = c.speed_kmh;
+  j["dt"] = args.dt_s;
+  j["samples"] = c.samples;
+  j["tyre_models"] = facts.tyre_models;
+  auto& criteria = j["criteria"] = nlohmann::ordered_json::object();
+  for (std::size_t k = 0; k < c.criteria.names.size(); ++k) {
+    criteria[c.criteria.names[k]] = c.criteria.values[k];
   }
-
-  if (args.json) {
-    nlohmann::ordered_json j;
-    j["vehicle"] = vehicle.name;
-    j["road"] = roads[0].description();
-    j["speed_kmh"] = cases[0].speed_kmh;
-    j["dt"] = args.dt_s;
-    j["samples"] = cases[0].samples;
-    j["tyre_models"] = tyre_models;
-    auto& criteria = j["criteria"] = nlohmann::ordered_json::object();
-    for (std::size_t k = 0; k < cases[0].criteria.names.size(); ++k) {
-      criteria[cases[0].criteria.names[k]] = cases[0].criteria.values[k];
-    }
-    // What the text form prints above the table, front axle first.
-    j["static_tyre_force_N"] = equilibrium.tyre_force;
-    j["static_suspension_force_N"] = equilibrium.suspension_force;
-    j["modes"] = nlohmann::ordered_json::array();
-    for (const model::Mode& mode : model::LinearModes(vehicle)) {
-      j["modes"].push_back({{"name", mode.name},
-                            {"frequency_hz", mode.frequency_hz},
-                            {"damping_ratio", mode.damping_ratio}});
-    }
-    std::cout << j.dump(2) << '\n';
-    return 0;
+  // What the text form prints above the table, front axle first.
+  j["static_tyre_force_N"] = facts.equilibrium.tyre_force;
+  j["static_suspension_force_N"] = facts.equilibrium.suspension_force;
+  j["modes"] = nlohmann::ordered_json::array();
+  for (const model::Mode& mode : model::LinearModes(vehicle)) {
+    j["modes"].push_back({{"name", mode.name},
+                          {"frequency_hz", mode.frequency_hz},
+                          {"damping_ratio", mode.damping_ratio}});
   }
+  return j;
+}
 
+// For people: the vehicle, each case's road, the static loads and the modes, then a table of
+// every criterion with a column per case.
+void PrintSimulations(const SimulateArgs& args, const model::Vehicle& vehicle,
+                      const VehicleFacts& facts, const std::vector<model::RoadProfile>& roads,
+                      const std::vector<RoadCase>& cases) {
   std::cout << "vehicle " << vehicle.name << ": " << vehicle.axles.size() << " axles, sprung mass "
             << FormatNumber(vehicle.body_mass_kg) << " kg; dt " << FormatNumber(args.dt_s * 1e3)
             << " ms\n";
   for (std::size_t i = 0; i < cases.size(); ++i) {
     std::cout << "  " << cases[i].label << ": " << roads[i].description() << ", "
-              << cases[i].samples << " samples, tyres " << tyre_models << '\n';
+              << cases[i].samples << " samples, tyres " << facts.tyre_models << '\n';
   }
   std::cout << "  static suspension loads:";
   for (std::size_t k = 0; k < vehicle.axles.size(); ++k) {
-    std::cout << (k ? ", " : " ") << FormatNumber(equilibrium.suspension_force[k] / 1e3);
+    std::cout << (k ? ", " : " ") << FormatNumber(facts.equilibrium.suspension_force[k] / 1e3);
   }
   std::cout << " kN (front first)\n  modes:";
   const auto modes = model::LinearModes(vehicle);
@@ -156,6 +138,51 @@ int RunSimulate(const SimulateArgs& args) {
     table.Add(std::move(row));
   }
   table.Print(std::cout);
+}
+
+int RunSimulate(const SimulateArgs& args) {
+  CheckArguments(args);
+  // Every input is read and checked before any simulation runs.
+  const model::Vehicle vehicle = model::LoadVehicle(args.vehicle);
+  std::vector<model::RoadProfile> roads;
+  for (const auto& road : args.roads) roads.push_back(model::LoadRoad(road));
+
+  model::SimulationOptions options;
+  options.dt_s = args.dt_s;
+  if (args.duration_s > 0.0) options.duration_s = args.duration_s;
+  std::vector<RoadCase> cases;
+  for (std::size_t i = 0; i < roads.size(); ++i) {
+    RoadCase c;
+    c.speed_kmh = args.speeds_kmh.size() == 1 ? args.speeds_kmh[0] : args.speeds_kmh[i];
+    c.label = std::filesystem::path(args.roads[i]).stem().string() + " @ " +
+              SpeedLabel(c.speed_kmh) + " km/h";
+    const model::PreparedRoad prepared(roads[i], vehicle);
+    const double speed = model::KmhToMps(c.speed_kmh);
+    const model::CriteriaPlan plan =
+        model::PlanCriteria(static_cast<int>(vehicle.axles.size()), prepared, speed, options);
+    // The criteria stream as the run goes; the histories are kept only to be written.
+    c.criteria = model::SimulateCriteria(vehicle, prepared, speed, options, plan,
+                                         args.out.empty() ? nullptr : &c.response);
+    c.samples = plan.samples();
+    cases.push_back(std::move(c));
+  }
+  const VehicleFacts facts = FactsOf(vehicle);
+
+  if (!args.out.empty()) {
+    results::SimulationMetadata metadata;
+    metadata.vehicle = vehicle.name;
+    metadata.vehicle_file = args.vehicle;
+    metadata.road = roads[0].description();
+    metadata.road_file = args.roads[0];
+    metadata.file = RunMetadata();
+    results::WriteSimulation(args.out, cases[0].response, cases[0].criteria, metadata);
+    if (!args.json) std::cerr << "wrote " << args.out << '\n';
+  }
+  if (args.json) {
+    std::cout << SimulationJson(args, vehicle, facts, roads[0], cases[0]).dump(2) << '\n';
+  } else {
+    PrintSimulations(args, vehicle, facts, roads, cases);
+  }
   return 0;
 }
 

@@ -34,6 +34,8 @@
 #include "results/hdf5.hpp"
 #include "results/run_file.hpp"
 #include "studies/cli/commands.hpp"
+#include "studies/cli/format.hpp"
+#include "studies/cli/settings.hpp"
 #include "studies/suite.hpp"
 
 extern char** environ;
