@@ -16,17 +16,26 @@ namespace {
 
 // --- What a target acts on ----------------------------------------------------------------------
 
+// Where a slope target anchors a characteristic (docs/file_formats.md#shape-targets): the point
+// whose force every slope target keeps, from which the curve is rebuilt outward.
+enum class Anchor {
+  kZero,   // coordinate 0 (zero compression, velocity, deflection), split into a point if needed
+  kFirst,  // the first point (the bump stop's contact, at its gap)
+};
+
 // A characteristic of an axle, by name ("bump stop" in messages); nullptr when the axle has none.
 struct AxleCurve {
   std::string_view name;
   Characteristic* (*of)(Axle& axle);
+  Anchor anchor;
 };
 
-constexpr AxleCurve kSpring{"spring", [](Axle& a) { return &a.spring; }};
-constexpr AxleCurve kDamper{"damper", [](Axle& a) { return &a.damper; }};
+constexpr AxleCurve kSpring{"spring", [](Axle& a) { return &a.spring; }, Anchor::kZero};
+constexpr AxleCurve kDamper{"damper", [](Axle& a) { return &a.damper; }, Anchor::kZero};
 constexpr AxleCurve kBumpStop{
-    "bump stop", [](Axle& a) -> Characteristic* { return a.bump_stop ? &*a.bump_stop : nullptr; }};
-constexpr AxleCurve kTyre{"tyre", [](Axle& a) { return &a.tyre.force; }};
+    "bump stop", [](Axle& a) -> Characteristic* { return a.bump_stop ? &*a.bump_stop : nullptr; },
+    Anchor::kFirst};
+constexpr AxleCurve kTyre{"tyre", [](Axle& a) { return &a.tyre.force; }, Anchor::kZero};
 
 // --- How a target changes a characteristic ------------------------------------------------------
 
@@ -84,10 +93,88 @@ Characteristic MoveStart(const Characteristic& c, int, double v, const std::stri
   return Rebuild(std::move(x), c.y(), key);
 }
 
+// The points of a characteristic as the slope targets see it, and the index of its anchor.
+// Anchor::kZero: the point at coordinate 0; when 0 lies inside a segment, a point is inserted there
+// with the curve's force at 0 (so the curve is unchanged), and when the curve lies wholly on one
+// side of 0, its end nearest 0. Anchor::kFirst: the first point.
+struct Anchored {
+  std::vector<double> x, y;
+  std::size_t anchor = 0;
+};
+Anchored WithAnchor(const Characteristic& c, Anchor anchor) {
+  Anchored a{c.x(), c.y(), 0};
+  if (anchor == Anchor::kFirst || a.x.front() >= 0.0) return a;
+  if (a.x.back() <= 0.0) {
+    a.anchor = a.x.size() - 1;
+    return a;
+  }
+  while (a.x[a.anchor] < 0.0) ++a.anchor;
+  if (a.x[a.anchor] != 0.0) {
+    const auto at = static_cast<std::ptrdiff_t>(a.anchor);
+    a.y.insert(a.y.begin() + at, c(0.0));
+    a.x.insert(a.x.begin() + at, 0.0);
+  }
+  return a;
+}
+
+// Sets the slope of segment j (0-based, points j and j + 1) of an anchored curve to s, keeping the
+// anchor's force and every other segment's slope: the points beyond the segment, counted outward
+// from the anchor, move by the change of force across it.
+void SetSegmentSlope(Anchored& a, std::size_t j, double s) {
+  const double dx = a.x[j + 1] - a.x[j];
+  if (j >= a.anchor) {  // right of the anchor: y[j] stays, y[j+1] and every point after it move
+    const double change = (a.y[j] + s * dx) - a.y[j + 1];
+    for (std::size_t k = j + 1; k < a.y.size(); ++k) a.y[k] += change;
+  } else {  // left of it: y[j+1] stays, y[j] and every point before it move
+    const double change = (a.y[j + 1] - s * dx) - a.y[j];
+    for (std::size_t k = 0; k <= j; ++k) a.y[k] += change;
+  }
+}
+
+Characteristic SetSlopeOf(const Characteristic& c, Anchor anchor, std::size_t j, double s,
+                          const std::string& key) {
+  if (!std::isfinite(s)) throw InvalidDesign(key + ": not finite");
+  Anchored a = WithAnchor(c, anchor);
+  SetSegmentSlope(a, j, s);
+  return Rebuild(std::move(a.x), std::move(a.y), key);
+}
+
+// slope[i]: segment i in the order of the points (1-based), the anchor's force kept.
+template <Anchor kAnchor>
+Characteristic SetSlope(const Characteristic& c, int i, double s, const std::string& key) {
+  return SetSlopeOf(c, kAnchor, static_cast<std::size_t>(i - 1), s, key);
+}
+// bump_slope[i], rebound_slope[i]: segment i counted outward from v = 0 on that branch.
+Characteristic SetBumpSlope(const Characteristic& c, int i, double s, const std::string& key) {
+  const std::size_t zero = WithAnchor(c, Anchor::kZero).anchor;
+  return SetSlopeOf(c, Anchor::kZero, zero + static_cast<std::size_t>(i - 1), s, key);
+}
+Characteristic SetReboundSlope(const Characteristic& c, int i, double s, const std::string& key) {
+  const std::size_t zero = WithAnchor(c, Anchor::kZero).anchor;
+  return SetSlopeOf(c, Anchor::kZero, zero - static_cast<std::size_t>(i), s, key);
+}
+
 std::size_t Points(const Characteristic& c) { return c.size(); }
+template <Anchor kAnchor>
+std::size_t Segments(const Characteristic& c) {
+  return WithAnchor(c, kAnchor).x.size() - 1;
+}
+std::size_t BumpSegments(const Characteristic& c) {
+  const Anchored a = WithAnchor(c, Anchor::kZero);
+  return a.x.size() - 1 - a.anchor;
+}
+std::size_t ReboundSegments(const Characteristic& c) { return WithAnchor(c, Anchor::kZero).anchor; }
+
+// What a change does to a characteristic.
+enum class Effect {
+  kScale,   // multiplies the base forces: applied after every absolute target
+  kForces,  // sets breakpoint forces (force[i]): overlaps a slope target of the same curve
+  kSlope,   // sets one segment's slope (slope[i]): overlaps a force[i] of the same curve
+  kOther,   // moves the curve (gap)
+};
 
 struct CurveChange {
-  bool scale;  // multiplies the base forces: applied after every absolute target
+  Effect effect;
   // The indices i a `[i]` target may take are 1..count(c), counted in `noun` ("points");
   // count is nullptr when the target takes no index.
   std::size_t (*count)(const Characteristic& c);
@@ -95,11 +182,18 @@ struct CurveChange {
   Characteristic (*apply)(const Characteristic& c, int index, double value, const std::string& key);
 };
 
-constexpr CurveChange kScaleAll{true, nullptr, "", ScaleAll};
-constexpr CurveChange kScaleBump{true, nullptr, "", ScaleBump};
-constexpr CurveChange kScaleRebound{true, nullptr, "", ScaleRebound};
-constexpr CurveChange kSetForce{false, Points, "points", SetForce};
-constexpr CurveChange kMoveStart{false, nullptr, "", MoveStart};
+constexpr CurveChange kScaleAll{Effect::kScale, nullptr, "", ScaleAll};
+constexpr CurveChange kScaleBump{Effect::kScale, nullptr, "", ScaleBump};
+constexpr CurveChange kScaleRebound{Effect::kScale, nullptr, "", ScaleRebound};
+constexpr CurveChange kSetForce{Effect::kForces, Points, "points", SetForce};
+constexpr CurveChange kMoveStart{Effect::kOther, nullptr, "", MoveStart};
+constexpr CurveChange kSlopeFromZero{Effect::kSlope, Segments<Anchor::kZero>, "segments",
+                                     SetSlope<Anchor::kZero>};
+constexpr CurveChange kSlopeFromFirst{Effect::kSlope, Segments<Anchor::kFirst>, "segments",
+                                      SetSlope<Anchor::kFirst>};
+constexpr CurveChange kBumpSlope{Effect::kSlope, BumpSegments, "bump segments", SetBumpSlope};
+constexpr CurveChange kReboundSlope{Effect::kSlope, ReboundSegments, "rebound segments",
+                                    SetReboundSlope};
 
 }  // namespace
 
@@ -149,6 +243,10 @@ constexpr TargetKind kTargets[] = {
     Curve("axles[*].spring.scale", "1", "multiplies every spring force", kSpring, kScaleAll),
     Curve("axles[*].spring.force[i]", "N", "spring force at breakpoint i (1-based)", kSpring,
           kSetForce),
+    Curve("axles[*].spring.slope[i]", "N/m",
+          "spring rate of segment i (1-based, in the order of the points); the force at zero "
+          "compression stays",
+          kSpring, kSlopeFromZero),
     Curve("axles[*].damper.scale", "1", "multiplies every damper force", kDamper, kScaleAll),
     Curve("axles[*].damper.bump_scale", "1",
           "multiplies the damper forces at positive (bump) velocities only", kDamper, kScaleBump),
@@ -157,6 +255,14 @@ constexpr TargetKind kTargets[] = {
           kScaleRebound),
     Curve("axles[*].damper.force[i]", "N", "damper force at breakpoint i (1-based)", kDamper,
           kSetForce),
+    Curve("axles[*].damper.bump_slope[i]", "N s/m",
+          "damping rate of bump segment i, counted outward from v = 0 (1 starts at 0); the force "
+          "at v = 0 stays",
+          kDamper, kBumpSlope),
+    Curve("axles[*].damper.rebound_slope[i]", "N s/m",
+          "damping rate of rebound segment i, counted outward from v = 0 (1 ends at 0); the force "
+          "at v = 0 stays",
+          kDamper, kReboundSlope),
     Curve("axles[*].bump_stop.gap", "m",
           "compression at bump-stop contact: the curve moves so that its first breakpoint is here",
           kBumpStop, kMoveStart),
@@ -164,8 +270,15 @@ constexpr TargetKind kTargets[] = {
           kScaleAll),
     Curve("axles[*].bump_stop.force[i]", "N", "bump-stop force at breakpoint i (1-based)",
           kBumpStop, kSetForce),
+    Curve("axles[*].bump_stop.slope[i]", "N/m",
+          "bump-stop rate of segment i (1-based, from the contact); the force at contact stays",
+          kBumpStop, kSlopeFromFirst),
     Curve("axles[*].tyre.scale", "1", "multiplies every tyre force", kTyre, kScaleAll),
     Curve("axles[*].tyre.force[i]", "N", "tyre force at breakpoint i (1-based)", kTyre, kSetForce),
+    Curve("axles[*].tyre.slope[i]", "N/m",
+          "tyre rate of segment i (1-based, in the order of the points); the force at zero "
+          "deflection stays",
+          kTyre, kSlopeFromZero),
     AxleValue("axles[*].tyre.damping", "N s/m", "viscous tyre damping",
               [](Axle& a) { return &a.tyre.damping_n_s_per_m; }),
 };
@@ -237,11 +350,20 @@ void Apply(const Target& t, double v, Vehicle* vehicle) {
 
 std::string_view Target::pattern() const { return kind->pattern; }
 
-bool Target::is_scale() const { return kind->change != nullptr && kind->change->scale; }
+bool Target::is_scale() const {
+  return kind->change != nullptr && kind->change->effect == Effect::kScale;
+}
 
 bool Target::Overlaps(const Target& other) const {
   const bool same_axle = axle == 0 || other.axle == 0 || axle == other.axle;
-  return kind == other.kind && index == other.index && same_axle;
+  if (!same_axle) return false;
+  if (kind == other.kind && index == other.index) return true;
+  // A breakpoint's force and a segment's slope of one curve: which one wins depends on the order.
+  if (kind->curve == nullptr || kind->curve != other.kind->curve) return false;
+  const Effect a = kind->change->effect;
+  const Effect b = other.kind->change->effect;
+  return (a == Effect::kForces && b == Effect::kSlope) ||
+         (a == Effect::kSlope && b == Effect::kForces);
 }
 
 namespace {

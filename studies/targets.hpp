@@ -14,6 +14,13 @@
 // an absolute value in SI units. When several targets touch one characteristic, the absolute ones
 // are applied first and the scales after them (so `damper.force[5]` = 3000 with
 // `damper.scale` = 2 gives 6000 N), and scales compose by multiplication.
+//
+// Shape targets (docs/interface.md §10, docs/file_formats.md#shape-targets): `<c>.slope[i]`,
+// `damper.bump_slope[i]` and `damper.rebound_slope[i]` set the slope of one segment and keep the
+// force at the curve's anchor (zero compression, velocity or deflection; the bump stop's contact)
+// and the slope of every other segment: the points beyond the segment, counted outward from the
+// anchor, move. So any slopes >= 0 give a monotone curve, and with a zero force at the anchor (as
+// every shipped vehicle has) a dissipative damper and a bump stop that only pushes.
 #include <optional>
 #include <span>
 #include <stdexcept>
@@ -35,7 +42,8 @@ struct Target {
 
   std::string_view pattern() const;  // the row's pattern: "axles[*].damper.force[i]"
   bool is_scale() const;
-  // Whether both set one parameter of one axle (they would fight, or silently multiply).
+  // Whether both set one parameter of one axle (they would fight, or silently multiply), or one
+  // sets a breakpoint force and the other a segment slope of one curve (the order would decide).
   bool Overlaps(const Target& other) const;
 };
 

@@ -6,7 +6,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <random>
 #include <vector>
+
+#include "model/vehicle_file.hpp"
 
 namespace vsopt::studies {
 namespace {
@@ -169,6 +173,16 @@ TEST(TargetParse, OverlapIsOneParameterOfOneAxle) {
   EXPECT_FALSE(overlap("axles[2].damper.force[3]", "axles[2].damper.force[4]"));
   EXPECT_FALSE(overlap("axles[*].damper.scale", "axles[*].damper.bump_scale"));
   EXPECT_FALSE(overlap("body.mass", "body.pitch_inertia"));
+  // A breakpoint force and a segment slope of one curve fight (the order would decide); slopes of
+  // different segments, branches or curves do not.
+  EXPECT_TRUE(overlap("axles[*].spring.slope[2]", "axles[1].spring.force[5]"));
+  EXPECT_TRUE(overlap("axles[2].damper.force[1]", "axles[2].damper.rebound_slope[3]"));
+  EXPECT_FALSE(overlap("axles[1].damper.force[1]", "axles[2].damper.rebound_slope[3]"));
+  EXPECT_FALSE(overlap("axles[*].spring.slope[2]", "axles[*].spring.slope[3]"));
+  EXPECT_FALSE(overlap("axles[*].damper.bump_slope[1]", "axles[*].damper.rebound_slope[1]"));
+  EXPECT_FALSE(overlap("axles[*].spring.slope[1]", "axles[*].tyre.force[1]"));
+  EXPECT_FALSE(overlap("axles[*].bump_stop.slope[1]", "axles[*].bump_stop.gap"));
+  EXPECT_TRUE(overlap("axles[*].tyre.slope[4]", "axles[3].tyre.slope[4]"));
 }
 
 TEST(TargetProblemTest, NamesWhatTheVehicleLacks) {
@@ -182,6 +196,15 @@ TEST(TargetProblemTest, NamesWhatTheVehicleLacks) {
   EXPECT_THAT(TargetProblem(ParseTarget("axles[*].bump_stop.gap"), v).value_or(""),
               HasSubstr("axle 2 has no bump stop"));
   EXPECT_FALSE(TargetProblem(ParseTarget("axles[1].bump_stop.gap"), v).has_value());
+  // Slopes count segments: 6 of 7 points; the damper's 3 on each side of v = 0.
+  EXPECT_FALSE(TargetProblem(ParseTarget("axles[*].spring.slope[6]"), v).has_value());
+  EXPECT_THAT(TargetProblem(ParseTarget("axles[*].spring.slope[7]"), v).value_or(""),
+              HasSubstr("has 6 segments"));
+  EXPECT_FALSE(TargetProblem(ParseTarget("axles[*].damper.rebound_slope[3]"), v).has_value());
+  EXPECT_THAT(TargetProblem(ParseTarget("axles[*].damper.bump_slope[4]"), v).value_or(""),
+              HasSubstr("has 3 bump segments"));
+  EXPECT_THAT(TargetProblem(ParseTarget("axles[2].bump_stop.slope[1]"), v).value_or(""),
+              HasSubstr("axle 2 has no bump stop"));
 }
 
 // One test per kind: the expected vehicle is the base with the named field edited by hand.
@@ -320,6 +343,156 @@ TEST(TargetApply, AbsoluteValuesFirstThenScalesWhateverTheOrder) {
   EXPECT_NEAR(c.axles[0].damper(-0.5), 2.0 * base.axles[0].damper(-0.5), 1e-9);
 }
 
+// Slope targets, against curves worked out by hand from docs/vehicles.md's apc6x6: the segment's
+// far side (outward from the anchor) moves by the change of force across it, nothing else does.
+TEST(TargetApply, SlopeMovesThePointsBeyondTheSegmentOutwardFromTheAnchor) {
+  const Vehicle base = Apc();
+  struct Case {
+    const char* path;
+    double value;
+    std::vector<double> y;  // the expected forces of axle 1's curve, N
+    int which;              // 0 spring, 1 damper, 2 bump stop, 3 tyre
+  };
+  for (const Case& c : std::vector<Case>{
+           // spring segment 2 (0.05-0.10 m) from 300 to 500 kN/m: +10 kN from point 3 on
+           {"axles[1].spring.slope[2]", 500e3, {0, 15e3, 40e3, 55e3, 72e3, 92e3, 115e3}, 0},
+           // bump segment 1 (0-0.2 m/s) from 12 to 20 kN s/m: +1.6 kN from 0.2 m/s on
+           {"axles[1].damper.bump_slope[1]",
+            20e3,
+            {-28.0e3, -14.4e3, -7.2e3, 0, 4.0e3, 7.0e3, 13.0e3},
+            1},
+           // rebound segment 2 (-0.5 to -0.2 m/s) from 24 to 30 kN s/m: -1.8 kN from -0.5 m/s out
+           {"axles[1].damper.rebound_slope[2]",
+            30e3,
+            {-29.8e3, -16.2e3, -7.2e3, 0, 2.4e3, 5.4e3, 11.4e3},
+            1},
+           // bump-stop segment 1 (0.30-0.32 m) from 1 to 2 MN/m: +20 kN from point 2 on
+           {"axles[1].bump_stop.slope[1]", 2e6, {0, 40e3, 80e3, 150e3, 250e3, 380e3, 540e3}, 2},
+           // tyre segment 3 (0.02-0.04 m) from 1.4 to 1.5 MN/m: +2 kN from point 4 on
+           {"axles[1].tyre.slope[3]", 1.5e6, {0, 11e3, 25e3, 55e3, 84e3, 117e3, 172e3}, 3},
+       }) {
+    const Vehicle applied = Applied(base, {c.path}, {c.value});
+    const model::Axle& a = applied.axles[0];
+    const Characteristic& got = c.which == 0   ? a.spring
+                                : c.which == 1 ? a.damper
+                                : c.which == 2 ? *a.bump_stop
+                                               : a.tyre.force;
+    const model::Axle& b = base.axles[0];
+    const Characteristic& before = c.which == 0   ? b.spring
+                                   : c.which == 1 ? b.damper
+                                   : c.which == 2 ? *b.bump_stop
+                                                  : b.tyre.force;
+    EXPECT_EQ(got.x(), before.x()) << c.path;
+    ASSERT_EQ(got.y().size(), c.y.size()) << c.path;
+    for (std::size_t i = 0; i < c.y.size(); ++i) EXPECT_NEAR(got.y()[i], c.y[i], 1e-6) << c.path;
+  }
+  const Vehicle one = Applied(base, {"axles[1].spring.slope[2]"}, {500e3});
+  Vehicle expected = base;
+  expected.axles[0].spring = one.axles[0].spring;
+  EXPECT_TRUE(SameVehicle(one, expected));
+}
+
+// A curve rebuilt from its own slopes is the curve (to round-off), for every characteristic and
+// every way of counting: in point order, and outward from v = 0 on the damper's two branches.
+TEST(TargetApply, ACurveRebuiltFromItsOwnSlopesIsTheCurve) {
+  const Vehicle base = Apc();
+  const model::Axle& a = base.axles[1];
+  const auto slopes = [](const Characteristic& c) {
+    std::vector<double> s;
+    for (std::size_t i = 0; i + 1 < c.size(); ++i) {
+      s.push_back((c.y()[i + 1] - c.y()[i]) / (c.x()[i + 1] - c.x()[i]));
+    }
+    return s;
+  };
+  std::vector<std::string> paths;
+  std::vector<double> values;
+  const auto add = [&](const std::string& curve, const std::vector<double>& s) {
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      paths.push_back("axles[2]." + curve + "[" + std::to_string(i + 1) + "]");
+      values.push_back(s[i]);
+    }
+  };
+  add("spring.slope", slopes(a.spring));
+  add("bump_stop.slope", slopes(*a.bump_stop));
+  add("tyre.slope", slopes(a.tyre.force));
+  const std::vector<double> damper = slopes(a.damper);  // points 1..7, v = 0 is point 4
+  add("damper.bump_slope", {damper[3], damper[4], damper[5]});
+  add("damper.rebound_slope", {damper[2], damper[1], damper[0]});
+  const Vehicle v = Applied(base, paths, values);
+  const auto near = [](const Characteristic& p, const Characteristic& q) {
+    if (p.x() != q.x()) return false;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      if (std::abs(p.y()[i] - q.y()[i]) > 1e-9 * (1.0 + std::abs(q.y()[i]))) return false;
+    }
+    return true;
+  };
+  EXPECT_TRUE(near(v.axles[1].spring, a.spring));
+  EXPECT_TRUE(near(v.axles[1].damper, a.damper));
+  EXPECT_TRUE(near(*v.axles[1].bump_stop, *a.bump_stop));
+  EXPECT_TRUE(near(v.axles[1].tyre.force, a.tyre.force));
+}
+
+// A curve that crosses 0 between points is split there first (unchanged as a curve), and the
+// force at 0 is what every slope target keeps.
+TEST(TargetApply, SlopesSplitACurveAtZeroAndKeepItsForceThere) {
+  Vehicle base = Apc();
+  base.axles.resize(1);
+  base.axles[0].x_m = 0.0;
+  base.axles[0].damper = Characteristic({-1.0, 1.0}, {-4000.0, 2000.0});  // F(0) = -1000 N
+  base.axles[0].spring = Characteristic({-0.1, 0.1, 0.3}, {-2000.0, 2000.0, 10000.0});
+  EXPECT_FALSE(TargetProblem(ParseTarget("axles[1].damper.rebound_slope[1]"), base).has_value());
+  EXPECT_TRUE(TargetProblem(ParseTarget("axles[1].damper.rebound_slope[2]"), base).has_value());
+  EXPECT_FALSE(TargetProblem(ParseTarget("axles[1].spring.slope[3]"), base).has_value());
+  const Vehicle v = Applied(base, {"axles[1].damper.bump_slope[1]", "axles[1].spring.slope[1]"},
+                            {1000.0, 5000.0});
+  EXPECT_EQ(v.axles[0].damper.x(), (std::vector<double>{-1.0, 0.0, 1.0}));
+  EXPECT_EQ(v.axles[0].damper.y(), (std::vector<double>{-4000.0, -1000.0, 0.0}));
+  // Spring split at 0 (force 0 there): segment 1 is -0.1..0, its far side (outward) moves.
+  EXPECT_EQ(v.axles[0].spring.x(), (std::vector<double>{-0.1, 0.0, 0.1, 0.3}));
+  EXPECT_EQ(v.axles[0].spring.y(), (std::vector<double>{-500.0, 0.0, 2000.0, 10000.0}));
+}
+
+// Every shipped vehicle, every segment of every characteristic given a random slope >= 0: always a
+// valid design (monotone, dissipative, a bump stop that only pushes), so a box of slopes >= 0
+// holds no invalid design.
+TEST(TargetApply, AnySlopesOfZeroOrMoreGiveAValidDesign) {
+  const std::filesystem::path vehicles =
+      std::filesystem::path(VSOPT_SOURCE_DIR) / "model" / "vehicles";
+  std::mt19937_64 random(13);
+  int designs = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(vehicles)) {
+    if (entry.path().extension() != ".toml") continue;
+    const Vehicle base = model::LoadVehicle(entry.path());
+    ASSERT_FALSE(DesignProblem(base).has_value()) << entry.path();
+    std::vector<Target> targets;
+    for (const char* pattern : {"spring.slope", "damper.bump_slope", "damper.rebound_slope",
+                                "bump_stop.slope", "tyre.slope"}) {
+      for (std::size_t k = 1; k <= base.axles.size(); ++k) {
+        for (int i = 1;; ++i) {
+          Target t = ParseTarget("axles[" + std::to_string(k) + "]." + pattern + "[" +
+                                 std::to_string(i) + "]");
+          if (TargetProblem(t, base)) break;
+          targets.push_back(std::move(t));
+        }
+      }
+    }
+    ASSERT_GE(targets.size(), 4 * base.axles.size()) << entry.path();  // one per curve at least
+    for (int trial = 0; trial < 200; ++trial) {
+      std::vector<double> x;
+      for (std::size_t k = 0; k < targets.size(); ++k) {
+        // Zero, huge and everything between, on a log scale.
+        const double u = std::uniform_real_distribution<double>(-1.0, 8.0)(random);
+        x.push_back(trial == 0 ? 0.0 : std::pow(10.0, u) - 0.1);
+        if (x.back() < 0.0) x.back() = 0.0;
+      }
+      const Vehicle v = ApplyTargets(base, targets, x);
+      EXPECT_FALSE(DesignProblem(v).has_value()) << entry.path() << ": " << *DesignProblem(v);
+      ++designs;
+    }
+  }
+  EXPECT_GE(designs, 1000);
+}
+
 TEST(DesignProblemTest, BaseIsValidAndBrokenDesignsAreNamed) {
   const Vehicle base = Apc();
   EXPECT_FALSE(DesignProblem(base).has_value()) << DesignProblem(base).value_or("");
@@ -351,6 +524,8 @@ TEST(TargetApply, NonFiniteValuesAreInvalidDesignsNotCrashes) {
   EXPECT_THROW(Applied(base, {"axles[*].damper.force[2]"}, {nan}), InvalidDesign);
   EXPECT_THROW(Applied(base, {"axles[*].bump_stop.gap"}, {nan}), InvalidDesign);
   EXPECT_THROW(Applied(base, {"axles[*].spring.scale"}, {nan}), InvalidDesign);
+  EXPECT_THROW(Applied(base, {"axles[*].spring.slope[2]"}, {nan}), InvalidDesign);
+  EXPECT_THROW(Applied(base, {"axles[*].damper.rebound_slope[1]"}, {nan}), InvalidDesign);
 }
 
 }  // namespace
