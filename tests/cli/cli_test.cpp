@@ -421,6 +421,12 @@ TEST(Cli, ListsNameEveryOptimiserCriterionProblemAndTarget) {
   r = Vsopt("list targets");
   ASSERT_EQ(r.status, 0);
   EXPECT_NE(r.out.find("axles[*].damper.bump_scale"), std::string::npos);
+  // The shape targets of docs/interface.md §10.
+  for (const char* slope : {"axles[*].spring.slope[i]", "axles[*].damper.bump_slope[i]",
+                            "axles[*].damper.rebound_slope[i]", "axles[*].bump_stop.slope[i]",
+                            "axles[*].tyre.slope[i]"}) {
+    EXPECT_NE(r.out.find(slope), std::string::npos) << slope;
+  }
   EXPECT_EQ(Vsopt("list nothing").status, 2);
 }
 
