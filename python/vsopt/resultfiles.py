@@ -117,14 +117,20 @@ def _attributes(obj) -> dict:
     return {key: _text(value) for key, value in obj.attrs.items()}
 
 
-def _read_provenance(group, run_path: str) -> dict[str, dict]:
+def _read_provenance(group, run_path: str, known=None) -> dict[str, dict]:
     """Every attribute of a run group and of its groups, by object path, and the datasets that no
-    table holds (text of input files, settings): what the report's provenance section shows."""
-    out: dict[str, dict] = {run_path: _attributes(group)}
+    table holds (text of input files, settings): what the report's provenance section shows.
+    `known`: attributes already read, by member name ("" for the group itself)."""
+    known = known or {}
+    out: dict[str, dict] = {run_path: known[""] if "" in known else _attributes(group)}
     for name in group:
         if name in ("history", "iterations") or name in _TABLE_MEMBERS - {"front"}:
             continue
-        obj, path = group[name], f"{run_path}/{name}"
+        path = f"{run_path}/{name}"
+        if name in known:
+            out[path] = known[name]
+            continue
+        obj = group[name]
         if isinstance(obj, h5py.Group):
             if name == "front":
                 out[path] = _attributes(obj)
@@ -143,6 +149,7 @@ def _read_provenance(group, run_path: str) -> dict[str, dict]:
 def _read_run(file: Path, run_id: str, run, with_history: bool, with_criteria: bool):
     where = f"/runs/{run_id}"
     attrs = _attributes(run)
+    members = set(run.keys())  # one listing instead of a lookup per name
     for key in ("study", "optimiser", "status"):
         if key not in attrs:
             raise ResultFileError(file, where, f"attribute '{key}' missing")
@@ -152,26 +159,27 @@ def _read_run(file: Path, run_id: str, run, with_history: bool, with_criteria: b
     row.setdefault("seed", 0)
     for key in SUMMARY_ATTRIBUTES:
         row.setdefault(key, np.nan)
-    names = _strings(run["variable_names"]) if "variable_names" in run else []
+    names = _strings(run["variable_names"]) if "variable_names" in members else []
     row["variable_names"] = names
     row["n_variables"] = len(names)
     for key in VECTORS:
-        row[key] = run[key][()].astype(float) if key in run else np.full(len(names), np.nan)
-    if "options" in run:
+        row[key] = run[key][()].astype(float) if key in members else np.full(len(names), np.nan)
+    if "options" in members:
         row["options"] = _attributes(run["options"])
     else:
         row["options"] = {}
 
     history = None
-    if "history" in run:
+    if "history" in members:
         h = run["history"]
-        if "f" not in h:
+        history_members = set(h.keys())
+        if "f" not in history_members:
             raise ResultFileError(file, f"{where}/history", "dataset 'f' missing")
         if h["f"].ndim == 2:  # multi-objective (§11): one column per objective
             k = h["f"].shape[1]
             row["objective_names"] = list(_text(h["f"].attrs.get(
                 "names", np.array([f"f{i + 1}" for i in range(k)], dtype=object))))
-    if "history" in run and with_history:
+    if "history" in members and with_history:
         f = h["f"][()].astype(float)
         rows = f.shape[0]
         columns = {"run_id": np.full(rows, run_id, dtype=object),
@@ -182,18 +190,22 @@ def _read_run(file: Path, run_id: str, run, with_history: bool, with_criteria: b
                 columns[f"f{i + 1}"] = f[:, i]
         else:
             columns["f"] = f
+        failed = row.get("n_failed_evaluations")
         for key, kind in (("kind", "text"), ("iteration", int), ("constraint_violation", float),
                           ("ok", bool), ("failure_reason", "text"), ("time_s", float)):
-            if key not in h:
+            if key not in history_members:
+                continue
+            if key == "failure_reason" and failed is not None and failed == 0:
+                columns[key] = np.full(rows, "", dtype=object)  # no failure: every reason ""
                 continue
             if kind == "text":
                 columns[key] = np.asarray(h[key].asstr()[()], dtype=object)
             else:
                 columns[key] = h[key][()].astype(kind)
-        x = h["x"][()] if "x" in h else np.zeros((rows, 0))
+        x = h["x"][()] if "x" in history_members else np.zeros((rows, 0))
         for i in range(x.shape[1] if x.ndim == 2 else 0):
             columns[f"x{i + 1}"] = x[:, i].astype(float)
-        if with_criteria and "criteria" in h:
+        if with_criteria and "criteria" in history_members:
             criteria = h["criteria"][()]
             for i, name in enumerate(_text(h["criteria"].attrs.get("names", []))):
                 columns[name] = criteria[:, i]
@@ -205,7 +217,7 @@ def _read_run(file: Path, run_id: str, run, with_history: bool, with_criteria: b
         history = pd.DataFrame(columns)
 
     front = None
-    if "front" in run:
+    if "front" in members:
         g = run["front"]
         row["hypervolume"] = _text(g.attrs["hypervolume"]) if "hypervolume" in g.attrs else np.nan
         if "reference_point" in g.attrs:
@@ -219,7 +231,8 @@ def _read_run(file: Path, run_id: str, run, with_history: bool, with_criteria: b
         for i in range(px.shape[1] if px.ndim == 2 else 0):
             columns[f"x{i + 1}"] = px[:, i]
         front = pd.DataFrame(columns)
-    return row, history, front, _read_provenance(run, where)
+    return row, history, front, _read_provenance(run, where, {"": attrs,
+                                                               "options": row["options"]})
 
 
 def read(path, history: bool = True, criteria: bool = False) -> Results:
