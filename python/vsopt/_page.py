@@ -16,7 +16,6 @@ matplotlib.use("Agg")
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
-from matplotlib.ticker import NullLocator  # noqa: E402
 
 from vsopt import plots, stats  # noqa: E402
 from vsopt.report import NUMBERS_ID  # noqa: E402
@@ -295,12 +294,10 @@ class Page:
         out = [self.section(2, "Every problem together", "overview")]
         problems = t.groupby(PROBLEM).ngroups
         horizon = int(max(t.n_evaluations.max(), 1))
-        budgets = np.arange(1, horizon + 1)
         out.append(f'<p class="note">{problems} problems (study, case, instance), '
                    f"{len(t)} runs that ran, {t.optimiser.nunique()} optimisers.</p>")
 
-        ecdf_budgets = np.unique(np.round(np.logspace(0, np.log10(horizon), 120)).astype(int))
-        frame = stats.runtime_ecdf(self.single, t, ecdf_budgets)
+        frame = stats.runtime_ecdf(self.single, t)
         ends = t.groupby("optimiser").n_evaluations.max().to_dict()
         fig = figure(11, 5.2, legend=True)
         ax = fig.subplots()
@@ -315,8 +312,11 @@ class Page:
         self.numbers["overview"]["performance_profiles"] = {}
         fig = figure(15, 9.0, legend=True, hspace=0.35, wspace=0.08)
         axes = fig.subplots(2, len(stats.TAUS), sharey=True)
+        optimisers = self.single_runs.optimiser.unique()
+        costs = {tau: stats.cost_table(t, tau, optimisers) for tau in stats.TAUS}
+        budgets = stats.profile_budgets(costs.values(), horizon)
         for k, tau in enumerate(stats.TAUS):
-            cost = stats.cost_table(t, tau, self.single_runs.optimiser.unique())
+            cost = costs[tau]
             data = stats.data_profile(cost, budgets)
             perf = stats.performance_profile(cost, stats.RATIOS)
             self.numbers["overview"]["data_profiles"][f"{tau:g}"] = frame_numbers(data)
@@ -392,8 +392,7 @@ class Page:
             return "".join(out)
         out.append(self.references(t))
         out.append(self.summary_table(t, numbers))
-        out.append(self.convergence(title, t))
-        out.append(self.group_ecdf(title, t, numbers))
+        out.append(self.convergence(title, t, numbers))
         out.append(self.fixed_budget(t, numbers))
         out.append(self.rank_sum(t))
         out.append(self.paths(title, runs))
@@ -451,7 +450,9 @@ class Page:
         return ("<h3>Per optimiser over seeds and instances</h3>" +
                 table(header, rows, 'class="summary"'))
 
-    def convergence(self, title: str, t) -> str:
+    def convergence(self, title: str, t, numbers) -> str:
+        """Best so far against evaluations and the runtime ECDF side by side (one legend), then
+        the small multiples."""
         horizon = int(t.n_evaluations.max())
         if horizon < 1:
             return ""
@@ -459,38 +460,28 @@ class Page:
         for name, group in t.groupby("optimiser", sort=True):
             g = stats.gap_curves(self.single, group, horizon)
             curves[name] = tuple(stats.quantile_curves(g))
-        fig = figure(11, 5.0, legend=True)
-        ax = fig.subplots()
-        plots.convergence(ax, curves, self.styles, band=False)
-        ax.set_ylim(plots.GAP_FLOOR * 0.5, 2.0)
-        ax.yaxis.set_minor_locator(NullLocator())
-        ax.set_title(f"{title}: median gap over seeds and instances (gaps below "
-                     f"{plots.GAP_FLOOR:g} drawn at {plots.GAP_FLOOR:g})")
-        plots.legend_outside(ax)
-        out = ["<h3>Best so far against evaluations</h3>", image(fig, f"{title}: convergence")]
+        frame = stats.runtime_ecdf(self.single, t)
+        numbers["ecdf"] = frame_numbers(frame)
+        ends = t.groupby("optimiser").n_evaluations.max().to_dict()
+        fig = figure(15, 5.2, legend=True, wspace=0.22, top=0.7)
+        left, right = fig.subplots(1, 2)
+        plots.convergence(left, curves, self.styles, band=False)
+        left.set_ylim(plots.GAP_FLOOR * 0.5, 2.0)
+        left.set_title(f"median gap over seeds and instances\n(below {plots.GAP_FLOOR:g} drawn "
+                       f"at {plots.GAP_FLOOR:g})", fontsize=10)
+        plots.ecdf(right, frame, self.styles, ends, logx=False)
+        right.set_title(f"runtime ECDF, {len(stats.ECDF_TAUS)} targets τ = 10^-0.2 … 10^-4\n"
+                        f"(×: the longest run)", fontsize=10)
+        plots.legend_outside(right)
+        fig.suptitle(title, fontsize=11)
+        out = ["<h3>Best so far and runtime distribution</h3>",
+               image(fig, f"{title}: convergence and runtime ECDF")]
         ncols = 6 if len(curves) > 8 else max(1, min(4, len(curves)))
         rows = int(np.ceil(len(curves) / ncols))
-        fig = figure(2.3 * ncols + 0.6, 1.9 * rows + 1.0, top=0.65, left=0.6, bottom=0.45,
-                     wspace=0.08, hspace=0.35)
+        fig = Figure(figsize=(2.3 * ncols + 0.6, 2.0 * rows + 0.7))
         plots.convergence_grid(fig, curves, self.styles, ncols=ncols)
         out.append(image(fig, f"{title}: convergence per optimiser"))
         return "".join(out)
-
-    def group_ecdf(self, title: str, t, numbers) -> str:
-        horizon = int(t.n_evaluations.max())
-        if horizon < 1:
-            return ""
-        budgets = np.arange(1, horizon + 1)
-        frame = stats.runtime_ecdf(self.single, t, budgets)
-        numbers["ecdf"] = frame_numbers(frame)
-        ends = t.groupby("optimiser").n_evaluations.max().to_dict()
-        fig = figure(11, 4.6, legend=True)
-        ax = fig.subplots()
-        plots.ecdf(ax, frame, self.styles, ends, logx=False)
-        ax.set_title(f"{title}: runtime ECDF, {len(stats.ECDF_TAUS)} targets τ = 10^-0.2 … "
-                     f"10^-4; ×: longest run")
-        plots.legend_outside(ax)
-        return "<h3>Runtime distribution</h3>" + image(fig, f"{title}: runtime ECDF")
 
     def fixed_budget(self, t, numbers) -> str:
         horizon = int(t.n_evaluations.max())
@@ -534,28 +525,42 @@ class Page:
         histories = self.results.histories()
         ncols = 6 if len(first) > 8 else max(1, min(4, len(first)))
         nrows = int(np.ceil(len(first) / ncols))
-        fig = figure(2.4 * ncols + 0.6, 2.3 * nrows + 0.9, top=0.5, left=0.6, bottom=0.45,
-                     wspace=0.08, hspace=0.35)
-        axes = fig.subplots(nrows, ncols, squeeze=False, sharex=True, sharey=True)
+        fig = Figure(figsize=(2.4 * ncols + 0.6, 2.5 * nrows + 0.6))
+        ax = fig.add_axes([0.05, 0.02, 0.94, 1 - 0.5 / (2.5 * nrows + 0.6) - 0.02])
         names = first.variable_names.iloc[0]
-        for ax, run in zip(axes.flat, first.sort_values("optimiser").itertuples(index=False)):
+        ordered = list(first.sort_values("optimiser").itertuples(index=False))
+        lower, upper = np.array(ordered[0].lower, float), np.array(ordered[0].upper, float)
+        if not (np.all(np.isfinite(lower)) and np.all(np.isfinite(upper))):
+            # Unbounded: the box of every design these runs evaluated, and a margin.
+            x = np.vstack([histories[r.run_id][["x1", "x2"]].to_numpy(float) for r in ordered])
+            x = x[np.all(np.isfinite(x), axis=1)]
+            if not len(x):
+                return ""
+            lo, hi = x.min(axis=0), x.max(axis=0)
+            margin = 0.05 * np.maximum(hi - lo, 1e-12)
+            lower = np.where(np.isfinite(lower), lower, lo - margin)
+            upper = np.where(np.isfinite(upper), upper, hi + margin)
+        panels = plots.Panels(ax, len(ordered), ncols, (lower[0], upper[0]),
+                              (lower[1], upper[1]))
+        for k, run in enumerate(ordered):
             h = histories[run.run_id]
-            plots.design_path(ax, h, colour=self.styles[run.optimiser]["color"])
-            ax.plot(*run.x_initial, "s", color="k", ms=4)
-            ax.plot(*run.x_best, "*", color="red", ms=9)
-            ax.set_xlim(run.lower[0], run.upper[0])
-            ax.set_ylim(run.lower[1], run.upper[1])
-            ax.set_title(f"{run.optimiser} (seed {run.seed})", fontsize=8, y=1.0)
-            ax.tick_params(labelsize=7)
-        plots.few_ticks(axes.flat[0])
-        for ax in list(axes.flat)[len(first):]:
-            ax.set_visible(False)
-        for ax in axes[-1]:
-            ax.set_xlabel(names[0], fontsize=8)
-        for ax in axes[:, 0]:
-            ax.set_ylabel(names[1], fontsize=8)
-        fig.suptitle(f"{title}: design space, dots joined = the evaluations stepped to, "
-                     f"× = finite-difference probes, ■ = x0, ★ = best", fontsize=8)
+            probe = h["kind"].isin(plots.PROBE_KINDS).to_numpy() if "kind" in h else \
+                np.zeros(len(h), bool)
+            colour = self.styles[run.optimiser]["color"]
+            steps, probes = h[~probe], h[probe]
+            ax.plot(*panels.map(k, steps.x1, steps.x2, clip=False),
+                    ".-" if len(steps) <= 300 else "-", color=colour, lw=0.9, ms=3)
+            ax.plot(*panels.map(k, probes.x1, probes.x2, clip=False), "x", color="0.55",
+                    ms=3, mew=0.6)
+            ax.plot(*panels.map(k, [run.x_initial[0]], [run.x_initial[1]]), "s", color="k",
+                    ms=4)
+            ax.plot(*panels.map(k, [run.x_best[0]], [run.x_best[1]]), "*", color="red", ms=9)
+        panels.frames([f"{r.optimiser} (seed {r.seed})" for r in ordered],
+                      plots.linear_ticks(lower[0], upper[0]),
+                      plots.linear_ticks(lower[1], upper[1]), names[0], names[1])
+        fig.suptitle(f"{title}: design space (the first run of each optimiser), dots joined = "
+                     f"the evaluations stepped to, grey × = finite-difference probes, ■ = x0, "
+                     f"★ = best", fontsize=8)
         return "<h3>Paths through the design space</h3>" + image(fig, f"{title}: paths")
 
     # -- multi-objective runs (docs/interface.md §11) -------------------------------------

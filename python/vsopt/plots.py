@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 from matplotlib.collections import LineCollection
-from matplotlib.ticker import LogLocator, MaxNLocator, NullLocator
+from matplotlib.ticker import FuncFormatter, MaxNLocator, NullLocator
 
 # tab10 and black: eleven colours that stay apart (also in greyscale print, thanks to the styles).
 COLOURS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2",
@@ -48,6 +48,22 @@ def _line(style: dict) -> dict:
     return {k: style[k] for k in ("color", "linestyle", "linewidth")}
 
 
+def power_of_ten(value, _position=None) -> str:
+    """A log-axis tick label as "10⁻³" (plain text: matplotlib's mathtext is slow to lay out)."""
+    if value <= 0 or not np.isfinite(value):
+        return ""
+    exponent = np.log10(value)
+    if abs(exponent - round(exponent)) > 1e-9:
+        return ""
+    return "10" + str(int(round(exponent))).translate(_SUPERSCRIPT)
+
+
+def log_axis(axis):
+    """Decade labels in plain text and no minor ticks on a log axis (ax.xaxis or ax.yaxis)."""
+    axis.set_major_formatter(FuncFormatter(power_of_ten))
+    axis.set_minor_locator(NullLocator())
+
+
 def legend_outside(ax, fontsize=7, ncol=1, title=None):
     """The legend to the right of the axes (many methods cover the curves otherwise)."""
     handles, labels = ax.get_legend_handles_labels()
@@ -63,73 +79,165 @@ def convergence(ax, curves: dict, styles: dict, band: bool = True, floor: float 
 
     curves: method -> (q1, median, q3) arrays over evaluations 1..n (+inf: not yet feasible)."""
     for name, (q1, q2, q3) in curves.items():
-        x = np.arange(1, len(q2) + 1)
+        x, q1, q2, q3 = changes(np.arange(1, len(q2) + 1), q1, q2, q3)
         style = styles[name]
         ax.step(x, np.clip(q2, floor, None), where="post", label=name, **_line(style))
         if band and np.any(q3 > q1):
             ax.fill_between(x, np.clip(q1, floor, None), np.clip(q3, floor, 1e300), step="post",
                             color=style["color"], alpha=0.15, linewidth=0)
     ax.set_yscale("log")
+    log_axis(ax.yaxis)
     ax.set_xlabel(EVALUATIONS_LABEL)
     ax.set_ylabel(ylabel)
     ax.grid(alpha=0.3, which="both")
 
 
+def changes(x, *ys):
+    """The points of post-step curves that matter: the first, each where one of ys changes, and
+    the last (a best-so-far curve of 2000 evaluations has a few dozen); the same curve drawn
+    with step(where="post"), many times faster."""
+    x = np.asarray(x)
+    ys = [np.asarray(y) for y in ys]
+    keep = np.zeros(len(x), bool)
+    if len(x):
+        keep[0] = keep[-1] = True
+        for y in ys:
+            keep[1:] |= y[1:] != y[:-1]
+    return (x[keep], *(y[keep] for y in ys))
+
+
+def _vertices(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """The vertices of the post-step curve through (x, y), as step(where="post") draws it."""
+    return np.column_stack([np.repeat(x, 2)[1:], np.repeat(y, 2)[:-1]])
+
+
 def _steps(y: np.ndarray) -> np.ndarray:
-    """The vertices of a post-step curve over evaluations 1..n, as drawn by step(where="post")."""
-    x = np.arange(1, len(y) + 1, dtype=float)
-    xs = np.repeat(x, 2)[1:]
-    ys = np.repeat(y, 2)[:-1]
-    return np.column_stack([xs, ys])
+    """The vertices of a post-step curve over evaluations 1..n, at its changes only."""
+    return _vertices(*changes(np.arange(1, len(y) + 1, dtype=float), np.asarray(y, float)))
 
 
-def few_ticks(ax, log_y: bool = False):
-    """Few ticks and no minor ones: small panels stay legible (and draw fast)."""
-    ax.xaxis.set_major_locator(MaxNLocator(4, integer=True))
-    if log_y:
-        ax.yaxis.set_major_locator(LogLocator(numticks=5))
-        ax.yaxis.set_minor_locator(NullLocator())
-    else:
-        ax.yaxis.set_major_locator(MaxNLocator(4))
+_SUPERSCRIPT = str.maketrans("-0123456789", "⁻⁰¹²³⁴⁵⁶⁷⁸⁹")
+
+
+class Panels:
+    """Small multiples drawn in one matplotlib axes: panel k sits in column k mod ncols and row
+    k div ncols, and maps its own x and y ranges (y linear or logarithmic) into its cell. One
+    axes with a few hundred lines draws many times faster than two dozen axes, which is what the
+    report's grids of ~21 panels need; frames, ticks and titles are drawn here."""
+
+    def __init__(self, ax, n: int, ncols: int, xlim, ylim, ylog: bool = False,
+                 gap=(0.1, 0.32)):
+        self.ax, self.n, self.ncols = ax, n, max(1, ncols)
+        self.nrows = max(1, int(np.ceil(n / self.ncols)))
+        self.xlim, self.ylim, self.ylog = tuple(map(float, xlim)), tuple(map(float, ylim)), ylog
+        self.gx, self.gy = gap
+        ax.set_xlim(-0.02, self.ncols + (self.ncols - 1) * self.gx + 0.02)
+        ax.set_ylim(-self.nrows - (self.nrows - 1) * self.gy - 0.02, 0.2)
+        ax.set_axis_off()
+
+    def origin(self, k: int):
+        r, c = divmod(k, self.ncols)
+        return c * (1 + self.gx), -r * (1 + self.gy) - 1
+
+    def _unit_y(self, y):
+        y = np.asarray(y, float)
+        lo, hi = self.ylim
+        if self.ylog:
+            with np.errstate(divide="ignore", invalid="ignore"):
+                return (np.log10(y) - np.log10(lo)) / (np.log10(hi) - np.log10(lo))
+        return (y - lo) / (hi - lo)
+
+    def map(self, k: int, x, y, clip: bool = True):
+        """Data to axes coordinates in panel k; outside the ranges clipped to the frame, or NaN
+        (a break in a line) when clip is False."""
+        x0, y0 = self.origin(k)
+        u = (np.asarray(x, float) - self.xlim[0]) / (self.xlim[1] - self.xlim[0])
+        v = self._unit_y(y)
+        if clip:
+            u, v = np.clip(u, 0, 1), np.clip(np.nan_to_num(v, nan=0.0, neginf=0.0), 0, 1)
+        else:
+            outside = (u < 0) | (u > 1) | (v < 0) | (v > 1)
+            u, v = np.where(outside, np.nan, u), np.where(outside, np.nan, v)
+        return x0 + u, y0 + v
+
+    def frames(self, titles, xticks, yticks, xlabel: str, ylabel: str, fontsize: float = 7):
+        """Frames, light grid lines at the ticks, the titles, and the tick labels under the
+        lowest panel of each column and left of the first column; ticks: (value, label) pairs."""
+        ax, segments, grid = self.ax, [], []
+        for k in range(self.n):
+            x0, y0 = self.origin(k)
+            segments.append([(x0, y0), (x0 + 1, y0), (x0 + 1, y0 + 1), (x0, y0 + 1), (x0, y0)])
+            for value, _ in xticks:
+                u = self.map(k, [value], [self.ylim[0]])[0][0]
+                grid.append([(u, y0), (u, y0 + 1)])
+            for value, _ in yticks:
+                v = self.map(k, [self.xlim[0]], [value])[1][0]
+                grid.append([(x0, v), (x0 + 1, v)])
+            ax.text(x0 + 0.5, y0 + 1.03, titles[k], ha="center", va="bottom", fontsize=fontsize + 1)
+        ax.add_collection(LineCollection(grid, colors="0.9", linewidths=0.6, zorder=0))
+        ax.add_collection(LineCollection(segments, colors="0.25", linewidths=0.8, zorder=3))
+        for c in range(min(self.ncols, self.n)):
+            k = max(i for i in range(self.n) if i % self.ncols == c)
+            x0, y0 = self.origin(k)
+            for value, label in xticks:
+                u = self.map(k, [value], [self.ylim[0]])[0][0]
+                ax.text(u, y0 - 0.03, label, ha="center", va="top", fontsize=fontsize)
+            ax.text(x0 + 0.5, y0 - 0.17, xlabel, ha="center", va="top", fontsize=fontsize + 1)
+        for r in range(self.nrows):
+            x0, y0 = self.origin(r * self.ncols)
+            for value, label in yticks:
+                v = self.map(r * self.ncols, [self.xlim[0]], [value])[1][0]
+                ax.text(x0 - 0.02, v, label, ha="right", va="center", fontsize=fontsize)
+            ax.text(x0 - 0.2, y0 + 0.5, ylabel, ha="right", va="center", rotation=90,
+                    fontsize=fontsize + 1)
+
+
+def linear_ticks(lo: float, hi: float, n: int = 4):
+    """About n round (value, label) ticks between lo and hi."""
+    values = MaxNLocator(n).tick_values(lo, hi)
+    values = values[(values >= lo - 1e-12 * abs(hi - lo)) & (values <= hi + 1e-12 * abs(hi - lo))]
+    return [(v, f"{v:g}") for v in values]
+
+
+def decade_ticks(lo: float, hi: float, step: int = 2):
+    """(value, "10⁻³") at every step-th power of ten between lo and hi."""
+    top = int(np.floor(np.log10(hi)))
+    return [(10.0 ** e, "10" + str(e).translate(_SUPERSCRIPT))
+            for e in range(top, int(np.ceil(np.log10(lo))) - 1, -step)]
 
 
 def convergence_grid(fig, curves: dict, styles: dict, ncols: int = 6, floor: float = GAP_FLOOR,
                      title: str = ""):
     """Small multiples: one panel per method, its median and quartiles in its colour over every
-    other method's median in light grey, on shared axes."""
+    other method's median in light grey, on the same axes ranges (drawn with Panels)."""
     names = list(curves)
-    nrows = max(1, int(np.ceil(len(names) / ncols)))
-    axes = fig.subplots(nrows, ncols, sharex=True, sharey=True, squeeze=False)
     top = max([len(c[1]) for c in curves.values()] + [1])
+    ax = fig.add_axes([0.05, 0.02, 0.94, 0.9])
+    panels = Panels(ax, len(names), ncols, (1, max(top, 2)), (floor * 0.5, 2.0), ylog=True)
     medians = {name: _steps(np.clip(q2, floor, 1e300)) for name, (_, q2, _) in curves.items()}
-    for ax, name in zip(axes.flat, names):
-        ax.add_collection(LineCollection([m for other, m in medians.items() if other != name],
-                                         colors="0.82", linewidths=0.7))
+    for k, name in enumerate(names):
+        others = []
+        for other, m in medians.items():
+            if other != name:
+                others.append(np.column_stack(panels.map(k, m[:, 0], m[:, 1])))
+        ax.add_collection(LineCollection(others, colors="0.8", linewidths=0.6, zorder=1))
         q1, q2, q3 = curves[name]
-        x = np.arange(1, len(q2) + 1)
         style = styles[name]
-        ax.fill_between(x, np.clip(q1, floor, None), np.clip(q3, floor, 1e300), step="post",
-                        color=style["color"], alpha=0.25, linewidth=0)
-        ax.step(x, np.clip(q2, floor, None), where="post", color=style["color"],
-                linewidth=1.6)
-        ax.set_title(name, fontsize=8, y=1.0)  # y given: no costly automatic placement
-        ax.tick_params(labelsize=7)
-    for ax in axes.flat:
-        ax.set_yscale("log")
-        ax.set_xlim(1, top)
-        ax.set_ylim(floor * 0.5, 2.0)
-        ax.grid(alpha=0.3)
-    few_ticks(axes.flat[0], log_y=True)
-    for ax in list(axes.flat)[len(names):]:
-        ax.set_visible(False)
-    for ax in axes[-1]:
-        ax.set_xlabel("evaluations", fontsize=8)
-    for ax in axes[:, 0]:
-        ax.set_ylabel("gap left", fontsize=8)
+        x, q1, q3 = changes(np.arange(1, len(q2) + 1, dtype=float),
+                            np.clip(q1, floor, 1e300), np.clip(q3, floor, 1e300))
+        low, high = _vertices(x, q1), _vertices(x, q3)
+        x, y_low = panels.map(k, low[:, 0], low[:, 1])
+        _, y_high = panels.map(k, high[:, 0], high[:, 1])
+        ax.fill_between(x, y_low, y_high, color=style["color"], alpha=0.25, linewidth=0,
+                        zorder=2)
+        ax.plot(*panels.map(k, medians[name][:, 0], medians[name][:, 1]),
+                color=style["color"], linewidth=1.6, zorder=2)
+    panels.frames(names, linear_ticks(1, top), decade_ticks(floor, 1.0), "evaluations",
+                  "gap left")
     fig.suptitle(title + ("\n" if title else "") + f"median (line) and quartiles (band) of "
                  f"{GAP_LABEL} over seeds and instances; grey: the other methods' medians; "
                  f"gaps below {floor:g} drawn at {floor:g}", fontsize=8)
-    return axes
+    return panels
 
 
 def ecdf(ax, frame, styles: dict, ends: dict | None = None, logx: bool = True):
@@ -137,13 +245,15 @@ def ecdf(ax, frame, styles: dict, ends: dict | None = None, logx: bool = True):
     the largest run length of each method (COCO's convention)."""
     for name in frame.columns:
         style = styles[name]
-        ax.step(frame.index, frame[name], where="post", label=name, **_line(style))
+        ax.step(*changes(frame.index, frame[name].to_numpy()), where="post", label=name,
+                **_line(style))
         if ends and name in ends:
             end = ends[name]
             y = frame[name][frame.index <= end]
             ax.plot([end], [y.iloc[-1] if len(y) else 0.0], "x", color=style["color"], ms=6)
     if logx:
         ax.set_xscale("log")
+        log_axis(ax.xaxis)
     ax.set_ylim(-0.02, 1.02)
     ax.set_xlabel(EVALUATIONS_LABEL)
     ax.set_ylabel("fraction of (run, target) pairs solved")
@@ -154,9 +264,11 @@ def profile(ax, frame, styles: dict, xlabel: str, ylabel: str = "fraction of cas
             logx: bool = False):
     """A data or performance profile (frame: index budgets or ratios, a column per method)."""
     for name in frame.columns:
-        ax.step(frame.index, frame[name], where="post", label=name, **_line(styles[name]))
+        ax.step(*changes(frame.index, frame[name].to_numpy()), where="post", label=name,
+                **_line(styles[name]))
     if logx:
         ax.set_xscale("log")
+        log_axis(ax.xaxis)
     ax.set_ylim(-0.02, 1.02)
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)

@@ -70,6 +70,14 @@ def best_so_far(history: pd.DataFrame, tolerance: float = FEASIBILITY_TOLERANCE)
     return np.where(np.isfinite(best), best, np.nan)
 
 
+def best_curves(results: Results, tolerance: float = FEASIBILITY_TOLERANCE) -> dict:
+    """best_so_far of every run's history, by run id, computed once per Results."""
+    cache = results.__dict__.setdefault("_best_curves", {})
+    if tolerance not in cache:
+        cache[tolerance] = {r: best_so_far(h, tolerance) for r, h in results.histories().items()}
+    return cache[tolerance]
+
+
 def evaluations_to_reach(best: np.ndarray, target: float) -> float:
     """The evaluation count (1-based) at which a best-so-far curve first is <= target; NaN when
     it never is."""
@@ -93,9 +101,9 @@ def reference_values(results: Results, tolerance: float = FEASIBILITY_TOLERANCE)
     """Per problem (study, case, instance): f_initial (f(x0)), f_low (f_L) and the number of
     runs."""
     runs = ran(results.runs)
-    histories = results.histories()
-    final = pd.Series({r: (lambda b: b[-1] if len(b) else np.nan)(
-        best_so_far(histories[r], tolerance)) for r in runs.run_id}, dtype=float)
+    curves = best_curves(results, tolerance)
+    final = pd.Series({r: curves[r][-1] if len(curves[r]) else np.nan for r in runs.run_id},
+                      dtype=float)
     table = runs.assign(f_final=runs.run_id.map(final))
     out = table.groupby(PROBLEM).agg(f_initial=("f_initial", "first"), f_low=("f_final", "min"),
                                      runs=("run_id", "count"))
@@ -109,12 +117,12 @@ def runtimes(results: Results, taus=TAUS, tolerance: float = FEASIBILITY_TOLERAN
     runs = ran(results.runs)
     if references is None:
         references = reference_values(results, tolerance)
-    histories = results.histories()
+    curves = best_curves(results, tolerance)
     rows = []
     for run in runs.itertuples(index=False):
         ref = references.loc[(run.study, run.case, run.instance)]
         f0, fl = ref.f_initial, ref.f_low
-        best = best_so_far(histories[run.run_id], tolerance)
+        best = curves[run.run_id]
         final = best[-1] if len(best) else np.nan
         row = {"run_id": run.run_id, "study": run.study, "case": run.case,
                "instance": run.instance, "optimiser": run.optimiser, "seed": run.seed,
@@ -134,10 +142,10 @@ def gap_curves(results: Results, table: pd.DataFrame, horizon: int,
     """The gap of the best f so far of every run of `table` (rows of runtimes()) at evaluations
     1..horizon: runs × horizon, held at its last value after a run ended, +inf before its first
     counting evaluation."""
-    histories = results.histories()
+    curves = best_curves(results, tolerance)
     out = np.full((len(table), horizon), np.inf)
     for i, run in enumerate(table.itertuples(index=False)):
-        best = best_so_far(histories[run.run_id], tolerance)[:horizon]
+        best = curves[run.run_id][:horizon]
         if not len(best):
             continue
         span = run.f_initial - run.f_low
@@ -169,20 +177,31 @@ def ecdf(evaluations, budgets) -> np.ndarray:
     return (e[None, :] <= np.asarray(budgets, float)[:, None]).mean(axis=1)
 
 
-def runtime_ecdf(results: Results, table: pd.DataFrame, budgets, taus=ECDF_TAUS,
+def step_points(values, horizon: int) -> np.ndarray:
+    """Where a step function of runtimes can change: 1, the distinct finite values up to the
+    horizon, and the horizon; an ECDF or a data profile evaluated there is exact."""
+    v = np.asarray(values, float).ravel()
+    v = v[np.isfinite(v) & (v >= 1) & (v <= horizon)]
+    return np.unique(np.concatenate([[1.0, float(horizon)], v]))
+
+
+def runtime_ecdf(results: Results, table: pd.DataFrame, budgets=None, taus=ECDF_TAUS,
                  by: str = "optimiser", tolerance: float = FEASIBILITY_TOLERANCE) -> pd.DataFrame:
     """COCO's runtime ECDF: for each group of `by`, the fraction of (run, tau) pairs solved within
-    each budget, over the runs of `table` (rows of runtimes()) and the targets `taus`."""
-    histories = results.histories()
+    each budget, over the runs of `table` (rows of runtimes()) and the targets `taus`; budgets
+    default to the step points (1 to the longest run), where the ECDF is exact."""
+    curves = best_curves(results, tolerance)
     taus = np.asarray(taus, float)
-    out = {}
+    hits = {}
     for name, group in table.groupby(by, sort=True):
-        hits = []
-        for run in group.itertuples(index=False):
-            best = best_so_far(histories[run.run_id], tolerance)
-            hits.append(_evaluations_to_targets(best, run.f_low + taus * (run.f_initial -
-                                                                           run.f_low)))
-        out[name] = ecdf(np.concatenate(hits), budgets)
+        hits[name] = np.concatenate([
+            _evaluations_to_targets(curves[run.run_id],
+                                    run.f_low + taus * (run.f_initial - run.f_low))
+            for run in group.itertuples(index=False)])
+    if budgets is None:
+        horizon = int(max(table.n_evaluations.max(), 1)) if len(table) else 1
+        budgets = step_points(np.concatenate(list(hits.values()) or [[]]), horizon)
+    out = {name: ecdf(h, budgets) for name, h in hits.items()}
     return pd.DataFrame(out, index=pd.Index(np.asarray(budgets), name="evaluations"))
 
 
@@ -267,6 +286,11 @@ def cost_table(table: pd.DataFrame, tau: float, optimisers=None) -> pd.DataFrame
     return cost.fillna(np.inf)
 
 
+def profile_budgets(costs, horizon: int) -> np.ndarray:
+    """The step points of data profiles over these cost tables (1 to the horizon)."""
+    return step_points(np.concatenate([np.asarray(c, float).ravel() for c in costs]), horizon)
+
+
 def data_profile(cost: pd.DataFrame, budgets) -> pd.DataFrame:
     """Moré and Wild's data profile: per method, the fraction of cases solved within each
     number of evaluations."""
@@ -315,10 +339,10 @@ def best_at_budgets(results: Results, table: pd.DataFrame, budgets,
                     tolerance: float = FEASIBILITY_TOLERANCE) -> pd.DataFrame:
     """Per run of `table`: its best counting f after each budget (NaN: none yet; a run that
     stopped earlier keeps its last value), one column per budget."""
-    histories = results.histories()
+    curves = best_curves(results, tolerance)
     rows = {}
     for run in table.itertuples(index=False):
-        best = best_so_far(histories[run.run_id], tolerance)
+        best = curves[run.run_id]
         rows[run.run_id] = [best[min(b, len(best)) - 1] if len(best) else np.nan
                             for b in budgets]
     return pd.DataFrame.from_dict(rows, orient="index", columns=list(budgets))
@@ -331,10 +355,10 @@ def fixed_budget_table(results: Results, table: pd.DataFrame, budgets,
     best = best_at_budgets(results, table, budgets, tolerance)
     out = {}
     for optimiser, group in table.groupby("optimiser"):
+        values = best.loc[group.run_id].to_numpy(float)
         row = {}
-        for b in budgets:
-            q1, q2, q3 = quartiles(best.loc[group.run_id, b])
-            row[(b, "q1")], row[(b, "median")], row[(b, "q3")] = q1, q2, q3
+        for j, b in enumerate(budgets):
+            row[(b, "q1")], row[(b, "median")], row[(b, "q3")] = quartiles(values[:, j])
         out[optimiser] = row
     frame = pd.DataFrame.from_dict(out, orient="index")
     frame.columns = pd.MultiIndex.from_tuples(frame.columns, names=["evaluations", "statistic"])

@@ -78,10 +78,13 @@ def test_page_numbers_tables_and_figures(toy_file, tmp_path):
     # twice (seeds 1 and 2, at 4 evaluations): 2/3 from 4 evaluations on; r solves instance 2
     # at 2 evaluations: 1/3.
     profile = numbers["overview"]["data_profiles"]["0.1"]
-    at = {b: i for i, b in enumerate(profile["index"])}
-    assert profile["columns"]["d"][at[3]] == 0 and profile["columns"]["d"][at[4]] == \
-        pytest.approx(2 / 3)
-    assert profile["columns"]["r"][at[2]] == pytest.approx(1 / 3)
+
+    def at(name, budget):  # the profile is a step function given at its step points
+        index = np.asarray(profile["index"])
+        return profile["columns"][name][int(np.nonzero(index <= budget)[0][-1])]
+
+    assert at("d", 3) == 0 and at("d", 4) == pytest.approx(2 / 3)
+    assert at("r", 1) == 0 and at("r", 2) == pytest.approx(1 / 3)
     # The optimiser that refused the study solved none of its cases.
     assert max(profile["columns"]["x"]) == 0
     # Fronts: the hypervolume the file records.

@@ -169,6 +169,14 @@ def test_runtimes_on_a_file(tmp_path):
     frame = stats.runtime_ecdf(results, table.reset_index(), [3, 4], taus=(0.5, 0.1))
     np.testing.assert_allclose(frame.a, [0.5, 1.0])
     np.testing.assert_allclose(frame.b, [0.0, 0.0])
+    # By default the ECDF is given at its step points only: 1, where a run reaches a target (3
+    # and 4) and the longest run (4); read as a step function it equals the ECDF at every budget.
+    steps = stats.runtime_ecdf(results, table.reset_index(), taus=(0.5, 0.1))
+    np.testing.assert_array_equal(steps.index, [1, 3, 4])
+    every = stats.runtime_ecdf(results, table.reset_index(), np.arange(1, 5), taus=(0.5, 0.1))
+    for budget in range(1, 5):
+        at = steps.index[steps.index <= budget][-1]
+        np.testing.assert_array_equal(steps.loc[at], every.loc[budget])
 
 
 def test_sign_test_equals_the_exact_binomial_test():
