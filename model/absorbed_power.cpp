@@ -2,12 +2,14 @@
 
 namespace vsopt::model {
 
-WeightingFilter AbsorbedPowerFilter(double sample_rate_hz) {
+std::vector<AnalogStage> AbsorbedPowerStages() {
   // s / (s^2 + 24 s + 750) and (s + 44) / (s + 63): Chrono's H(s) split into real stages.
-  std::vector<AnalogStage> stages = {{{0.0, 1.0, 0.0}, {1.0, 24.0, 750.0}},
-                                     {{0.0, 1.0, 44.0}, {0.0, 1.0, 63.0}}};
-  return WeightingFilter("absorbed_power", std::move(stages), kAbsorbedPowerGain * kFeetPerMetre,
-                         sample_rate_hz);
+  return {{{0.0, 1.0, 0.0}, {1.0, 24.0, 750.0}}, {{0.0, 1.0, 44.0}, {0.0, 1.0, 63.0}}};
+}
+
+WeightingFilter AbsorbedPowerFilter(double sample_rate_hz) {
+  return WeightingFilter("absorbed_power", AbsorbedPowerStages(),
+                         kAbsorbedPowerGain * kFeetPerMetre, sample_rate_hz);
 }
 
 }  // namespace vsopt::model

@@ -4,7 +4,10 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <stdexcept>
+
+#include "model/absorbed_power.hpp"
 
 namespace vsopt::model {
 
@@ -113,51 +116,153 @@ WeightingFilter::WeightingFilter(std::string name, std::vector<AnalogStage> stag
                                 " Hz is below the 1 kHz the 100 Hz band limit needs");
   }
   if (!std::isfinite(gain)) throw std::invalid_argument("WeightingFilter: gain is not finite");
-  // Design search: log-spaced design frequencies from 0.1 Hz to 0.4 fs for both methods; the
-  // error is measured on 1/12-octave points of the 0.5-80 Hz band.
-  constexpr int kCandidates = 96;
-  constexpr int kPoints = 89;  // 0.5 .. 80 Hz, 12 per octave (7.3 octaves)
-  const double f_lo = 0.1, f_hi = 0.4 * sample_rate_hz;
-  double band_hz[kPoints];
-  for (int i = 0; i < kPoints; ++i) {
-    band_hz[i] = kBandLowHz * std::pow(kBandHighHz / kBandLowHz, i / (kPoints - 1.0));
-  }
   for (const AnalogStage& stage : stages_) {
-    double analog[kPoints];
-    for (int i = 0; i < kPoints; ++i) analog[i] = std::abs(stage.Response(band_hz[i]));
-    StageDesign best_design{"", 0.0, std::numeric_limits<double>::infinity()};
-    Biquad best{};
-    // method 0: bilinear; methods 1..: matched, with the upper matching frequency at the band
-    // edge, 1.5 times it, or Nyquist.
-    const double high_hz[] = {kBandHighHz, 1.5 * kBandHighHz, 0.5 * sample_rate_hz};
-    for (int method = 0; method < 4; ++method) {
-      for (int c = 0; c < kCandidates; ++c) {
-        const double fd = f_lo * std::pow(f_hi / f_lo, c / (kCandidates - 1.0));
-        Biquad q{};
-        if (method == 0) {
-          q = Bilinear(stage, fd, sample_rate_hz);
-        } else if (!Matched(stage, fd, high_hz[method - 1], sample_rate_hz, &q)) {
-          continue;
-        }
-        double error = 0.0;
-        for (int i = 0; i < kPoints && std::isfinite(error); ++i) {
-          const double ha = analog[i];
-          const double hd = std::abs(BiquadResponse(q, band_hz[i], sample_rate_hz));
-          error = ha > 0.0 ? std::max(error, std::abs(hd / ha - 1.0))
-                           : std::numeric_limits<double>::infinity();
-        }
-        if (error < best_design.band_error) {
-          best_design = {method == 0 ? "bilinear" : "matched", fd, error};
-          best = q;
-        }
-      }
-    }
-    if (!std::isfinite(best_design.band_error)) {
+    const std::optional<DesignChoice> known = TabulatedDesign(stage, sample_rate_hz);
+    const DesignChoice choice = known ? *known : SearchDesign(stage, sample_rate_hz);
+    if (choice.method < 0) {
       throw std::invalid_argument("WeightingFilter " + name_ + ": a stage has no digital form");
     }
-    designs_.push_back(best_design);
-    biquads_.push_back(best);
+    Biquad q{};
+    double fd = 0.0;
+    DesignCandidate(stage, sample_rate_hz, choice, &q, &fd);
+    designs_.push_back(
+        {choice.method == 0 ? "bilinear" : "matched", fd, BandError(stage, q, sample_rate_hz)});
+    biquads_.push_back(q);
   }
+}
+
+// The design search: log-spaced design frequencies from 0.1 Hz to 0.4 fs for both methods; the
+// error is measured on 1/12-octave points of the 0.5-80 Hz band.
+namespace {
+constexpr int kCandidates = 96;
+constexpr int kPoints = 89;  // 0.5 .. 80 Hz, 12 per octave (7.3 octaves)
+
+double BandPoint(int i) {
+  return WeightingFilter::kBandLowHz *
+         std::pow(WeightingFilter::kBandHighHz / WeightingFilter::kBandLowHz, i / (kPoints - 1.0));
+}
+}  // namespace
+
+bool WeightingFilter::DesignCandidate(const AnalogStage& stage, double sample_rate_hz,
+                                      DesignChoice choice, Biquad* q, double* design_hz) {
+  const double f_lo = 0.1, f_hi = 0.4 * sample_rate_hz;
+  // method 0: bilinear; methods 1..: matched, with the upper matching frequency at the band
+  // edge, 1.5 times it, or Nyquist.
+  const double high_hz[] = {kBandHighHz, 1.5 * kBandHighHz, 0.5 * sample_rate_hz};
+  const double fd = f_lo * std::pow(f_hi / f_lo, choice.candidate / (kCandidates - 1.0));
+  *design_hz = fd;
+  if (choice.method == 0) {
+    *q = Bilinear(stage, fd, sample_rate_hz);
+    return true;
+  }
+  return Matched(stage, fd, high_hz[choice.method - 1], sample_rate_hz, q);
+}
+
+double WeightingFilter::BandError(const AnalogStage& stage, const Biquad& q,
+                                  double sample_rate_hz) {
+  double error = 0.0;
+  for (int i = 0; i < kPoints && std::isfinite(error); ++i) {
+    const double ha = std::abs(stage.Response(BandPoint(i)));
+    const double hd = std::abs(BiquadResponse(q, BandPoint(i), sample_rate_hz));
+    error = ha > 0.0 ? std::max(error, std::abs(hd / ha - 1.0))
+                     : std::numeric_limits<double>::infinity();
+  }
+  return error;
+}
+
+WeightingFilter::DesignChoice WeightingFilter::SearchDesign(const AnalogStage& stage,
+                                                            double sample_rate_hz) {
+  double band_hz[kPoints], analog[kPoints];
+  for (int i = 0; i < kPoints; ++i) {
+    band_hz[i] = BandPoint(i);
+    analog[i] = std::abs(stage.Response(band_hz[i]));
+  }
+  DesignChoice best{-1, -1};
+  double best_error = std::numeric_limits<double>::infinity();
+  for (int method = 0; method < 4; ++method) {
+    for (int c = 0; c < kCandidates; ++c) {
+      Biquad q{};
+      double fd = 0.0;
+      if (!DesignCandidate(stage, sample_rate_hz, {method, c}, &q, &fd)) continue;
+      double error = 0.0;
+      for (int i = 0; i < kPoints && std::isfinite(error); ++i) {
+        const double ha = analog[i];
+        const double hd = std::abs(BiquadResponse(q, band_hz[i], sample_rate_hz));
+        error = ha > 0.0 ? std::max(error, std::abs(hd / ha - 1.0))
+                         : std::numeric_limits<double>::infinity();
+      }
+      if (error < best_error) {
+        best_error = error;
+        best = {method, c};
+      }
+    }
+  }
+  return best;
+}
+
+std::optional<WeightingFilter::DesignChoice> WeightingFilter::TabulatedDesign(
+    const AnalogStage& stage, double sample_rate_hz) {
+  for (const TabulatedChoice& t : TabulatedChoices()) {
+    if (t.sample_rate_hz != sample_rate_hz) continue;
+    const std::vector<AnalogStage> stages = StandardStages(t.cascade);
+    const AnalogStage& s = stages.at(static_cast<std::size_t>(t.stage));
+    if (std::equal(s.b, s.b + 3, stage.b) && std::equal(s.a, s.a + 3, stage.a)) return t.choice;
+  }
+  return std::nullopt;
+}
+
+std::span<const WeightingFilter::TabulatedChoice> WeightingFilter::TabulatedChoices() {
+  // SearchDesign's results (weighting_test.cpp checks every entry against it); a stage is looked
+  // up by its exact analog coefficients, so another cascade never picks these up.
+  static const TabulatedChoice kTable[] = {{StandardCascade::kWk, 0, 1000.0, {1, 11}},
+                                           {StandardCascade::kWk, 1, 1000.0, {1, 73}},
+                                           {StandardCascade::kWk, 2, 1000.0, {1, 69}},
+                                           {StandardCascade::kWk, 3, 1000.0, {1, 40}},
+                                           {StandardCascade::kWd, 0, 1000.0, {1, 11}},
+                                           {StandardCascade::kWd, 1, 1000.0, {1, 73}},
+                                           {StandardCascade::kWd, 2, 1000.0, {1, 67}},
+                                           {StandardCascade::kWe, 0, 1000.0, {1, 11}},
+                                           {StandardCascade::kWe, 1, 1000.0, {1, 73}},
+                                           {StandardCascade::kWe, 2, 1000.0, {1, 67}},
+                                           {StandardCascade::kWb, 0, 1000.0, {1, 11}},
+                                           {StandardCascade::kWb, 1, 1000.0, {1, 73}},
+                                           {StandardCascade::kWb, 2, 1000.0, {1, 69}},
+                                           {StandardCascade::kWb, 3, 1000.0, {1, 40}},
+                                           {StandardCascade::kAbsorbedPower, 0, 1000.0, {1, 66}},
+                                           {StandardCascade::kAbsorbedPower, 1, 1000.0, {1, 0}},
+                                           {StandardCascade::kWk, 0, 2000.0, {1, 0}},
+                                           {StandardCascade::kWk, 1, 2000.0, {1, 67}},
+                                           {StandardCascade::kWk, 2, 2000.0, {1, 63}},
+                                           {StandardCascade::kWk, 3, 2000.0, {1, 37}},
+                                           {StandardCascade::kWd, 0, 2000.0, {1, 0}},
+                                           {StandardCascade::kWd, 1, 2000.0, {1, 67}},
+                                           {StandardCascade::kWd, 2, 2000.0, {1, 62}},
+                                           {StandardCascade::kWe, 0, 2000.0, {1, 0}},
+                                           {StandardCascade::kWe, 1, 2000.0, {1, 67}},
+                                           {StandardCascade::kWe, 2, 2000.0, {1, 61}},
+                                           {StandardCascade::kWb, 0, 2000.0, {1, 0}},
+                                           {StandardCascade::kWb, 1, 2000.0, {1, 67}},
+                                           {StandardCascade::kWb, 2, 2000.0, {1, 64}},
+                                           {StandardCascade::kWb, 3, 2000.0, {1, 37}},
+                                           {StandardCascade::kAbsorbedPower, 0, 2000.0, {1, 61}},
+                                           {StandardCascade::kAbsorbedPower, 1, 2000.0, {1, 0}}};
+  return kTable;
+}
+
+std::vector<AnalogStage> WeightingFilter::StandardStages(StandardCascade cascade) {
+  switch (cascade) {
+    case StandardCascade::kWk:
+      return StagesOf(ParametersOf(Weighting::kWk));
+    case StandardCascade::kWd:
+      return StagesOf(ParametersOf(Weighting::kWd));
+    case StandardCascade::kWe:
+      return StagesOf(ParametersOf(Weighting::kWe));
+    case StandardCascade::kWb:
+      return StagesOf(ParametersOf(Weighting::kWb));
+    case StandardCascade::kAbsorbedPower:
+      return AbsorbedPowerStages();
+  }
+  throw std::invalid_argument("WeightingFilter: unknown cascade");
 }
 
 WeightingFilter::Biquad WeightingFilter::Bilinear(const AnalogStage& st, double prewarp_hz,

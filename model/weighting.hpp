@@ -20,6 +20,7 @@
 // criteria window can exclude such a lead-in (ComputeCriteria filters the whole history and only
 // measures the window's samples).
 #include <complex>
+#include <optional>
 #include <span>
 #include <string>
 #include <string_view>
@@ -97,12 +98,40 @@ class WeightingFilter {
   };
   const std::vector<Biquad>& biquads() const { return biquads_; }
 
+  // Which design a stage gets: method 0 bilinear, 1..3 matched with the upper matching frequency
+  // at 80 Hz, 120 Hz or Nyquist; candidate c of the 96 log-spaced design frequencies from 0.1 Hz
+  // to 0.4 fs. method < 0: none has a digital form.
+  struct DesignChoice {
+    int method;
+    int candidate;
+  };
+  // The search over every candidate (what the constructor does for a stage it has no table entry
+  // for): the smallest largest band error.
+  static DesignChoice SearchDesign(const AnalogStage& stage, double sample_rate_hz);
+  // The search's result for the stages of the standard weightings and absorbed power at 1 and
+  // 2 kHz, tabulated so that building them costs no search (tests check it against the search).
+  enum class StandardCascade { kWk, kWd, kWe, kWb, kAbsorbedPower };
+  struct TabulatedChoice {
+    StandardCascade cascade;
+    int stage;
+    double sample_rate_hz;
+    DesignChoice choice;
+  };
+  static std::span<const TabulatedChoice> TabulatedChoices();
+  static std::vector<AnalogStage> StandardStages(StandardCascade cascade);
+
  private:
   static Biquad Bilinear(const AnalogStage& stage, double prewarp_hz, double sample_rate_hz);
   // false when the magnitude match has no real solution at this frequency.
   static bool Matched(const AnalogStage& stage, double match_hz, double high_hz,
                       double sample_rate_hz, Biquad* out);
   static std::complex<double> BiquadResponse(const Biquad& q, double f_hz, double sample_rate_hz);
+  static std::optional<DesignChoice> TabulatedDesign(const AnalogStage& stage,
+                                                     double sample_rate_hz);
+  // The candidate's biquad (false when the matched form has no real solution there).
+  static bool DesignCandidate(const AnalogStage& stage, double sample_rate_hz, DesignChoice choice,
+                              Biquad* q, double* design_hz);
+  static double BandError(const AnalogStage& stage, const Biquad& q, double sample_rate_hz);
   static void FilterCascade(const Biquad* biquads, std::size_t n_stages, double gain,
                             const double* x, double* y, std::size_t n);
 

@@ -179,6 +179,31 @@ TEST(WeightingTest, ZeroStateAndInPlaceFiltering) {
   for (std::size_t i = 0; i < x.size(); ++i) ASSERT_DOUBLE_EQ(z[i], y[i]);
 }
 
+// The designs tabulated for 1 and 2 kHz (so that building a filter costs no search) are the
+// search's own: every entry, every standard stage at both rates.
+TEST(WeightingTest, TabulatedDesignsAreTheSearchsResults) {
+  std::size_t checked = 0;
+  for (const WeightingFilter::TabulatedChoice& t : WeightingFilter::TabulatedChoices()) {
+    const std::vector<AnalogStage> stages = WeightingFilter::StandardStages(t.cascade);
+    const WeightingFilter::DesignChoice searched = WeightingFilter::SearchDesign(
+        stages.at(static_cast<std::size_t>(t.stage)), t.sample_rate_hz);
+    EXPECT_EQ(searched.method, t.choice.method) << static_cast<int>(t.cascade) << " " << t.stage;
+    EXPECT_EQ(searched.candidate, t.choice.candidate)
+        << static_cast<int>(t.cascade) << " " << t.stage;
+    ++checked;
+  }
+  // Wk 4, Wd 3, We 3, Wb 4, absorbed power 2 stages, at two rates.
+  EXPECT_EQ(checked, 2u * (4 + 3 + 3 + 4 + 2));
+  // Off the table the constructor searches: the same filter design at a rate near 1 kHz.
+  const WeightingFilter off = WeightingFilter::Wk(1000.5);
+  const WeightingFilter on = WeightingFilter::Wk(1000.0);
+  ASSERT_EQ(off.stage_designs().size(), on.stage_designs().size());
+  for (std::size_t i = 0; i < on.stage_designs().size(); ++i) {
+    EXPECT_EQ(on.stage_designs()[i].method, off.stage_designs()[i].method);
+    EXPECT_NEAR(on.stage_designs()[i].band_error, off.stage_designs()[i].band_error, 1e-4);
+  }
+}
+
 TEST(WeightingTest, RejectsSampleRatesBelow1kHz) {
   EXPECT_THROW(WeightingFilter::Wk(500.0), std::invalid_argument);
   EXPECT_THROW(WeightingFilter::Wb(0.0), std::invalid_argument);
