@@ -32,7 +32,8 @@ vsopt_require(Ceres_FOUND libceres-dev "Ceres Solver")
 find_package(HDF5 QUIET COMPONENTS C)
 vsopt_require(HDF5_FOUND libhdf5-dev "HDF5")
 find_package(Threads REQUIRED)
-# Highway: the SIMD time loops, compiled per target and chosen at run time (model/time_loops.cpp).
+# Highway (headers): the SIMD loops, compiled per target and chosen at run time
+# (model/simd_dispatch.hpp).
 find_package(hwy QUIET)
 vsopt_require(hwy_FOUND libhwy-dev "Highway")
 

@@ -9,5 +9,6 @@ set(VSOPT_MODEL_OPTIONS -ffp-contract=off CACHE INTERNAL "Compile options of the
 
 add_library(vsopt_model STATIC ${sources})
 target_include_directories(vsopt_model PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(vsopt_model PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus hwy::hwy)
+# Highway's headers only: the target is chosen by simd_dispatch.cpp, not by libhwy.so.
+target_link_libraries(vsopt_model PUBLIC Eigen3::Eigen tomlplusplus::tomlplusplus)
 target_compile_options(vsopt_model PRIVATE ${VSOPT_WARNINGS} ${VSOPT_MODEL_OPTIONS})

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "model/dynamics.hpp"
+#include "model/envelope_kernel.hpp"
 #include "model/time_loops.hpp"
 
 namespace vsopt::model {
@@ -60,26 +61,15 @@ RoadProfile DiscEnvelope(const RoadProfile& road, double radius_m) {
     double& top = block_max[static_cast<std::size_t>(p / kBlock)];
     top = std::max(top, padded[static_cast<std::size_t>(p)]);
   }
-  for (long b0 = 0; b0 < m; b0 += kBlock) {
-    const long b1 = std::min(m, b0 + kBlock);
-    double lowest = std::numeric_limits<double>::infinity();
-    for (long i = b0; i < b1; ++i) {
-      lowest = std::min(lowest, padded[static_cast<std::size_t>(i + w)]);
-    }
-    for (long j = -w; j <= w; ++j) {
-      const double l = lift[static_cast<std::size_t>(j + w)];
-      // The row covers padded[b0 + w + j .. b1 - 1 + w + j], fewer than kBlock samples.
-      const auto first = static_cast<std::size_t>((b0 + w + j) / kBlock);
-      const auto last = static_cast<std::size_t>((b1 - 1 + w + j) / kBlock);
-      const double highest = std::max(block_max[first], block_max[last]);
-      if (j != 0 && highest + l < lowest) continue;
-      const double* row = padded.data() + (w + j);
-      for (long i = b0; i < b1; ++i) {
-        const double candidate = row[i] + l;
-        e[i] = candidate > e[i] ? candidate : e[i];
-      }
-    }
-  }
+  internal::EnvelopeRows rows;
+  rows.padded = padded.data();
+  rows.lift = lift.data();
+  rows.block_max = block_max.data();
+  rows.envelope = e;
+  rows.points = m;
+  rows.half_width = w;
+  rows.block = kBlock;
+  internal::EnvelopeMaxima(rows);  // SIMD, per target (envelope_kernel.cpp)
   for (long j = 0; j + 1 < n; ++j) {
     const double slope = (h[j + 1] - h[j]) / dx;
     if (slope == 0.0) continue;

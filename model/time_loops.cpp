@@ -104,19 +104,16 @@ void RunScalarLoop(internal::ScalarLoop& loop) {
   if (accumulator) loop.measures = accumulator->Measures(0);
 }
 
-const char* TargetName() { return hwy::TargetName(HWY_TARGET); }
-
 }  // namespace vsopt::model::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
 #if HWY_ONCE
+#include "model/simd_dispatch.hpp"
+
 namespace vsopt::model {
-HWY_EXPORT(RunScalarLoop);
-HWY_EXPORT(TargetName);
 
 namespace internal {
-void RunScalarLoop(ScalarLoop& loop) { HWY_DYNAMIC_DISPATCH(RunScalarLoop)(loop); }
-std::string SimdTargetName() { return HWY_DYNAMIC_DISPATCH(TargetName)(); }
+void RunScalarLoop(ScalarLoop& loop) { VSOPT_SIMD_DISPATCH(RunScalarLoop)(loop); }
 }  // namespace internal
 }  // namespace vsopt::model
 #endif  // HWY_ONCE

@@ -51,7 +51,4 @@ struct ScalarLoop {
 };
 void RunScalarLoop(ScalarLoop& loop);
 
-// The Highway target the loops run on here ("AVX3", "AVX2", "SSE4", "EMU128", ...).
-std::string SimdTargetName();
-
 }  // namespace vsopt::model::internal
