@@ -84,14 +84,14 @@ class CriteriaAccumulator {
   // Sample j of the run (j = 0, 1, ... in order).
   HWY_INLINE void Add(std::size_t j, const LaneSample<D>& s) {
     const D d;
-    const V driver = hn::Load(d, s.driver);
+    const V driver = hn::LoadU(d, s.driver);
     const CriteriaPlan& p = plan_;
     // The filters see every sample from t = 0 (the zero state assumes a zero input before).
     V wk = hn::Zero(d), wb = hn::Zero(d), ap = hn::Zero(d), we = hn::Zero(d);
     if (p.wk().on) wk = Filter(p.wk(), filter_offset_[0], driver);
     if (p.wb().on) wb = Filter(p.wb(), filter_offset_[1], driver);
     if (p.absorbed_power().on) ap = Filter(p.absorbed_power(), filter_offset_[2], driver);
-    const V pitch = hn::Load(d, s.pitch);
+    const V pitch = hn::LoadU(d, s.pitch);
     if (p.we().on) we = Filter(p.we(), filter_offset_[3], pitch);
     if (j < p.first() || j > last_) return;
     const std::size_t r = j - p.first();  // index in the window
@@ -103,7 +103,7 @@ class CriteriaAccumulator {
       Trapezoid(kDriverSq, slot4, first, last, square(driver));
       MaxAbs(0, slot2, driver);
     }
-    if (p.body()) Trapezoid(kBodySq, slot4, first, last, square(hn::Load(d, s.body)));
+    if (p.body()) Trapezoid(kBodySq, slot4, first, last, square(hn::LoadU(d, s.body)));
     if (p.pitch()) Trapezoid(kPitchSq, slot4, first, last, square(pitch));
     if (p.wk().on) {
       Trapezoid(kWkSq, slot4, first, last, square(wk));
@@ -123,20 +123,20 @@ class CriteriaAccumulator {
     for (int k = 0; k < n_axles_; ++k) {
       double* axle = Slot(axle_offset_ + 3 * static_cast<std::size_t>(k));
       if (p.tyre_forces()) {
-        const V f = hn::Load(d, s.tyre_force[k]);
+        const V f = hn::LoadU(d, s.tyre_force[k]);
         MaxElement(axle, first, f);
         lifted_mask = hn::Or(lifted_mask, hn::Not(hn::Lt(zero, f)));  // !(f > 0)
       }
-      if (p.tyre_deflection()) MaxElement(axle + kLanes, first, hn::Load(d, s.tyre_deflection[k]));
+      if (p.tyre_deflection()) MaxElement(axle + kLanes, first, hn::LoadU(d, s.tyre_deflection[k]));
       if (p.compression()) {
-        const V c = hn::Load(d, s.compression[k]);
+        const V c = hn::LoadU(d, s.compression[k]);
         MaxElement(axle + 2 * kLanes, first, c);
         const V travel =
-            hn::Abs(hn::Sub(c, hn::Load(d, Slot(static_offset_ + static_cast<std::size_t>(k)))));
+            hn::Abs(hn::Sub(c, hn::LoadU(d, Slot(static_offset_ + static_cast<std::size_t>(k)))));
         StdMax(Slot(travel_offset_), travel);
       }
       if (p.bump_stops()) {
-        on_stop_mask = hn::Or(on_stop_mask, hn::Lt(zero, hn::Load(d, s.bump_stop_force[k])));
+        on_stop_mask = hn::Or(on_stop_mask, hn::Lt(zero, hn::LoadU(d, s.bump_stop_force[k])));
       }
     }
     const V one = hn::Set(d, 1.0);
@@ -198,12 +198,12 @@ class CriteriaAccumulator {
     V v = x;
     double* state = Slot(offset);
     for (const WeightingFilter::Biquad& q : c.biquads) {
-      V s1 = hn::Load(d, state), s2 = hn::Load(d, state + kLanes);
+      V s1 = hn::LoadU(d, state), s2 = hn::LoadU(d, state + kLanes);
       const V out = hn::Add(hn::Mul(hn::Set(d, q.b0), v), s1);
       s1 = hn::Add(hn::Sub(hn::Mul(hn::Set(d, q.b1), v), hn::Mul(hn::Set(d, q.a1), out)), s2);
       s2 = hn::Sub(hn::Mul(hn::Set(d, q.b2), v), hn::Mul(hn::Set(d, q.a2), out));
-      hn::Store(s1, d, state);
-      hn::Store(s2, d, state + kLanes);
+      hn::StoreU(s1, d, state);
+      hn::StoreU(s2, d, state + kLanes);
       state += 2 * kLanes;
       v = out;
     }
@@ -212,21 +212,21 @@ class CriteriaAccumulator {
 
   HWY_INLINE void Accumulate(double* slot, V f) {
     const D d;
-    hn::Store(hn::Add(hn::Load(d, slot), f), d, slot);
+    hn::StoreU(hn::Add(hn::LoadU(d, slot), f), d, slot);
   }
   // TrapezoidSums' order: sum[slot4] += f; f of the window's first and last sample kept.
   HWY_INLINE void Trapezoid(int which, std::size_t slot4, bool first, bool last, V f) {
     const D d;
     double* t = Slot(trapezoid_offset_[which]);
     Accumulate(t + slot4 * kLanes, f);
-    if (first) hn::Store(f, d, t + 4 * kLanes);
-    if (last) hn::Store(f, d, t + 5 * kLanes);
+    if (first) hn::StoreU(f, d, t + 4 * kLanes);
+    if (last) hn::StoreU(f, d, t + 5 * kLanes);
   }
   // std::max(m, x) = (m < x) ? x : m, which keeps m when x is NaN.
   HWY_INLINE void StdMax(double* slot, V x) {
     const D d;
-    const V m = hn::Load(d, slot);
-    hn::Store(hn::IfThenElse(hn::Lt(m, x), x, m), d, slot);
+    const V m = hn::LoadU(d, slot);
+    hn::StoreU(hn::IfThenElse(hn::Lt(m, x), x, m), d, slot);
   }
   // MaxAbs' two interleaved maxima of |x| (from 0).
   HWY_INLINE void MaxAbs(std::size_t which, std::size_t slot2, V x) {
@@ -236,7 +236,7 @@ class CriteriaAccumulator {
   HWY_INLINE void MaxElement(double* slot, bool first, V x) {
     const D d;
     if (first) {
-      hn::Store(x, d, slot);
+      hn::StoreU(x, d, slot);
     } else {
       StdMax(slot, x);
     }
@@ -248,17 +248,17 @@ class CriteriaAccumulator {
     double* sum_slot = Slot(mtvv_offset_);
     double* best_slot = Slot(mtvv_offset_ + 1);
     double* old = ring_.data() + (r % m) * kLanes;
-    V sum = hn::Load(d, sum_slot);
+    V sum = hn::LoadU(d, sum_slot);
     if (r < m) {
       sum = hn::Add(sum, hn::Mul(x, x));
-      if (r + 1 == m) hn::Store(sum, d, best_slot);
+      if (r + 1 == m) hn::StoreU(sum, d, best_slot);
     } else {
-      const V x_old = hn::Load(d, old);
+      const V x_old = hn::LoadU(d, old);
       sum = hn::Add(sum, hn::Sub(hn::Mul(x, x), hn::Mul(x_old, x_old)));
       StdMax(best_slot, sum);
     }
-    hn::Store(sum, d, sum_slot);
-    hn::Store(x, d, old);
+    hn::StoreU(sum, d, sum_slot);
+    hn::StoreU(x, d, old);
   }
 
   const CriteriaPlan& plan_;

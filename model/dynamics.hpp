@@ -28,6 +28,7 @@
 // with x_k0 in the pitch term (error about tan(beta) (x - x0) theta, 1e-6 m).
 #include <array>
 #include <cstddef>
+#include <span>
 #include <vector>
 
 #include "model/equilibrium.hpp"
@@ -89,11 +90,14 @@ class SegmentCursor {
     return s->y + s->slope * (v - s->x);
   }
 
- private:
   struct Segment {
     double lo, hi;  // where it serves: [x_i, x_{i+1}); NaN at the two open ends
     double x, y, slope;
   };
+  // The segments in order (the lockstep simulator selects them by comparison instead).
+  std::span<const Segment> segments() const { return segments_; }
+
+ private:
   std::vector<Segment> segments_;
   const Segment* current_ = nullptr;  // the segment of the last call, in segments_
 };
@@ -115,15 +119,7 @@ class Dynamics {
   void Step(double t, double dt, DynamicState& state, std::array<double, kMaxDofs>* a0,
             std::array<AxleState, kMaxAxles>* axle_states);
 
- private:
-  // The right-hand side for N axles; kRecord fills `axle_states`.
-  template <int N, bool kRecord>
-  void Evaluate(double t, const DynamicState& state, std::array<double, kMaxDofs>& a,
-                std::array<AxleState, kMaxAxles>* axle_states);
-  template <int N>
-  void StepN(double t, double dt, DynamicState& state, std::array<double, kMaxDofs>* a0,
-             std::array<AxleState, kMaxAxles>* axle_states);
-
+  // The constants the right-hand side uses, as the lockstep simulator copies them into its lanes.
   struct AxleData {
     SegmentCursor spring, damper, bump_stop, tyre;
     bool has_bump_stop = false;
@@ -138,6 +134,21 @@ class Dynamics {
     double x_pivot_in_samples = 0.0, arm_length_in_samples = 0.0;  // divided by the road spacing
     double x_pivot = 0.0;  // m, x0 + l cos(beta0): the wheel centre is at x_pivot - l cos(beta)
   };
+  const AxleData& axle_data(int k) const { return axle_[static_cast<std::size_t>(k)]; }
+  double gravity() const { return g_; }
+  double inverse_body_mass() const { return inverse_body_mass_; }
+  double inverse_inertia() const { return inverse_inertia_; }
+  double front_x0() const { return front_x0_; }
+
+ private:
+  // The right-hand side for N axles; kRecord fills `axle_states`.
+  template <int N, bool kRecord>
+  void Evaluate(double t, const DynamicState& state, std::array<double, kMaxDofs>& a,
+                std::array<AxleState, kMaxAxles>* axle_states);
+  template <int N>
+  void StepN(double t, double dt, DynamicState& state, std::array<double, kMaxDofs>* a0,
+             std::array<AxleState, kMaxAxles>* axle_states);
+
   int n_ = 0;
   double speed_ = 0.0, g_ = 0.0, inverse_body_mass_ = 0.0, inverse_inertia_ = 0.0;
   double front_x0_ = 0.0;

@@ -234,6 +234,15 @@ std::optional<std::string> Divergence(double t_next_s, int dofs, const DynamicSt
 
 }  // namespace internal
 
+double SimulatedDuration(const PreparedRoad& road, double speed_mps,
+                         const SimulationOptions& options) {
+  internal::CheckOptions(options);
+  if (!(speed_mps > 0.0) || !std::isfinite(speed_mps)) {
+    throw std::invalid_argument("Simulate: speed must be positive and finite");
+  }
+  return static_cast<double>(internal::RunLengthOf(road, speed_mps, options).steps) * options.dt_s;
+}
+
 Response Simulate(const Vehicle& vehicle, const PreparedRoad& road, double speed_mps,
                   const SimulationOptions& options) {
   Response r;

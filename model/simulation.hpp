@@ -4,6 +4,7 @@
 // call owns its workspace, and nothing is allocated inside the time loop.
 #include <optional>
 #include <stdexcept>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -77,8 +78,18 @@ Criteria SimulateCriteria(const Vehicle& vehicle, const PreparedRoad& road, doub
 
 class SimulationDiverged : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  // `time_s`: the end of the step after which the state had run away.
+  SimulationDiverged(const std::string& what, double time_s)
+      : std::runtime_error(what), time_s_(time_s) {}
+  double time_s() const { return time_s_; }
+
+ private:
+  double time_s_;
 };
+
+// The simulated time of a run over `road` at speed_mps with `options` (its steps times dt), s.
+double SimulatedDuration(const PreparedRoad& road, double speed_mps,
+                         const SimulationOptions& options);
 
 inline double KmhToMps(double speed_kmh) { return speed_kmh / 3.6; }
 

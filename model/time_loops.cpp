@@ -98,7 +98,9 @@ void RunScalarLoop(internal::ScalarLoop& loop) {
       ok &= std::abs(state.v[k]) <= std::numeric_limits<double>::max();
     }
     if (ok) continue;
-    if (auto why = internal::Divergence(t + dt, dofs, state)) throw SimulationDiverged(*why);
+    if (auto why = internal::Divergence(t + dt, dofs, state)) {
+      throw SimulationDiverged(*why, t + dt);
+    }
   }
   if (j != loop.length.samples) throw std::logic_error("Simulate: sample count mismatch");
   if (accumulator) loop.measures = accumulator->Measures(0);

@@ -1,0 +1,514 @@
+// The lockstep time loop (lockstep.hpp), compiled once per SIMD target by Highway's foreach_target
+// with -ffp-contract=off (model/CMakeLists.txt). The right-hand side is Dynamics::Evaluate's, term
+// by term in its order, on vectors of designs; the piecewise-linear look-ups select their segment
+// by comparisons instead of SegmentCursor's search, which finds the same segment.
+#ifndef HWY_DISABLED_TARGETS
+#define HWY_DISABLED_TARGETS (HWY_SSSE3 | HWY_AVX3_DL)
+#endif
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "model/lockstep.cpp"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include <algorithm>
+#include <limits>
+#include <memory>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "model/criteria_accumulator-inl.h"
+#include "model/dynamics.hpp"
+#include "model/lockstep.hpp"
+#include "model/lockstep_lanes.hpp"
+#include "model/time_loops.hpp"
+
+HWY_BEFORE_NAMESPACE();
+namespace vsopt::model::HWY_NAMESPACE {
+namespace {
+
+using internal::LaneSet;
+
+// Constant loads of lane-group values: c + offset is the group's first lane.
+template <class D>
+HWY_INLINE hn::Vec<D> At(D d, const std::vector<double>& c, std::size_t offset) {
+  return hn::LoadU(d, c.data() + offset);
+}
+
+// A characteristic's value: the last segment whose lower bound v reaches (segment 0 below all),
+// y + slope (v - x), as SegmentCursor computes it.
+template <class D>
+HWY_INLINE hn::Vec<D> Lookup(D d, const internal::LaneTable& t, std::size_t offset, hn::Vec<D> v) {
+  const std::size_t lanes = t.lanes;
+  auto x = hn::LoadU(d, t.x.data() + offset);
+  auto y = hn::LoadU(d, t.y.data() + offset);
+  auto k = hn::LoadU(d, t.slope.data() + offset);
+  for (int j = 1; j < t.segments; ++j) {
+    const std::size_t at = static_cast<std::size_t>(j) * lanes + offset;
+    const auto m = hn::Ge(v, hn::LoadU(d, t.x.data() + at));
+    x = hn::IfThenElse(m, hn::LoadU(d, t.x.data() + at), x);
+    y = hn::IfThenElse(m, hn::LoadU(d, t.y.data() + at), y);
+    k = hn::IfThenElse(m, hn::LoadU(d, t.slope.data() + at), k);
+  }
+  return hn::Add(y, hn::Mul(k, hn::Sub(v, x)));
+}
+
+// The right-hand side for NA axles: Dynamics::Evaluate, vectorised across the group's designs.
+template <int NA, class D>
+HWY_INLINE void Evaluate(D d, const LaneSet& c, std::size_t offset, double t, const hn::Vec<D>* q,
+                         const hn::Vec<D>* v, hn::Vec<D>* a, LaneSample<D>* record) {
+  using V = hn::Vec<D>;
+  const V zero = hn::Zero(d);
+  const V z = q[0], theta = q[1];
+  const V z_dot = v[0], theta_dot = v[1];
+  const V travelled = hn::Sub(hn::Set(d, c.speed * t), At(d, c.front_x0, offset));
+  V body_force = zero, body_moment = zero;
+  V wheel_acceleration[NA];
+  for (int k = 0; k < NA; ++k) {
+    const internal::AxleLanes& e = c.axles[static_cast<std::size_t>(k)];
+    const V w = q[2 + k], w_dot = v[2 + k];
+    const V relative = hn::Sub(w, z), relative_rate = hn::Sub(w_dot, z_dot);
+    V x, s, s_dot, tan_beta = zero, x_in_samples;
+    if (e.has_arm) {
+      const V sin_raw = hn::Sub(At(d, e.sin_beta0, offset),
+                                hn::Mul(hn::Sub(relative, hn::Mul(At(d, e.x0, offset), theta)),
+                                        At(d, e.inverse_arm_length, offset)));
+      // std::clamp(v, -0.999, 0.999): v < lo ? lo : (hi < v ? hi : v).
+      const V lo = hn::Set(d, -0.999), hi = hn::Set(d, 0.999);
+      const V sin_beta =
+          hn::IfThenElse(hn::Lt(sin_raw, lo), lo, hn::IfThenElse(hn::Lt(hi, sin_raw), hi, sin_raw));
+      const V cos_beta = hn::Sqrt(hn::Sub(hn::Set(d, 1.0), hn::Mul(sin_beta, sin_beta)));
+      const V x_pivot = At(d, e.x_pivot, offset), arm = At(d, e.arm_length, offset);
+      x = hn::Sub(x_pivot, hn::Mul(arm, cos_beta));
+      x_in_samples = hn::Sub(At(d, e.x_pivot_in_samples, offset),
+                             hn::Mul(At(d, e.arm_length_in_samples, offset), cos_beta));
+      s = hn::Add(hn::Sub(hn::Add(At(d, e.s0, offset), relative), hn::Mul(x_pivot, theta)),
+                  hn::Mul(hn::Mul(arm, theta), cos_beta));
+      const V rate = hn::Add(hn::Sub(relative_rate, hn::Mul(x_pivot, theta_dot)),
+                             hn::Mul(hn::Mul(arm, theta_dot), cos_beta));
+      s_dot = hn::Div(hn::Mul(rate, cos_beta), hn::Sub(cos_beta, hn::Mul(sin_beta, theta)));
+      tan_beta = hn::Div(sin_beta, cos_beta);
+    } else {
+      x = At(d, e.x0, offset);
+      x_in_samples = hn::Mul(x, hn::Set(d, e.road_inverse_spacing));
+      s = hn::Sub(hn::Add(At(d, e.s0, offset), relative), hn::Mul(x, theta));
+      s_dot = hn::Sub(relative_rate, hn::Mul(x, theta_dot));
+    }
+    const V x_dot = hn::Mul(hn::Neg(tan_beta), s_dot);
+    // The road height and slope as Dynamics reads them; the index clamped into the road so that
+    // the gathers stay inside it for every lane (the ends are selected after).
+    V road, slope;
+    {
+      const V u = hn::Add(
+          hn::Mul(hn::Sub(travelled, hn::Set(d, e.road_start)), hn::Set(d, e.road_inverse_spacing)),
+          x_in_samples);
+      const V last = hn::Set(d, e.road_last);
+      const V inner_max = hn::Set(d, e.road_last - 1.0);
+      V inner = hn::IfThenElse(hn::Lt(zero, u), u, zero);
+      inner = hn::IfThenElse(hn::Lt(inner, inner_max), inner, inner_max);
+      const hn::RebindToSigned<D> di;
+      const auto i = hn::ConvertTo(di, inner);
+      const V h0 = hn::GatherIndex(d, e.road_heights, i);
+      const V h1 = hn::GatherIndex(d, e.road_heights + 1, i);
+      const V dh = hn::Sub(h1, h0);
+      const V slope_in = hn::Mul(dh, hn::Set(d, e.road_inverse_spacing));
+      const V road_in = hn::Add(h0, hn::Mul(hn::Sub(u, hn::ConvertTo(d, i)), dh));
+      const auto before = hn::Le(u, zero), after = hn::Ge(u, last);
+      road = hn::IfThenElse(
+          before, hn::Set(d, e.road_heights[0]),
+          hn::IfThenElse(after, hn::Set(d, e.road_heights[e.road_samples - 1]), road_in));
+      slope = hn::IfThenElseZero(hn::Not(hn::Or(before, after)), slope_in);
+    }
+    const V deflection = hn::Add(hn::Sub(At(d, e.d0, offset), w), road);
+    V force = Lookup(d, e.tyre, offset, deflection);
+    if (e.any_tyre_damping) {
+      const V damping = At(d, e.tyre_damping, offset);
+      const V deflection_dot = hn::Sub(hn::Mul(slope, hn::Add(hn::Set(d, c.speed), x_dot)), w_dot);
+      force = hn::IfThenElse(hn::Ne(damping, zero),
+                             hn::Add(force, hn::Mul(damping, deflection_dot)), force);
+    }
+    // deflection > 0 ? std::max(0.0, force) : 0.0.
+    const V tyre_force = hn::IfThenElseZero(hn::Lt(zero, deflection),
+                                            hn::IfThenElseZero(hn::Lt(zero, force), force));
+    const V spring = Lookup(d, e.spring, offset, s);
+    V bump = zero;
+    if (e.has_bump_stop) {
+      const auto engaged = hn::Lt(At(d, e.bump_stop_start, offset), s);
+      if (!hn::AllFalse(d, engaged)) {
+        bump = hn::IfThenElseZero(engaged, Lookup(d, e.bump_stop, offset, s));
+      }
+    }
+    const V damper = Lookup(d, e.damper, offset, s_dot);
+    const V suspension = hn::Add(hn::Add(spring, bump), damper);
+    const V horizontal_gain = e.disc ? hn::Mul(slope, tan_beta) : zero;
+    const V transmitted = hn::Sub(suspension, hn::Mul(tyre_force, horizontal_gain));
+    body_force = hn::Add(body_force, transmitted);
+    body_moment = hn::Add(body_moment, hn::Mul(x, transmitted));
+    wheel_acceleration[k] = hn::Sub(
+        hn::Mul(hn::Sub(hn::Mul(tyre_force, hn::Add(hn::Set(d, 1.0), horizontal_gain)), suspension),
+                At(d, e.inverse_mass, offset)),
+        At(d, c.g, offset));
+    if (record != nullptr) {
+      hn::Store(tyre_force, d, record->tyre_force[k]);
+      hn::Store(deflection, d, record->tyre_deflection[k]);
+      hn::Store(s, d, record->compression[k]);
+      hn::Store(bump, d, record->bump_stop_force[k]);
+    }
+  }
+  a[0] = hn::Sub(hn::Mul(body_force, At(d, c.inverse_body_mass, offset)), At(d, c.g, offset));
+  a[1] = hn::Mul(body_moment, At(d, c.inverse_inertia, offset));
+  for (int k = 0; k < NA; ++k) a[2 + k] = wheel_acceleration[k];
+  if (record != nullptr) {
+    hn::Store(hn::Add(a[0], hn::Mul(At(d, c.driver_x, offset), a[1])), d, record->driver);
+    hn::Store(a[0], d, record->body);
+    hn::Store(a[1], d, record->pitch);
+  }
+}
+
+// One classic RK4 step of the group at `offset`, as Dynamics::StepN.
+template <int NA, class D>
+HWY_INLINE void Step(D d, const LaneSet& c, std::size_t offset, double t, double dt, hn::Vec<D>* q,
+                     hn::Vec<D>* v, LaneSample<D>* record) {
+  using V = hn::Vec<D>;
+  constexpr int m = 2 + NA;
+  V k1[m], k2[m], k3[m], k4[m];
+  V yq[m], yv[m], y2q[m], y2v[m], y3q[m], y3v[m];
+  Evaluate<NA>(d, c, offset, t, q, v, k1, record);
+  const double h = 0.5 * dt;
+  const V hv = hn::Set(d, h), dtv = hn::Set(d, dt);
+  for (int i = 0; i < m; ++i) {
+    yq[i] = hn::Add(q[i], hn::Mul(hv, v[i]));
+    yv[i] = hn::Add(v[i], hn::Mul(hv, k1[i]));
+  }
+  LaneSample<D>* const none = nullptr;
+  Evaluate<NA>(d, c, offset, t + h, yq, yv, k2, none);
+  for (int i = 0; i < m; ++i) {
+    y2q[i] = hn::Add(q[i], hn::Mul(hv, yv[i]));
+    y2v[i] = hn::Add(v[i], hn::Mul(hv, k2[i]));
+  }
+  Evaluate<NA>(d, c, offset, t + h, y2q, y2v, k3, none);
+  for (int i = 0; i < m; ++i) {
+    y3q[i] = hn::Add(q[i], hn::Mul(dtv, y2v[i]));
+    y3v[i] = hn::Add(v[i], hn::Mul(dtv, k3[i]));
+  }
+  Evaluate<NA>(d, c, offset, t + dt, y3q, y3v, k4, none);
+  const V sixth = hn::Set(d, dt / 6.0), two = hn::Set(d, 2.0);
+  for (int i = 0; i < m; ++i) {
+    const V dq = hn::Add(hn::Add(hn::Add(v[i], hn::Mul(two, yv[i])), hn::Mul(two, y2v[i])), y3v[i]);
+    const V dv = hn::Add(hn::Add(hn::Add(k1[i], hn::Mul(two, k2[i])), hn::Mul(two, k3[i])), k4[i]);
+    q[i] = hn::Add(q[i], hn::Mul(sixth, dq));
+    v[i] = hn::Add(v[i], hn::Mul(sixth, dv));
+  }
+}
+
+template <int NA>
+void RunGroups(LaneSet& c) {
+  using D = hn::ScalableTag<double>;
+  using V = hn::Vec<D>;
+  const D d;
+  constexpr int m = 2 + NA;
+  const std::size_t n = hn::Lanes(d);
+  const std::size_t groups = c.lanes / n;
+  const double dt = c.dt_s;
+  const long steps = c.length.steps, every = c.length.every;
+  // Per group: its state (in memory between steps), criteria and sample buffer.
+  std::vector<double> q_state(groups * m * n, 0.0), v_state(groups * m * n, 0.0);
+  std::vector<CriteriaAccumulator<D>> accumulators;
+  accumulators.reserve(groups);
+  std::vector<double> static_compression(kMaxAxles * n, 0.0);
+  for (std::size_t g = 0; g < groups; ++g) {
+    for (int k = 0; k < NA; ++k) {
+      for (std::size_t l = 0; l < n; ++l) {
+        static_compression[static_cast<std::size_t>(k) * n + l] =
+            c.axles[static_cast<std::size_t>(k)].s0[g * n + l];
+      }
+    }
+    accumulators.emplace_back(*c.plan, static_compression.data());
+  }
+  LaneSample<D> sample{};
+  std::vector<unsigned char> live(groups, 1);  // a group with an active lane
+  std::size_t j = 0;                           // output samples so far
+  for (long i = 0;; ++i) {
+    const double t = static_cast<double>(i) * dt;
+    const bool is_output = i % every == 0;
+    const bool final_step = i == steps;
+    for (std::size_t g = 0; g < groups; ++g) {
+      if (!live[g]) continue;
+      const std::size_t offset = g * n;
+      V q[m], v[m];
+      for (int k = 0; k < m; ++k) {
+        q[k] = hn::LoadU(d, q_state.data() + (g * m + k) * n);
+        v[k] = hn::LoadU(d, v_state.data() + (g * m + k) * n);
+      }
+      if (final_step) {
+        if (is_output) {
+          V a[m];
+          Evaluate<NA>(d, c, offset, t, q, v, a, &sample);
+          accumulators[g].Add(j, sample);
+        }
+        continue;
+      }
+      Step<NA>(d, c, offset, t, dt, q, v, is_output ? &sample : nullptr);
+      if (is_output) accumulators[g].Add(j, sample);
+      // Divergence, as the scalar loop tests it; a failing lane is reported and restarted at
+      // rest (its later values are never used), so it cannot disturb the others.
+      auto ok = hn::Le(hn::Abs(q[0]), hn::Set(d, internal::kMaxTravel));
+      ok = hn::And(ok, hn::Le(hn::Abs(q[1]), hn::Set(d, internal::kMaxPitch)));
+      for (int k = 2; k < m; ++k) {
+        ok = hn::And(ok, hn::Le(hn::Abs(q[k]), hn::Set(d, internal::kMaxTravel)));
+      }
+      for (int k = 0; k < m; ++k) {
+        ok = hn::And(ok, hn::Le(hn::Abs(v[k]), hn::Set(d, std::numeric_limits<double>::max())));
+      }
+      if (!hn::AllTrue(d, ok)) {
+        HWY_ALIGN double qs[m][hn::MaxLanes(D())], vs[m][hn::MaxLanes(D())];
+        for (int k = 0; k < m; ++k) {
+          hn::Store(q[k], d, qs[k]);
+          hn::Store(v[k], d, vs[k]);
+        }
+        bool any_active = false;
+        for (std::size_t l = 0; l < n; ++l) {
+          DynamicState lane;
+          for (int k = 0; k < m; ++k) {
+            lane.q[k] = qs[k][l];
+            lane.v[k] = vs[k][l];
+          }
+          if (auto why = internal::Divergence(t + dt, m, lane)) {
+            if (c.active[offset + l]) {
+              c.failure[offset + l] = *why;
+              c.failure_time_s[offset + l] = t + dt;
+            }
+            c.active[offset + l] = 0;
+            for (int k = 0; k < m; ++k) qs[k][l] = vs[k][l] = 0.0;
+          }
+          any_active = any_active || c.active[offset + l];
+        }
+        for (int k = 0; k < m; ++k) {
+          q[k] = hn::Load(d, qs[k]);
+          v[k] = hn::Load(d, vs[k]);
+        }
+        live[g] = any_active;
+      }
+      for (int k = 0; k < m; ++k) {
+        hn::StoreU(q[k], d, q_state.data() + (g * m + k) * n);
+        hn::StoreU(v[k], d, v_state.data() + (g * m + k) * n);
+      }
+    }
+    if (is_output) ++j;
+    if (final_step) break;
+  }
+  for (std::size_t g = 0; g < groups; ++g) {
+    for (std::size_t l = 0; l < n; ++l) {
+      if (c.active[g * n + l]) c.measures[g * n + l] = accumulators[g].Measures(l);
+    }
+  }
+}
+
+}  // namespace
+
+void RunLockstep(internal::LaneSet& c) {
+  switch (c.axles.size()) {
+    case 1:
+      return RunGroups<1>(c);
+    case 2:
+      return RunGroups<2>(c);
+    case 3:
+      return RunGroups<3>(c);
+    default:
+      return RunGroups<4>(c);
+  }
+}
+
+std::size_t VectorLanes() { return hn::Lanes(hn::ScalableTag<double>()); }
+const char* LockstepTargetName() { return hwy::TargetName(HWY_TARGET); }
+
+}  // namespace vsopt::model::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+#include "model/simd_dispatch.hpp"
+
+namespace vsopt::model {
+
+std::size_t LockstepLanes() { return VSOPT_SIMD_DISPATCH(VectorLanes)(); }
+std::string LockstepTarget() { return VSOPT_SIMD_DISPATCH(LockstepTargetName)(); }
+
+namespace internal {
+void RunLaneSet(LaneSet& lanes) { VSOPT_SIMD_DISPATCH(RunLockstep)(lanes); }
+}  // namespace internal
+}  // namespace vsopt::model
+#endif  // HWY_ONCE
+
+#if HWY_ONCE
+namespace vsopt::model {
+namespace {
+
+// The structure lanes share: axle count, tyre model and radius, arms, bump stops.
+bool SameStructure(const Vehicle& a, const Vehicle& b) {
+  if (a.axles.size() != b.axles.size()) return false;
+  for (std::size_t k = 0; k < a.axles.size(); ++k) {
+    const Axle &x = a.axles[k], &y = b.axles[k];
+    if (x.tyre.model != y.tyre.model || x.arm.has_value() != y.arm.has_value() ||
+        x.bump_stop.has_value() != y.bump_stop.has_value()) {
+      return false;
+    }
+    if (x.tyre.model == TyreModel::kDisc && x.tyre.radius_m != y.tyre.radius_m) return false;
+  }
+  return true;
+}
+
+void FillTable(internal::LaneTable& t, std::size_t lanes,
+               const std::vector<std::span<const SegmentCursor::Segment>>& per_lane) {
+  t.lanes = lanes;
+  t.segments = 0;
+  for (const auto& s : per_lane) t.segments = std::max(t.segments, static_cast<int>(s.size()));
+  const std::size_t size = static_cast<std::size_t>(t.segments) * lanes;
+  t.x.assign(size, std::numeric_limits<double>::infinity());
+  t.y.assign(size, 0.0);
+  t.slope.assign(size, 0.0);
+  for (std::size_t l = 0; l < lanes; ++l) {
+    const auto& segments = per_lane[l];
+    for (std::size_t j = 0; j < segments.size(); ++j) {
+      t.x[j * lanes + l] = segments[j].x;
+      t.y[j * lanes + l] = segments[j].y;
+      t.slope[j * lanes + l] = segments[j].slope;
+    }
+  }
+}
+
+// One structure's designs (all with a Dynamics), in one time loop per chunk of lanes.
+void RunStructure(const std::vector<std::size_t>& designs, const std::vector<const Vehicle*>& v,
+                  const std::vector<std::unique_ptr<Dynamics>>& dynamics, double speed_mps,
+                  const SimulationOptions& options, const internal::RunLength& length,
+                  const CriteriaPlan& plan, std::vector<LockstepResult>& results) {
+  const std::size_t n = LockstepLanes();
+  // A few vectors per loop: independent chains for the core, a working set for L1/L2.
+  const std::size_t chunk = 4 * n;
+  for (std::size_t begin = 0; begin < designs.size(); begin += chunk) {
+    const std::size_t count = std::min(chunk, designs.size() - begin);
+    const std::size_t lanes = (count + n - 1) / n * n;
+    auto design_of = [&](std::size_t l) { return designs[begin + (l < count ? l : 0)]; };
+    internal::LaneSet c;
+    c.lanes = lanes;
+    c.dt_s = options.dt_s;
+    c.speed = speed_mps;
+    c.length = length;
+    c.plan = &plan;
+    c.active.assign(lanes, 0);
+    c.failure.assign(lanes, std::string());
+    c.failure_time_s.assign(lanes, 0.0);
+    c.measures.assign(lanes, StreamedMeasures());
+    const int n_axles = dynamics[design_of(0)]->axles();
+    c.axles.resize(static_cast<std::size_t>(n_axles));
+    for (std::size_t l = 0; l < lanes; ++l) {
+      const Dynamics& d = *dynamics[design_of(l)];
+      c.active[l] = l < count;
+      c.inverse_body_mass.push_back(d.inverse_body_mass());
+      c.inverse_inertia.push_back(d.inverse_inertia());
+      c.g.push_back(d.gravity());
+      c.driver_x.push_back(v[design_of(l)]->driver_x_m);
+      c.front_x0.push_back(d.front_x0());
+      for (int k = 0; k < n_axles; ++k) {
+        const Dynamics::AxleData& a = d.axle_data(k);
+        internal::AxleLanes& e = c.axles[static_cast<std::size_t>(k)];
+        e.has_arm = a.has_arm;
+        e.has_bump_stop = a.has_bump_stop;
+        e.disc = a.disc;
+        e.any_tyre_damping = e.any_tyre_damping || a.tyre_damping != 0.0;
+        e.road_heights = a.road_heights;
+        e.road_samples = a.road_samples;
+        e.road_last = a.road_last;
+        e.road_start = a.road_start;
+        e.road_inverse_spacing = a.road_inverse_spacing;
+        e.x0.push_back(a.x0);
+        e.s0.push_back(a.s0);
+        e.d0.push_back(a.d0);
+        e.inverse_mass.push_back(a.inverse_mass);
+        e.tyre_damping.push_back(a.tyre_damping);
+        e.bump_stop_start.push_back(a.bump_stop_start);
+        e.sin_beta0.push_back(a.sin_beta0);
+        e.arm_length.push_back(a.arm_length);
+        e.inverse_arm_length.push_back(a.inverse_arm_length);
+        e.x_pivot.push_back(a.x_pivot);
+        e.x_pivot_in_samples.push_back(a.x_pivot_in_samples);
+        e.arm_length_in_samples.push_back(a.arm_length_in_samples);
+      }
+    }
+    for (int k = 0; k < n_axles; ++k) {
+      std::vector<std::span<const SegmentCursor::Segment>> spring, damper, tyre, bump_stop;
+      for (std::size_t l = 0; l < lanes; ++l) {
+        const Dynamics::AxleData& a = dynamics[design_of(l)]->axle_data(k);
+        spring.push_back(a.spring.segments());
+        damper.push_back(a.damper.segments());
+        tyre.push_back(a.tyre.segments());
+        bump_stop.push_back(a.bump_stop.segments());
+      }
+      internal::AxleLanes& e = c.axles[static_cast<std::size_t>(k)];
+      FillTable(e.spring, lanes, spring);
+      FillTable(e.damper, lanes, damper);
+      FillTable(e.tyre, lanes, tyre);
+      FillTable(e.bump_stop, lanes, bump_stop);
+    }
+    internal::RunLaneSet(c);
+    for (std::size_t l = 0; l < count; ++l) {
+      LockstepResult& r = results[designs[begin + l]];
+      if (c.failure[l].empty()) {
+        r.status = LockstepResult::Status::kOk;
+        r.criteria = FinishCriteria(plan, c.measures[l]);
+      } else {
+        r.status = LockstepResult::Status::kDiverged;
+        r.message = c.failure[l];
+        r.diverged_at_s = c.failure_time_s[l];
+      }
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<LockstepResult> SimulateLockstep(std::span<const Vehicle* const> vehicles,
+                                             const PreparedRoad& road, double speed_mps,
+                                             const SimulationOptions& options,
+                                             const CriteriaPlan& plan) {
+  internal::CheckOptions(options);
+  if (!(speed_mps > 0.0) || !std::isfinite(speed_mps)) {
+    throw std::invalid_argument("Simulate: speed must be positive and finite");
+  }
+  const internal::RunLength length = internal::RunLengthOf(road, speed_mps, options);
+  if (plan.samples() != length.samples ||
+      plan.output_dt_s() != options.dt_s * static_cast<double>(options.output_every)) {
+    throw std::logic_error("SimulateLockstep: the criteria plan is for another run");
+  }
+  std::vector<LockstepResult> results(vehicles.size());
+  // Each design's equilibrium and constants, exactly as its scalar run has them.
+  std::vector<std::unique_ptr<Dynamics>> dynamics(vehicles.size());
+  const std::vector<const Vehicle*> v(vehicles.begin(), vehicles.end());
+  std::vector<std::vector<std::size_t>> structures;  // designs by structure, in order
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    try {
+      dynamics[i] = std::make_unique<Dynamics>(*v[i], road, speed_mps);
+    } catch (const std::invalid_argument& e) {
+      results[i].status = LockstepResult::Status::kInvalid;
+      results[i].message = e.what();
+      continue;
+    }
+    if (dynamics[i]->axles() != plan.n_axles()) {
+      throw std::logic_error("SimulateLockstep: the criteria plan is for another vehicle");
+    }
+    auto same = std::find_if(structures.begin(), structures.end(),
+                             [&](const auto& s) { return SameStructure(*v[s.front()], *v[i]); });
+    if (same == structures.end()) {
+      structures.push_back({i});
+    } else {
+      same->push_back(i);
+    }
+  }
+  for (const auto& designs : structures) {
+    RunStructure(designs, v, dynamics, speed_mps, options, length, plan, results);
+  }
+  return results;
+}
+
+}  // namespace vsopt::model
+#endif  // HWY_ONCE
