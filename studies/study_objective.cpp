@@ -1,10 +1,13 @@
 #include "studies/study_objective.hpp"
 
 #include <fmt/format.h>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <optional>
 
+#include "model/lockstep.hpp"
+#include "optimisers/parallel_for.hpp"
 #include "studies/design_rules.hpp"
 
 namespace vsopt::studies {
@@ -22,6 +25,7 @@ struct StudyObjective::Outcome {
   bool ok = false;
   std::string failure_reason;
   std::vector<model::Criteria> criteria;  // per case
+  double simulated_time_s = 0.0;
 };
 
 StudyObjective::StudyObjective(Study study) : study_(std::move(study)) {
@@ -45,6 +49,8 @@ StudyObjective::StudyObjective(Study study) : study_(std::move(study)) {
     options.output_every = study_.output_every;
     options.duration_s = c.duration_s;
     options_.push_back(options);
+    durations_.push_back(
+        model::SimulatedDuration(prepared_road(i), model::KmhToMps(c.speed_kmh), options));
     plans_.push_back(model::PlanCriteria(n_axles, prepared_road(i), model::KmhToMps(c.speed_kmh),
                                          options, {c.window, {}}));
   }
@@ -129,18 +135,34 @@ model::Vehicle StudyObjective::VehicleAt(std::span<const double> x) const {
   return ApplyTargets(study_.vehicle, targets_, x);
 }
 
+std::optional<std::string> StudyObjective::DesignAt(std::span<const double> x,
+                                                    model::Vehicle& vehicle) const {
+  try {
+    vehicle = VehicleAt(x);
+  } catch (const InvalidDesign& e) {
+    return std::string("invalid design: ") + e.what();
+  }
+  if (auto why = DesignProblem(vehicle)) return "invalid design: " + *why;
+  return std::nullopt;
+}
+
+std::optional<std::string> StudyObjective::NonFinite(std::size_t case_index,
+                                                     const model::Criteria& criteria) const {
+  for (std::size_t k = 0; k < criteria.values.size(); ++k) {
+    if (!std::isfinite(criteria.values[k])) {
+      return "case \"" + study_.cases[case_index].name + "\": " + criteria.names[k] +
+             " is not finite";
+    }
+  }
+  return std::nullopt;
+}
+
 StudyObjective::Outcome StudyObjective::Run(std::span<const double> x,
                                             const CaseResponse& keep) const {
   Outcome out;
   model::Vehicle vehicle;
-  try {
-    vehicle = VehicleAt(x);
-  } catch (const InvalidDesign& e) {
-    out.failure_reason = std::string("invalid design: ") + e.what();
-    return out;
-  }
-  if (auto why = DesignProblem(vehicle)) {
-    out.failure_reason = "invalid design: " + *why;
+  if (auto why = DesignAt(x, vehicle)) {
+    out.failure_reason = std::move(*why);
     return out;
   }
   out.criteria.reserve(study_.cases.size());
@@ -154,6 +176,7 @@ StudyObjective::Outcome StudyObjective::Run(std::span<const double> x,
                                                      model::KmhToMps(c.speed_kmh), options_[i],
                                                      plans_[i], history ? &*history : nullptr));
     } catch (const model::SimulationDiverged& e) {
+      out.simulated_time_s += e.time_s();
       out.failure_reason = "case \"" + c.name + "\": simulation diverged: " + e.what();
       return out;
     } catch (const std::invalid_argument& e) {
@@ -162,16 +185,65 @@ StudyObjective::Outcome StudyObjective::Run(std::span<const double> x,
       out.failure_reason = "case \"" + c.name + "\": " + e.what();
       return out;
     }
+    out.simulated_time_s += durations_[i];
     if (keep) keep(i, *history);
-    const model::Criteria& criteria = out.criteria.back();
-    for (std::size_t k = 0; k < criteria.values.size(); ++k) {
-      if (!std::isfinite(criteria.values[k])) {
-        out.failure_reason = "case \"" + c.name + "\": " + criteria.names[k] + " is not finite";
-        return out;
-      }
+    if (auto why = NonFinite(i, out.criteria.back())) {
+      out.failure_reason = std::move(*why);
+      return out;
     }
   }
   out.ok = true;
+  return out;
+}
+
+std::vector<StudyObjective::Outcome> StudyObjective::RunBatch(
+    std::span<const std::vector<double>> xs) const {
+  std::vector<Outcome> out(xs.size());
+  std::vector<model::Vehicle> vehicles(xs.size());
+  std::vector<std::size_t> running;  // designs that have not failed, in order
+  for (std::size_t k = 0; k < xs.size(); ++k) {
+    if (auto why = DesignAt(xs[k], vehicles[k])) {
+      out[k].failure_reason = std::move(*why);
+      continue;
+    }
+    out[k].criteria.reserve(study_.cases.size());
+    running.push_back(k);
+  }
+  // Case by case, as Run: a design that fails a case runs no later one.
+  for (std::size_t i = 0; i < study_.cases.size() && !running.empty(); ++i) {
+    const StudyCase& c = study_.cases[i];
+    std::vector<const model::Vehicle*> batch;
+    batch.reserve(running.size());
+    for (std::size_t k : running) batch.push_back(&vehicles[k]);
+    const std::vector<model::LockstepResult> results = model::SimulateLockstep(
+        batch, prepared_road(i), model::KmhToMps(c.speed_kmh), options_[i], plans_[i]);
+    std::vector<std::size_t> still;
+    still.reserve(running.size());
+    for (std::size_t j = 0; j < running.size(); ++j) {
+      Outcome& o = out[running[j]];
+      const model::LockstepResult& r = results[j];
+      switch (r.status) {
+        case model::LockstepResult::Status::kOk:
+          o.simulated_time_s += durations_[i];
+          if (auto why = NonFinite(i, r.criteria)) {
+            o.failure_reason = std::move(*why);
+          } else {
+            o.criteria.push_back(r.criteria);
+            still.push_back(running[j]);
+          }
+          break;
+        case model::LockstepResult::Status::kDiverged:
+          o.simulated_time_s += r.diverged_at_s;
+          o.failure_reason = "case \"" + c.name + "\": simulation diverged: " + r.message;
+          break;
+        case model::LockstepResult::Status::kInvalid:
+          o.failure_reason = "case \"" + c.name + "\": " + r.message;
+          break;
+      }
+    }
+    running = std::move(still);
+  }
+  for (std::size_t k : running) out[k].ok = true;
   return out;
 }
 
@@ -181,8 +253,31 @@ StudyEvaluation StudyObjective::EvaluateStudy(std::span<const double> x,
     throw std::logic_error(name() + ": EvaluateStudy got " + std::to_string(x.size()) +
                            " variables, expected " + std::to_string(dimension()));
   }
-  const optimisers::Evaluation e = keep ? Assemble(Run(x, keep)) : Evaluate(x);
+  return Account(Run(x, keep));
+}
+
+std::vector<StudyEvaluation> StudyObjective::EvaluateStudies(
+    std::span<const std::vector<double>> xs, int threads) const {
+  for (const std::vector<double>& x : xs) {
+    if (x.size() != dimension()) {
+      throw std::logic_error(name() + ": EvaluateStudies got " + std::to_string(x.size()) +
+                             " variables, expected " + std::to_string(dimension()));
+    }
+  }
+  std::vector<StudyEvaluation> out(xs.size());
+  const std::size_t parts = std::min<std::size_t>(std::max(threads, 1), xs.size());
+  optimisers::ParallelFor(parts, threads, [&](std::size_t p) {
+    const std::size_t begin = xs.size() * p / parts, end = xs.size() * (p + 1) / parts;
+    std::vector<Outcome> runs = RunBatch(xs.subspan(begin, end - begin));
+    for (std::size_t k = 0; k < runs.size(); ++k) out[begin + k] = Account(std::move(runs[k]));
+  });
+  return out;
+}
+
+StudyEvaluation StudyObjective::Account(Outcome run) const {
   StudyEvaluation out;
+  out.simulated_time_s = run.simulated_time_s;
+  const optimisers::Evaluation e = Assemble(std::move(run));
   out.ok = e.ok;
   out.failure_reason = e.failure_reason;
   for (const auto& info : constraint_info_) out.constraint_names.push_back(info.name);

@@ -17,6 +17,7 @@
 // failed Evaluation with the reason, never an exception.
 #include <functional>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -40,6 +41,9 @@ struct StudyEvaluation {
     model::Criteria criteria;  // every criterion of the case
   };
   std::vector<Case> cases;  // in study order (empty when the design failed before simulating)
+  // Seconds simulated for this design, summed over the cases it ran (a diverged case counts up to
+  // its divergence).
+  double simulated_time_s = 0.0;
 };
 
 class StudyObjective final : public optimisers::Objective {
@@ -77,6 +81,10 @@ class StudyObjective final : public optimisers::Objective {
   using CaseResponse = std::function<void(std::size_t case_index, const model::Response&)>;
   // The full account of one design; never throws for a failed design.
   StudyEvaluation EvaluateStudy(std::span<const double> x, const CaseResponse& keep = {}) const;
+  // The full account of several designs, in order, each equal to EvaluateStudy's bit for bit: the
+  // designs run in lockstep (model/lockstep.hpp), split into `threads` contiguous parts.
+  std::vector<StudyEvaluation> EvaluateStudies(std::span<const std::vector<double>> xs,
+                                               int threads = 1) const;
 
  protected:
   optimisers::Evaluation DoEvaluate(std::span<const double> x) const override;
@@ -84,6 +92,14 @@ class StudyObjective final : public optimisers::Objective {
  private:
   struct Outcome;
   Outcome Run(std::span<const double> x, const CaseResponse& keep = {}) const;
+  // Run for several designs, case by case in lockstep; the same outcomes as Run's, in order.
+  std::vector<Outcome> RunBatch(std::span<const std::vector<double>> xs) const;
+  // The design of `x` or why it is invalid (Run's first check).
+  std::optional<std::string> DesignAt(std::span<const double> x, model::Vehicle& vehicle) const;
+  // The criteria of case i, or why the design failed there (not finite).
+  std::optional<std::string> NonFinite(std::size_t case_index,
+                                       const model::Criteria& criteria) const;
+  StudyEvaluation Account(Outcome run) const;
   optimisers::Evaluation Assemble(Outcome run) const;  // objective, constraints, criteria
 
   Study study_;
@@ -101,6 +117,7 @@ class StudyObjective final : public optimisers::Objective {
   std::vector<std::unique_ptr<model::PreparedRoad>> prepared_;  // by study_.roads index
   std::vector<model::SimulationOptions> options_;               // per case
   std::vector<model::CriteriaPlan> plans_;                      // per case
+  std::vector<double> durations_;                               // s simulated per case
   std::vector<std::vector<double>> normalisers_;                // [case][term]
   std::size_t n_residuals_ = 0;
 };

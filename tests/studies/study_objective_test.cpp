@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <string>
 
@@ -312,6 +313,44 @@ TEST(StudyObjective, ConcurrentProbesGiveTheSameGradientAsSerialOnes) {
   }
   EXPECT_EQ(df[0], df[1]);  // bit for bit: the evaluations share nothing mutable
   EXPECT_NE(df[0][0], 0.0);
+}
+
+// Several designs in lockstep batches, split over 1 to 3 threads, give each design exactly what
+// it gets alone (docs/interface.md §9), an invalid design among them included; the simulated time
+// is the study's 5 s + 7 s per design that ran, 0 for one that failed before simulating.
+TEST(StudyObjective, EvaluateStudiesEqualsEvaluateStudyBitForBit) {
+  std::string text = StudyText(kWk);
+  text.replace(text.find("axles[*].damper.bump_scale"), 26, "axles[*].damper.force[5]");
+  text.replace(text.find("lower = 0.1"), 11, "lower = -5000");
+  text.replace(text.find("upper = 3.0"), 11, "upper = 8000");
+  text.replace(text.find("initial = 1.0"), 13, "initial = 2400");
+  const StudyObjective objective(Parse(text));
+  const std::vector<std::vector<double>> xs = {
+      {2400.0, 1.0}, {1800.0, 0.6}, {-100.0, 1.0}, {3000.0, 1.7}, {2000.0, 0.3}};
+  std::vector<StudyEvaluation> alone;
+  for (const auto& x : xs) alone.push_back(objective.EvaluateStudy(x));
+  ASSERT_FALSE(alone[2].ok);
+  for (int threads : {1, 2, 3}) {
+    const std::vector<StudyEvaluation> batch = objective.EvaluateStudies(xs, threads);
+    ASSERT_EQ(batch.size(), xs.size());
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+      SCOPED_TRACE("threads " + std::to_string(threads) + ", design " + std::to_string(k));
+      EXPECT_EQ(batch[k].ok, alone[k].ok);
+      EXPECT_EQ(batch[k].failure_reason, alone[k].failure_reason);
+      EXPECT_EQ(batch[k].simulated_time_s, alone[k].simulated_time_s);
+      EXPECT_NEAR(batch[k].simulated_time_s, alone[k].ok ? 12.0 : 0.0, 1e-9);
+      if (!alone[k].ok) continue;
+      EXPECT_EQ(std::memcmp(&batch[k].objective, &alone[k].objective, sizeof(double)), 0);
+      EXPECT_EQ(batch[k].constraints, alone[k].constraints);
+      ASSERT_EQ(batch[k].cases.size(), alone[k].cases.size());
+      for (std::size_t i = 0; i < alone[k].cases.size(); ++i) {
+        EXPECT_EQ(batch[k].cases[i].criteria.names, alone[k].cases[i].criteria.names);
+        EXPECT_EQ(batch[k].cases[i].criteria.values, alone[k].cases[i].criteria.values);
+      }
+    }
+  }
+  // The designs differ where the variables say.
+  EXPECT_NE(alone[0].objective, alone[1].objective);
 }
 
 // The constrained studies encode the trade-off their comments claim: the shipped design is
