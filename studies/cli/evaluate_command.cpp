@@ -2,6 +2,7 @@
 // with --out, the time histories of every case as simulation files (docs/interface.md §4).
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -11,7 +12,6 @@
 #include <vector>
 
 #include "model/format.hpp"
-#include "optimisers/parallel_for.hpp"
 #include "results/simulation_file.hpp"
 #include "studies/cli/commands.hpp"
 #include "studies/cli/design.hpp"
@@ -73,10 +73,18 @@ std::vector<std::filesystem::path> WriteCaseFiles(const studies::StudyObjective&
   return paths;
 }
 
+// The call's throughput (docs/interface.md §9): simulated seconds over every case and design, and
+// the wall time of the whole evaluation from the study's set-up (roads, envelopes, filters) on.
+struct Throughput {
+  double simulated_time_s = 0.0;
+  double wall_time_s = 0.0;
+};
+
 nlohmann::ordered_json EvaluationJson(const studies::StudyObjective& objective,
                                       const std::vector<double>& x,
                                       const studies::StudyEvaluation& e,
-                                      const std::vector<std::filesystem::path>& files) {
+                                      const std::vector<std::filesystem::path>& files,
+                                      const Throughput& call, bool in_batch) {
   nlohmann::ordered_json j;
   j["study"] = objective.name();
   j["status"] = e.ok ? "ok" : "failed";
@@ -100,19 +108,15 @@ nlohmann::ordered_json EvaluationJson(const studies::StudyObjective& objective,
     j["files"] = nlohmann::ordered_json::object();
     for (std::size_t i = 0; i < files.size(); ++i) j["files"][e.cases[i].name] = files[i].string();
   }
+  // In a batch a design has its own simulated time but no wall time of its own (designs run
+  // side by side): wall_time_s is the call's.
+  j["simulated_time_s"] = in_batch ? e.simulated_time_s : call.simulated_time_s;
+  j["wall_time_s"] = call.wall_time_s;
+  if (in_batch) {
+    j["batch_simulated_time_s"] = call.simulated_time_s;
+    j["batch_wall_time_s"] = call.wall_time_s;
+  }
   return j;
-}
-
-// Several designs (a parametric study, a grid for a contour plot): evaluated on `threads` threads
-// (the study objective is thread-safe), results in the order given. A failed design is a result;
-// an error of the study's own settings is rethrown, as a single evaluation would throw it.
-std::vector<studies::StudyEvaluation> EvaluateAll(const studies::StudyObjective& objective,
-                                                  const std::vector<std::vector<double>>& designs,
-                                                  int threads) {
-  std::vector<studies::StudyEvaluation> results(designs.size());
-  optimisers::ParallelFor(designs.size(), threads,
-                          [&](std::size_t k) { results[k] = objective.EvaluateStudy(designs[k]); });
-  return results;
 }
 
 // The designs of --x (or the initial design), each with one value per variable; a warning on
@@ -151,13 +155,13 @@ std::vector<std::vector<double>> CheckedDesigns(const EvaluateArgs& args,
 // Several designs: one JSON array, or a table with a row per design.
 int PrintDesigns(const EvaluateArgs& args, const studies::StudyObjective& objective,
                  const std::vector<std::vector<double>>& designs,
-                 const std::vector<studies::StudyEvaluation>& evaluations) {
+                 const std::vector<studies::StudyEvaluation>& evaluations, const Throughput& call) {
   const bool all_ok = std::all_of(evaluations.begin(), evaluations.end(),
                                   [](const studies::StudyEvaluation& e) { return e.ok; });
   if (args.json) {
     nlohmann::ordered_json j = nlohmann::ordered_json::array();
     for (std::size_t k = 0; k < designs.size(); ++k) {
-      j.push_back(EvaluationJson(objective, designs[k], evaluations[k], {}));
+      j.push_back(EvaluationJson(objective, designs[k], evaluations[k], {}, call, true));
     }
     std::cout << j.dump(2) << '\n';
     return all_ok ? 0 : 1;
@@ -214,19 +218,27 @@ int PrintDesign(const EvaluateArgs& args, const studies::StudyObjective& objecti
 }
 
 int RunEvaluate(const EvaluateArgs& args) {
-  const studies::StudyObjective objective(studies::LoadStudy(args.study));
+  studies::Study study = studies::LoadStudy(args.study);
+  const auto start = std::chrono::steady_clock::now();
+  const studies::StudyObjective objective(std::move(study));
   const std::vector<std::vector<double>> designs = CheckedDesigns(args, objective);
-  if (designs.size() > 1) {
-    return PrintDesigns(args, objective, designs, EvaluateAll(objective, designs, args.threads));
-  }
-  // One design: with --out its simulations are kept as they run (no second simulation).
-  const std::vector<double>& x = designs.front();
+  // Several designs (a parametric study, a grid for a contour plot), or one without --out: in
+  // lockstep batches, split over the threads (results in the order given, each as if alone).
+  // One design with --out: its simulations are kept as they run (no second simulation).
   std::vector<model::Response> responses;
-  const studies::StudyEvaluation e =
-      args.out.empty()
-          ? EvaluateAll(objective, designs, args.threads).front()
-          : objective.EvaluateStudy(
-                x, [&responses](std::size_t, const model::Response& r) { responses.push_back(r); });
+  const std::vector<studies::StudyEvaluation> evaluations =
+      args.out.empty() ? objective.EvaluateStudies(designs, args.threads)
+                       : std::vector<studies::StudyEvaluation>{objective.EvaluateStudy(
+                             designs.front(), [&responses](std::size_t, const model::Response& r) {
+                               responses.push_back(r);
+                             })};
+  Throughput call;
+  for (const studies::StudyEvaluation& e : evaluations) call.simulated_time_s += e.simulated_time_s;
+  call.wall_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (designs.size() > 1) return PrintDesigns(args, objective, designs, evaluations, call);
+  const std::vector<double>& x = designs.front();
+  const studies::StudyEvaluation& e = evaluations.front();
   std::vector<std::filesystem::path> files;
   if (!args.out.empty() && e.ok) {
     files = WriteCaseFiles(objective, x, e, responses, args.out);
@@ -238,7 +250,7 @@ int RunEvaluate(const EvaluateArgs& args) {
     WriteDesignVehicle(objective, x, "a design evaluated", args.write_vehicle, args.json);
   }
   if (args.json) {
-    std::cout << EvaluationJson(objective, x, e, files).dump(2) << '\n';
+    std::cout << EvaluationJson(objective, x, e, files, call, false).dump(2) << '\n';
     return e.ok ? 0 : 1;
   }
   return PrintDesign(args, objective, x, e);
@@ -260,7 +272,7 @@ void AddEvaluate(CLI::App& app, int& status) {
                   "design); repeat --x for several designs (a table, or a JSON array)")
       ->delimiter(',');
   sub->add_option("--threads", args->threads,
-                  "threads for several designs (default: the machine's cores)");
+                  "threads for several designs (default: the machine's cores; 1 uses one core)");
   sub->add_option("--out", args->out,
                   "write each case's time histories to <folder>/<case>.h5 (the layout of "
                   "simulate --out)");

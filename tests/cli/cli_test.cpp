@@ -258,7 +258,15 @@ TEST(Cli, EvaluateSeveralDesignsAsAParametricStudy) {
   }
   r = Vsopt(study + "--x 1,1 --x 2,0.5 --x 0.5,2 --json --threads 1");
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(nlohmann::json::parse(r.out), all);
+  // Everything but the wall times (docs/interface.md §9) is the same on one thread.
+  auto one_thread = nlohmann::json::parse(r.out), two_threads = all;
+  for (auto* j : {&one_thread, &two_threads}) {
+    for (auto& design : *j) {
+      design.erase("wall_time_s");
+      design.erase("batch_wall_time_s");
+    }
+  }
+  EXPECT_EQ(one_thread, two_threads);
 
   r = Vsopt(study + "--x 1,1 --x 2,0.5");  // the text form: one row per design
   ASSERT_EQ(r.status, 0) << r.err;
@@ -269,6 +277,39 @@ TEST(Cli, EvaluateSeveralDesignsAsAParametricStudy) {
   r = Vsopt(study + "--x 1,1 --x 2");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("design 2"), std::string::npos) << r.err;
+}
+
+// The throughput keys (docs/interface.md §9). The ditch bump road is 51.5 m long (20 m lead-in,
+// a 1.5 m ditch, 30 m run-out) and the run lasts until the front axle reaches its end: about
+// 51.5 m / (20 km/h) = 9.27 s, to a step, per design.
+TEST(Cli, EvaluateJsonReportsSimulatedAndWallTime) {
+  const std::string study = "evaluate --study studies/thesis/damper_ditch_bump.toml --json ";
+  Result r = Vsopt(study + "--x 1.2,0.8");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto one = nlohmann::json::parse(r.out);
+  const double simulated = one["simulated_time_s"].get<double>();
+  EXPECT_NEAR(simulated, 51.5 / (20.0 / 3.6), 0.01);
+  EXPECT_GT(one["wall_time_s"].get<double>(), 0.0);
+  EXPECT_FALSE(one.contains("batch_simulated_time_s"));
+  EXPECT_FALSE(one.contains("batch_wall_time_s"));
+
+  for (const std::string threads : {"1", "2"}) {
+    r = Vsopt(study + "--x 1.2,0.8 --x 2,0.5 --x 0.5,2 --x 1,1 --threads " + threads);
+    ASSERT_EQ(r.status, 0) << r.err;
+    const auto all = nlohmann::json::parse(r.out);
+    ASSERT_EQ(all.size(), 4u);
+    // Each design its own simulated time; the call's totals in every object.
+    for (const auto& design : all) {
+      EXPECT_EQ(design["simulated_time_s"].get<double>(), simulated);
+      EXPECT_NEAR(design["batch_simulated_time_s"].get<double>(), 4.0 * simulated, 1e-9);
+      EXPECT_GT(design["batch_wall_time_s"].get<double>(), 0.0);
+      EXPECT_EQ(design["wall_time_s"], design["batch_wall_time_s"]);
+      EXPECT_EQ(design["batch_wall_time_s"], all[0]["batch_wall_time_s"]);
+    }
+    // The design given alone and in a batch of four: the same values.
+    EXPECT_EQ(all[0]["objective"].get<double>(), one["objective"].get<double>());
+    EXPECT_EQ(all[0]["cases"], one["cases"]);
+  }
 }
 
 TEST(Cli, BadStudyFileNamesFileAndKey) {
