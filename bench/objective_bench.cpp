@@ -9,10 +9,12 @@
 #include <filesystem>
 #include <stdexcept>
 #include <utility>
+#include <vector>
 
 #include "model/criteria.hpp"
 #include "model/simulation.hpp"
 #include "optimisers/harness.hpp"
+#include "optimisers/parallel_for.hpp"
 #include "studies/study.hpp"
 #include "studies/study_objective.hpp"
 
@@ -125,6 +127,50 @@ void BM_DitchForwardGradientThroughHarness(benchmark::State& state) {
 BENCHMARK(BM_DitchForwardGradientThroughHarness)
     ->Arg(1)
     ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+// Designs per second of damper_all_roads (three roads): 16 designs evaluated one by one with the
+// scalar loop (EvaluateStudy, designs shared over the threads) against the same designs in
+// lockstep batches (EvaluateStudies, split over the threads); args: lockstep (0/1), threads.
+// Wall time; the two paths give the same values bit for bit (checked after the loop).
+std::vector<std::vector<double>> SixteenDesigns() {
+  std::vector<std::vector<double>> xs;
+  for (int i = 0; i < 16; ++i) xs.push_back({0.6 + 0.1 * i, 1.5 - 0.05 * i});
+  return xs;
+}
+
+void BM_AllRoadsDesignsPerSecond(benchmark::State& state) {
+  const StudyObjective& objective = AllRoads();
+  const bool lockstep = state.range(0) != 0;
+  const int threads = static_cast<int>(state.range(1));
+  const std::vector<std::vector<double>> xs = SixteenDesigns();
+  std::vector<StudyEvaluation> out(xs.size());
+  for (auto _ : state) {
+    if (lockstep) {
+      out = objective.EvaluateStudies(xs, threads);
+    } else {
+      optimisers::ParallelFor(xs.size(), threads,
+                              [&](std::size_t k) { out[k] = objective.EvaluateStudy(xs[k]); });
+    }
+    benchmark::DoNotOptimize(std::as_const(out.back().objective));
+  }
+  for (std::size_t k : {std::size_t{0}, xs.size() - 1}) {
+    const StudyEvaluation alone = objective.EvaluateStudy(xs[k]);
+    Check(out[k].ok && alone.ok && out[k].objective == alone.objective, "designs differ");
+  }
+  state.counters["designs_per_s"] = benchmark::Counter(
+      static_cast<double>(xs.size() * state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["x_real_time"] = benchmark::Counter(
+      out[0].simulated_time_s * static_cast<double>(xs.size() * state.iterations()),
+      benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_AllRoadsDesignsPerSecond)
+    ->ArgNames({"lockstep", "threads"})
+    ->Args({0, 1})
+    ->Args({1, 1})
+    ->Args({0, 2})
+    ->Args({1, 2})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
