@@ -198,6 +198,13 @@ StudyObjective::Outcome StudyObjective::Run(std::span<const double> x,
 
 std::vector<StudyObjective::Outcome> StudyObjective::RunBatch(
     std::span<const std::vector<double>> xs) const {
+  // A lockstep vector costs about 2.4 scalar runs here (AVX-512) whatever its lanes carry
+  // (bench/README.md): fewer than 3 designs run the scalar loop, with the same values.
+  if (xs.size() < 3) {
+    std::vector<Outcome> few;
+    for (const std::vector<double>& x : xs) few.push_back(Run(x));
+    return few;
+  }
   std::vector<Outcome> out(xs.size());
   std::vector<model::Vehicle> vehicles(xs.size());
   std::vector<std::size_t> running;  // designs that have not failed, in order
