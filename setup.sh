@@ -15,7 +15,7 @@ jobs="$(nproc 2>/dev/null || echo 2)"
 # cluster recipe under a real single-node Slurm (tests/cli/slurm_cluster_test.sh).
 packages=(
   g++ cmake make pkg-config
-  libeigen3-dev libnlopt-cxx-dev coinor-libipopt-dev libceres-dev libhdf5-dev
+  libeigen3-dev libnlopt-cxx-dev coinor-libipopt-dev libceres-dev libpagmo-dev libhdf5-dev
   libbenchmark-dev libgtest-dev libgmock-dev
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev libhwy-dev
   python3 python3-h5py python3-numpy python3-scipy python3-matplotlib python3-pandas

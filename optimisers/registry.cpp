@@ -6,6 +6,7 @@
 #include "optimisers/lfopc/lfopc.hpp"
 #include "optimisers/library_adapters.hpp"
 #include "optimisers/nlopt/nlopt_optimiser.hpp"
+#include "optimisers/pagmo/pagmo_optimiser.hpp"
 
 namespace vsopt::optimisers {
 
@@ -37,6 +38,8 @@ const std::vector<Entry>& Table() {
        [] {
          return std::vector<std::string>{"ceres:lm", "ceres:dogleg"};
        }},
+      {"pagmo:", [](std::string_view n) { return std::make_unique<PagmoOptimiser>(n.substr(6)); },
+       PagmoOptimiserNames},
   };
   return table;
 }

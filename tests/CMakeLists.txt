@@ -51,7 +51,7 @@ if(VSOPT_SANITIZED_MODEL_TESTS)
 endif()
 if(VSOPT_SANITIZED_OPTIMISER_TESTS)
   vsopt_sanitized_tests(optimisers "${VSOPT_OPTIMISER_SOURCES}" Eigen3::Eigen Threads::Threads
-                        NLopt::nlopt_cxx PkgConfig::IPOPT Ceres::ceres)
+                        NLopt::nlopt_cxx PkgConfig::IPOPT Ceres::ceres Pagmo::pagmo)
 endif()
 
 # The regression gate on counts and optima: the CI suite against the committed baseline.

@@ -440,8 +440,8 @@ TEST(Cli, OptimiseRefusesBadSettingsAndUnfitOptimisers) {
 TEST(Cli, ListsNameEveryOptimiserCriterionProblemAndTarget) {
   Result r = Vsopt("list optimisers");
   ASSERT_EQ(r.status, 0);
-  for (const char* name :
-       {"lfopc", "dynamic-q", "nlopt:LN_BOBYQA", "nlopt:LD_SLSQP", "ipopt", "ceres"}) {
+  for (const char* name : {"lfopc", "dynamic-q", "nlopt:LN_BOBYQA", "nlopt:LD_SLSQP", "ipopt",
+                           "ceres", "pagmo:cmaes", "pagmo:compass_search"}) {
     EXPECT_NE(r.out.find(name), std::string::npos) << name;
   }
   r = Vsopt("list studies");
