@@ -114,7 +114,7 @@ constexpr Algorithm kAlgorithms[] = {
   {"sade", Kind::kGenerational, false, true, 7,
    "self-adaptive differential evolution (jDE / iDE adaptation of F and CR)"},
   {"de1220", Kind::kGenerational, false, true, 7,
-   "pagmo's self-adaptive DE choosing among 18 mutation variants"},
+   "self-adaptive DE choosing among 18 mutation variants (pagmo's de1220)"},
   {"pso", Kind::kWholeRun, false, true, 1, "Kennedy and Eberhart's particle swarm optimisation"},
   {"pso_gen", Kind::kWholeRun, false, true, 1,
    "particle swarm, generational (the swarm moves as a batch)"},

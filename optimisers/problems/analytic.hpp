@@ -120,5 +120,7 @@ std::vector<ProblemEntry> HockSchittkowskiProblems();
 // Wood's function (hs038 and, without bounds, "wood") with the given variables and optimum.
 ProblemEntry WoodEntry(ProblemSpec spec);
 std::vector<ProblemEntry> ClassicProblems();
+// cec2006_g01 .. cec2006_g24 (pagmo2's implementation; no exact gradients).
+std::vector<ProblemEntry> Cec2006Problems();
 
 }  // namespace vsopt::optimisers::problems

@@ -39,6 +39,7 @@ const std::vector<ProblemEntry>& All() {
   static const std::vector<ProblemEntry> all = [] {
     std::vector<ProblemEntry> out = HockSchittkowskiProblems();
     for (ProblemEntry& e : ClassicProblems()) out.push_back(std::move(e));
+    for (ProblemEntry& e : Cec2006Problems()) out.push_back(std::move(e));
     return out;
   }();
   return all;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <set>
 
@@ -103,7 +104,58 @@ TEST(Problems, ListMatchesTheTableAndNamesAreUnique) {
   }
   std::set<std::string> expected;
   for (const Row& r : Table()) expected.insert(r.name);
+  for (int k = 1; k <= 24; ++k)
+    expected.insert(std::string(k < 10 ? "cec2006_g0" : "cec2006_g") + std::to_string(k));
   EXPECT_EQ(names, expected);
+}
+
+// The CEC 2006 set against the report (Liang et al. 2006, Table 1), typed here: variables,
+// inequalities, equalities and f(x*); pagmo's best-known x* must give the published f* and be
+// feasible to the session's equality tolerance 1e-4 (g20's best known point is not: no feasible
+// point of g20 is known).
+TEST(Problems, Cec2006AsPublished) {
+  struct CecRow {
+    int n, n_ineq, n_eq;
+    double f_star;
+  };
+  const CecRow rows[24] = {{13, 9, 0, -15.0},          {20, 2, 0, -0.8036191042},
+                           {10, 0, 1, -1.0005001},     {5, 6, 0, -30665.5386717834},
+                           {4, 2, 3, 5126.4967140071}, {2, 2, 0, -6961.8138755802},
+                           {10, 8, 0, 24.3062090681},  {2, 2, 0, -0.0958250415},
+                           {7, 4, 0, 680.6300573745},  {8, 6, 0, 7049.2480205286},
+                           {2, 0, 1, 0.7499},          {3, 1, 0, -1.0},
+                           {5, 0, 3, 0.053941514},     {10, 0, 3, -47.7648884595},
+                           {3, 0, 2, 961.7150222899},  {5, 38, 0, -1.9051552586},
+                           {6, 0, 4, 8853.5396748064}, {9, 13, 0, -0.8660254038},
+                           {15, 5, 0, 32.6555929502},  {24, 6, 14, 0.2049794002},
+                           {7, 1, 5, 193.7245100697},  {22, 1, 19, 236.4309755040},
+                           {9, 2, 4, -400.0551},       {2, 2, 0, -5.5080132716}};
+  for (int k = 1; k <= 24; ++k) {
+    const std::string name = std::string(k < 10 ? "cec2006_g0" : "cec2006_g") + std::to_string(k);
+    SCOPED_TRACE(name);
+    const CecRow& r = rows[k - 1];
+    const auto p = MakeProblem(name);
+    ASSERT_EQ(static_cast<int>(p->dimension()), r.n);
+    EXPECT_EQ(Count(*p, ConstraintKind::kInequality), r.n_ineq);
+    EXPECT_EQ(Count(*p, ConstraintKind::kEquality), r.n_eq);
+    const auto known = p->known_optimum();
+    ASSERT_TRUE(known.has_value());
+    EXPECT_EQ(known->f, r.f_star);
+    ASSERT_EQ(static_cast<int>(known->x.size()), r.n);
+    const Evaluation e = p->Evaluate(known->x);
+    std::printf("[cec2006] %s f(x*) = %.10g published %.10g relerr %.2e violation %.2e\n",
+                name.c_str(), e.value, r.f_star,
+                std::abs(e.value - r.f_star) / std::max(1.0, std::abs(r.f_star)), Violation(e, *p));
+    EXPECT_LE(std::abs(e.value - r.f_star), 1e-4 * std::max(1.0, std::abs(r.f_star)));
+    // The report's x* meet the equalities to its tolerance 1e-4 only (hence g03's f* < -1).
+    if (k != 20) {
+      EXPECT_LE(Violation(e, *p), 1e-4 * (1.0 + 1e-6));
+    }
+    for (std::size_t i = 0; i < known->x.size(); ++i) {
+      EXPECT_GE(known->x[i], p->variables()[i].lower);
+      EXPECT_LE(known->x[i], p->variables()[i].upper);
+    }
+  }
 }
 
 TEST(Problems, UnknownNameListsTheKnownOnes) {
