@@ -58,6 +58,11 @@ endif()
 add_test(NAME cli.ci_regression_gate
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/ci_regression_gate.sh $<TARGET_FILE:vsopt>
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/ci_regression_gate)
+# The pagmo: family's suite against its baseline, the same way.
+add_test(NAME cli.pagmo_regression_gate
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/ci_regression_gate.sh $<TARGET_FILE:vsopt>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/pagmo_regression_gate
+                 bench/suites/pagmo.toml results/reference/pagmo.h5)
 
 # The Slurm array script of bench/cluster/, run as two array tasks without Slurm.
 add_test(NAME cli.cluster_array_script
