@@ -80,6 +80,9 @@ struct TableCase {
 inline std::vector<TableCase> AllTableCases() {
   std::vector<TableCase> cases;
   for (const problems::ProblemInfo& p : problems::ListProblems()) {
+    // The table of docs/test_problems.md (Hock-Schittkowski, classics); the CEC 2006 set has no
+    // exact gradients and is not solved to these tolerances by local methods from its box centre.
+    if (p.name.starts_with("cec2006_")) continue;
     cases.push_back({p.name, true});
     cases.push_back({p.name, false});
   }
