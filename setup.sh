@@ -20,6 +20,7 @@ packages=(
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev libhwy-dev
   python3 python3-h5py python3-numpy python3-scipy python3-matplotlib python3-pandas
   python3-nbclient python3-nbformat python3-ipykernel jupyter-nbconvert python3-pytest
+  python3-dev pybind11-dev python3-pybind11 python3-optuna  # the module vsopt._core, contrib
   slurm-wlm munge
   chromium  # headless: the HTML report's browser test (tests/python/test_report_browser.py)
 )

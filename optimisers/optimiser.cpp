@@ -51,11 +51,10 @@ std::optional<std::string> Optimiser::Refusal(const Harness& problem) const {
   return DoRefusal(problem);
 }
 
-Summary Optimiser::Minimise(Harness& problem, std::uint64_t seed) {
-  const auto t0 = std::chrono::steady_clock::now();
+Summary NewSummary(const Harness& problem, std::string optimiser, std::uint64_t seed) {
   const Objective& objective = problem.objective();
   Summary s;
-  s.optimiser = name();
+  s.optimiser = std::move(optimiser);
   s.problem = objective.name();
   s.seed = seed;
   for (const Variable& v : objective.variables()) s.variable_names.push_back(v.name);
@@ -63,6 +62,39 @@ Summary Optimiser::Minimise(Harness& problem, std::uint64_t seed) {
   s.upper.assign(problem.upper().data(), problem.upper().data() + problem.dimension());
   s.x_initial.assign(problem.initial().data(), problem.initial().data() + problem.dimension());
   s.criterion_names = objective.criterion_names();
+  return s;
+}
+
+void FinishSummary(const Harness& problem, Summary* summary) {
+  Summary& s = *summary;
+  // f_initial: the value at x0 as the harness recorded it (absent only when refused).
+  for (const HistoryRow& row : problem.history().rows) {
+    if (row.x == s.x_initial) {
+      s.f_initial = row.f;
+      break;
+    }
+  }
+  if (problem.has_best()) {
+    const HistoryRow& b = problem.best();
+    s.x_best = b.x;
+    s.f_best = b.f;
+    s.constraint_violation_best = b.constraint_violation;
+    s.criteria_best = b.criteria;
+  }
+  s.n_evaluations = problem.n_evaluations();
+  s.n_gradient_evaluations = problem.n_gradient_evaluations();
+  s.n_iterations = problem.iteration();
+  s.n_failed_evaluations = problem.n_failed_evaluations();
+  s.n_cache_hits = problem.n_cache_hits();
+  s.budget_overshoot = problem.budget_overshoot();
+  s.evaluation_time_s = problem.evaluation_time_s();
+  s.iterations = problem.iterations();
+  s.history = problem.history();
+}
+
+Summary Optimiser::Minimise(Harness& problem, std::uint64_t seed) {
+  const auto t0 = std::chrono::steady_clock::now();
+  Summary s = NewSummary(problem, name(), seed);
   for (OptionInfo& o : Options()) s.options.emplace_back(std::move(o.key), std::move(o.value));
 
   if (std::optional<std::string> why = Refusal(problem)) {
@@ -92,30 +124,7 @@ Summary Optimiser::Minimise(Harness& problem, std::uint64_t seed) {
       s.message = std::string("evaluation failed: ") + e.what();
     }
   }
-
-  // f_initial: the value at x0 as the harness recorded it (absent only when refused).
-  for (const HistoryRow& row : problem.history().rows) {
-    if (row.x == s.x_initial) {
-      s.f_initial = row.f;
-      break;
-    }
-  }
-  if (problem.has_best()) {
-    const HistoryRow& b = problem.best();
-    s.x_best = b.x;
-    s.f_best = b.f;
-    s.constraint_violation_best = b.constraint_violation;
-    s.criteria_best = b.criteria;
-  }
-  s.n_evaluations = problem.n_evaluations();
-  s.n_gradient_evaluations = problem.n_gradient_evaluations();
-  s.n_iterations = problem.iteration();
-  s.n_failed_evaluations = problem.n_failed_evaluations();
-  s.n_cache_hits = problem.n_cache_hits();
-  s.budget_overshoot = problem.budget_overshoot();
-  s.evaluation_time_s = problem.evaluation_time_s();
-  s.iterations = problem.iterations();
-  s.history = problem.history();
+  FinishSummary(problem, &s);
   s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }

@@ -59,6 +59,13 @@ struct Summary {
   std::string FullReport() const;   // several lines, for people
 };
 
+// A summary of a run on `problem` by `optimiser` before it starts: the names, the box, the start.
+Summary NewSummary(const Harness& problem, std::string optimiser, std::uint64_t seed);
+// What the harness knows after the run into `summary`: f_initial, the best point, the counts, the
+// times, the iterations and the history (not wall_time_s). Optimiser::Minimise calls it, and so
+// do runs driven from outside an Optimiser (the Python module's vsopt.Run, docs/interface.md §13).
+void FinishSummary(const Harness& problem, Summary* summary);
+
 struct OptionInfo {
   std::string key;    // without the optimiser prefix: "delta" for --set lfopc.delta=0.5
   std::string value;  // current value as text

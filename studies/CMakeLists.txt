@@ -23,8 +23,9 @@ target_compile_options(vsopt_studies PRIVATE ${VSOPT_WARNINGS})
 
 add_executable(vsopt cli/main.cpp)
 target_link_libraries(vsopt PRIVATE vsopt_studies)
-# `vsopt report --html` runs the Python package from <build>/python.
-add_dependencies(vsopt vsopt_python)
+# `vsopt report --html` and `python:` optimisers run the Python package from <build>/python.
+add_dependencies(vsopt vsopt_python vsopt_core)
 target_compile_options(vsopt PRIVATE ${VSOPT_WARNINGS})
 # The binary sits at the top of the build tree: `build/vsopt`.
 set_target_properties(vsopt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+install(TARGETS vsopt RUNTIME DESTINATION bin)

@@ -54,6 +54,16 @@ std::map<std::string, bool> StochasticOptimisers(const TableReader& top, const S
   std::map<std::string, bool> stochastic;
   for (std::size_t i = 0; i < suite.optimisers.size(); ++i) {
     const std::string& o = suite.optimisers[i];
+    // A Python optimiser (python:<module>:<function>, docs/interface.md §12) runs in its own
+    // python3 process; it is given the seed, and is run for every seed of the suite.
+    if (Family(o) == "python") {
+      if (o.find(':', 7) == std::string::npos || o.size() < 10) {
+        top.Fail(model::IndexedKey("optimisers", i),
+                 "'" + o + "': expected python:<module>:<function>");
+      }
+      stochastic[o] = true;
+      continue;
+    }
     try {
       stochastic[o] = optimisers::MakeOptimiser(o)->capabilities().stochastic;
     } catch (const std::exception& e) {
@@ -84,7 +94,8 @@ void CheckSettings(const TableReader& top, const Suite& suite) {
                           "' is neither harness, stop nor the family of a listed optimiser");
     }
     for (const std::string& o : suite.optimisers) {
-      if (Family(o) != prefix) continue;
+      // A Python optimiser's options are its function's keyword arguments, checked when it runs.
+      if (Family(o) != prefix || prefix == "python") continue;
       try {
         optimisers::MakeOptimiser(o)->SetOption(s.substr(dot + 1, eq - dot - 1), s.substr(eq + 1));
       } catch (const std::exception& e) {

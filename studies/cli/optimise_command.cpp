@@ -20,6 +20,8 @@
 #include "studies/cli/commands.hpp"
 #include "studies/cli/design.hpp"
 #include "studies/cli/format.hpp"
+#include "studies/cli/optimise.hpp"
+#include "studies/cli/python_module.hpp"
 #include "studies/cli/run_metadata.hpp"
 #include "studies/cli/settings.hpp"
 #include "studies/study.hpp"
@@ -45,11 +47,6 @@ struct OptimiseArgs {
   bool quiet = false;
   bool record_refusal = false;  // a refused run is a result (suites): write it, exit 0
 };
-
-// Budgets when --budget is not given: a study evaluation is a simulation (tens of ms), a problem
-// evaluation is microseconds.
-constexpr long kDefaultStudyBudget = 500;
-constexpr long kDefaultProblemBudget = 20000;
 
 // Forwards every evaluation and prints a progress line on stderr at most every two seconds, so
 // that a long study run shows that it is alive and how far it is. Thread-safe like the objective
@@ -232,10 +229,38 @@ nlohmann::ordered_json SummaryJson(const optimisers::Summary& s, const std::stri
   return j;
 }
 
+// python:<module>:<function> (docs/interface.md §12) runs in Debian's python3 through the Python
+// module (python3 -m vsopt.optimise_command, the same options) rather than in an interpreter
+// embedded here: the executable keeps no libpython dependency, a Python optimiser's crash, leak
+// or hang stays in its own process (as a suite's tasks already do), and Python code and the
+// command line share one path, vsopt.Run over the same Harness and result-file writer.
+int RunPythonOptimiser(const OptimiseArgs& args) {
+  if (!args.write_vehicle.empty()) {
+    throw std::invalid_argument("optimise: --write-vehicle is not available for " + args.optimiser +
+                                "; write the best design with vsopt evaluate "
+                                "--x <x_best> --write-vehicle");
+  }
+  std::vector<std::string> a;
+  if (!args.study.empty()) {
+    a.insert(a.end(), {"--study", args.study});
+  } else {
+    a.insert(a.end(), {"--problem", args.problem});
+  }
+  a.insert(a.end(), {"--optimiser", args.optimiser, "--seed", std::to_string(args.seed)});
+  if (args.budget > 0) a.insert(a.end(), {"--budget", std::to_string(args.budget)});
+  for (const std::string& s : args.settings) a.insert(a.end(), {"--set", s});
+  if (!args.out.empty()) a.insert(a.end(), {"--out", args.out});
+  if (args.json) a.push_back("--json");
+  if (args.quiet) a.push_back("--quiet");
+  if (args.record_refusal) a.push_back("--record-refusal");
+  return RunPythonModule("optimise", "vsopt.optimise_command", a);
+}
+
 int RunOptimise(const OptimiseArgs& args) {
   if (args.study.empty() == args.problem.empty()) {
     throw std::invalid_argument("optimise: give exactly one of --study and --problem");
   }
+  if (Family(args.optimiser) == "python") return RunPythonOptimiser(args);
   if (!args.write_vehicle.empty() && args.study.empty()) {
     throw std::invalid_argument(
         "optimise: --write-vehicle needs a --study (a problem has no vehicle)");
@@ -328,6 +353,11 @@ int RunOptimise(const OptimiseArgs& args) {
 
 }  // namespace
 
+std::string OptimiseJson(const optimisers::Summary& summary, const optimisers::Objective& objective,
+                         const std::string& source_key, const std::string& source, long budget) {
+  return SummaryJson(summary, source_key, source, budget, objective.known_optimum()).dump(2);
+}
+
 void AddOptimise(CLI::App& app, int& status) {
   auto args = std::make_shared<OptimiseArgs>();
   CLI::App* sub = app.add_subcommand(
@@ -347,7 +377,8 @@ void AddOptimise(CLI::App& app, int& status) {
   source->require_option(1);
   sub->add_option(
          "--optimiser,--optimizer", args->optimiser,
-         "lfopc, dynamic-q, nlopt:<ALGORITHM>, ipopt, ceres[:lm|:dogleg] (vsopt list optimisers)")
+         "lfopc, dynamic-q, nlopt:<ALGORITHM>, ipopt, ceres[:lm|:dogleg] (vsopt list optimisers), "
+         "python:<module>:<function>")
       ->capture_default_str();
   sub->add_option("--budget", args->budget,
                   "evaluations, finite-difference probes included (default: " +

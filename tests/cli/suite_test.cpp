@@ -500,7 +500,7 @@ TEST(Suite, SigtermStopsTheRunningTaskStartsNoMoreAndLeavesNothingBehind) {
 }
 
 TEST(Suite, ShippedSuitesAreValid) {
-  for (const char* name : {"ci", "thesis", "problems"}) {
+  for (const char* name : {"ci", "thesis", "problems", "python"}) {
     const auto suite = vsopt::studies::LoadSuite(fs::path(VSOPT_SOURCE_DIR) / "bench/suites" /
                                                  (name + std::string(".toml")));
     EXPECT_EQ(suite.name, name);
