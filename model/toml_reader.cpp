@@ -111,7 +111,11 @@ TableReader::TableReader(const toml::table& table, std::string file, std::string
     : table_(&table), file_(std::move(file)), path_(std::move(path)) {}
 
 void TableReader::Allow(std::initializer_list<std::string_view> keys) {
-  Refuse(std::span(keys.begin(), keys.size()));
+  Allow(std::span(keys.begin(), keys.size()));
+}
+
+void TableReader::Allow(std::span<const std::string_view> keys) {
+  Refuse(keys);
   keys_.assign(keys.begin(), keys.end());
   declared_ = true;
 }
@@ -328,6 +332,16 @@ std::optional<TableReader> TableReader::OptionalTable(
     std::string_view key, std::initializer_list<std::string_view> keys) const {
   if (!Has(key)) return std::nullopt;
   return Table(key, keys);
+}
+
+std::optional<TableReader> TableReader::OptionalTable(
+    std::string_view key, std::span<const std::string_view> keys) const {
+  if (!Has(key)) return std::nullopt;
+  const toml::node& node = Require(key);
+  if (!node.is_table()) Fail(key, Got("a table [" + Key(key) + "]", node));
+  TableReader reader(*node.as_table(), file_, Key(key));
+  reader.Allow(keys);
+  return reader;
 }
 
 std::vector<TableReader> TableReader::Tables(std::string_view key,

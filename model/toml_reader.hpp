@@ -121,6 +121,7 @@ class TableReader {
   // A table whose keys depend on one of its values (a road's type): read that one, then Allow.
   TableReader(const toml::table& table, std::string file, std::string path);
   void Allow(std::initializer_list<std::string_view> keys);
+  void Allow(std::span<const std::string_view> keys);  // keys known at run time (an option table)
 
   const std::string& file() const { return file_; }
   const std::string& path() const { return path_; }
@@ -160,6 +161,8 @@ class TableReader {
   TableReader Table(std::string_view key, std::initializer_list<std::string_view> keys) const;
   std::optional<TableReader> OptionalTable(std::string_view key,
                                            std::initializer_list<std::string_view> keys) const;
+  std::optional<TableReader> OptionalTable(std::string_view key,
+                                           std::span<const std::string_view> keys) const;
   // The tables of an array of tables [[key]], as key[1], key[2], ...; absent is none, or
   // "missing" when at least one is needed.
   std::vector<TableReader> Tables(

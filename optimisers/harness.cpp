@@ -26,11 +26,6 @@ std::string Num(double v) {
   return buffer;
 }
 
-bool Fail(std::string* why, std::string message) {
-  if (why != nullptr) *why = std::move(message);
-  return false;
-}
-
 }  // namespace
 
 std::string_view ToString(EvaluationKind kind) {
@@ -57,18 +52,29 @@ std::optional<EvaluationKind> ParseEvaluationKind(std::string_view text) {
   return std::nullopt;
 }
 
+const OptionTable<HarnessOptions>& HarnessTable() {
+  using H = HarnessOptions;
+  static const auto table =
+      OptionTable<H>("harness")
+          .AddEnum("fd_scheme", &H::fd_scheme, "finite differences", kFiniteDifferenceSchemeNames)
+          .AddEnum("failure_policy", &H::failure_policy, "what a failed evaluation does",
+                   kFailurePolicyNames)
+          .Add("failure_penalty", &H::failure_penalty,
+               "f returned for a failed evaluation under the penalty policy",
+               Range::Positive().AndFinite())
+          .Add("feasibility_tolerance", &H::feasibility_tolerance,
+               "largest constraint value counted as feasible", Range::NonNegative().AndFinite())
+          .Add("threads", &H::threads,
+               "threads for parallel finite-difference probes (0: every core)", Range::AtLeast(0))
+          .Add("cache", &H::cache, "serve repeated points from the cache");
+  return table;
+}
+
 bool HarnessOptions::IsValid(std::string* why) const {
-  std::string stopping_why;
-  if (!stopping.IsValid(&stopping_why)) return Fail(why, "stopping." + stopping_why);
-  if (!std::isfinite(failure_penalty) || failure_penalty <= 0.0) {
-    return Fail(why, "failure_penalty: must be finite and > 0, got " + Num(failure_penalty));
-  }
-  if (!std::isfinite(feasibility_tolerance) || feasibility_tolerance < 0.0) {
-    return Fail(
-        why, "feasibility_tolerance: must be finite and >= 0, got " + Num(feasibility_tolerance));
-  }
-  if (threads < 0) return Fail(why, "threads: must be >= 0, got " + std::to_string(threads));
-  return true;
+  if (!stopping.IsValid(why)) return false;
+  const std::optional<std::string> problem = HarnessTable().Check(*this);
+  if (problem && why != nullptr) *why = *problem;
+  return !problem;
 }
 
 // One finite-difference column: d = (c0 v(x) + c1 v(p1) + c2 v(p2)) / h, where p1, p2 are
@@ -84,7 +90,7 @@ Harness::Harness(const Objective& objective, HarnessOptions options)
       options_(std::move(options)),
       start_(std::chrono::steady_clock::now()) {
   std::string why;
-  if (!options_.IsValid(&why)) throw std::invalid_argument("harness options: " + why);
+  if (!options_.IsValid(&why)) throw std::invalid_argument(why);
   const auto& vars = objective_.variables();
   const int n = static_cast<int>(vars.size());
   if (n == 0) throw std::invalid_argument(objective_.name() + ": has no variables");

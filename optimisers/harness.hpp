@@ -14,7 +14,9 @@
 #include <unordered_map>
 #include <vector>
 
+#include "optimisers/enum_names.hpp"
 #include "optimisers/objective.hpp"
+#include "optimisers/options.hpp"
 #include "optimisers/stopping.hpp"
 
 namespace vsopt::optimisers {
@@ -28,7 +30,11 @@ enum class FailurePolicy {
   kPenalty,  // a failed evaluation returns failure_penalty (and +failure_penalty constraints)
   kAbort,    // a failed evaluation throws EvaluationAborted and ends the run
 };
+inline constexpr EnumName<FailurePolicy> kFailurePolicyNames[] = {
+    {FailurePolicy::kPenalty, "penalty"}, {FailurePolicy::kAbort, "abort"}};
 enum class FiniteDifferenceScheme { kForward, kCentral };
+inline constexpr EnumName<FiniteDifferenceScheme> kFiniteDifferenceSchemeNames[] = {
+    {FiniteDifferenceScheme::kForward, "forward"}, {FiniteDifferenceScheme::kCentral, "central"}};
 
 // How the budget is enforced for the optimiser that is running.
 enum class BudgetMode {
@@ -45,8 +51,11 @@ struct HarnessOptions {
   double feasibility_tolerance = 1e-6;  // largest constraint value that counts as feasible
   int threads = 0;                      // for parallel probes; 0: the hardware's cores
   bool cache = true;                    // repeated points are not evaluated (nor counted) again
+  // stopping.IsValid and every option of HarnessTable() valid; `why` says which is not.
   bool IsValid(std::string* why) const;
 };
+// The harness's options but the stopping criteria, by key: "harness.threads=1".
+const OptionTable<HarnessOptions>& HarnessTable();
 
 // Thrown by the harness in kStrict mode when the budget (or the time limit) is used up; the
 // Optimiser base class catches it and reports kMaxEvaluations / kMaxTime.

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "optimisers/harness.hpp"
+#include "optimisers/options.hpp"
 
 namespace vsopt::optimisers {
 
@@ -65,18 +66,6 @@ Summary NewSummary(const Harness& problem, std::string optimiser, std::uint64_t 
 // times, the iterations and the history (not wall_time_s). Optimiser::Minimise calls it, and so
 // do runs driven from outside an Optimiser (the Python module's vsopt.Run, docs/interface.md §13).
 void FinishSummary(const Harness& problem, Summary* summary);
-
-struct OptionInfo {
-  std::string key;    // without the optimiser prefix: "delta" for --set lfopc.delta=0.5
-  std::string value;  // current value as text
-  std::string help;   // one line with the unit and the valid range
-};
-
-// Thrown for a bad option key or value: names the optimiser, the key and the reason.
-class OptionError : public std::invalid_argument {
- public:
-  using std::invalid_argument::invalid_argument;
-};
 
 class Optimiser {
  public:

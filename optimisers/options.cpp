@@ -5,21 +5,33 @@
 #include <cmath>
 #include <string>
 
+#include "optimisers/format.hpp"
+
 namespace vsopt::optimisers {
 
+std::string HelpWithValid(const OptionInfo& option) {
+  return option.valid.empty() ? option.help : option.help + " (" + option.valid + ")";
+}
+
+OptionError::OptionError(std::string owner, std::string key, std::string reason)
+    : std::invalid_argument(owner + ": " + key + ": " + reason),
+      owner_(std::move(owner)),
+      key_(std::move(key)),
+      reason_(std::move(reason)) {}
+
 bool Range::Contains(double v) const {
-  if (std::isnan(v)) return false;
+  if (std::isnan(v) || (finite && !std::isfinite(v))) return false;
   const bool above = min_open ? v > min : v >= min;
   const bool below = max_open ? v < max : v <= max;
   return above && below;
 }
 
 bool Range::IsAny() const {
-  return min == -std::numeric_limits<double>::infinity() &&
+  return !finite && min == -std::numeric_limits<double>::infinity() &&
          max == std::numeric_limits<double>::infinity();
 }
 
-std::string Range::Describe() const {
+std::string Range::DescribeBounds() const {
   using option_text::Format;
   const bool has_min = min != -std::numeric_limits<double>::infinity();
   const bool has_max = max != std::numeric_limits<double>::infinity();
@@ -32,11 +44,19 @@ std::string Range::Describe() const {
   return "";
 }
 
-namespace option_text {
-
-void Throw(std::string_view optimiser, std::string_view key, std::string_view reason) {
-  throw OptionError(std::string(optimiser) + ": " + std::string(key) + ": " + std::string(reason));
+std::string Range::Describe() const {
+  const std::string bounds = DescribeBounds();
+  if (!finite) return bounds;
+  return bounds.empty() ? "finite" : "finite, " + bounds;
 }
+
+std::string Range::Refusal(double v, const std::string& text) const {
+  if (std::isnan(v)) return "not a number: " + text;
+  if (finite && !std::isfinite(v)) return "must be finite, got " + text;
+  return "must be " + DescribeBounds() + ", got " + text;
+}
+
+namespace option_text {
 
 std::string_view Trim(std::string_view text) {
   while (!text.empty() && std::isspace(static_cast<unsigned char>(text.front()))) {
@@ -48,48 +68,68 @@ std::string_view Trim(std::string_view text) {
   return text;
 }
 
-double ParseDouble(std::string_view optimiser, std::string_view key, std::string_view text) {
+std::string Join(const std::vector<std::string>& items) {
+  std::string out;
+  for (const std::string& i : items) out += (out.empty() ? "" : ", ") + i;
+  return out;
+}
+
+double ParseDouble(std::string_view text) {
   std::string_view t = Trim(text);
   if (!t.empty() && t.front() == '+') t.remove_prefix(1);
   double v = 0.0;
   const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
   // NaN parses but is never a meaningful setting.
   if (t.empty() || ec != std::errc() || end != t.data() + t.size() || std::isnan(v)) {
-    Throw(optimiser, key, "not a number: '" + std::string(text) + "'");
+    throw BadOptionValue("not a number: '" + std::string(text) + "'");
   }
   return v;
 }
 
-long ParseLong(std::string_view optimiser, std::string_view key, std::string_view text) {
+long ParseLong(std::string_view text) {
   std::string_view t = Trim(text);
   if (!t.empty() && t.front() == '+') t.remove_prefix(1);
   long v = 0;
   const auto [end, ec] = std::from_chars(t.data(), t.data() + t.size(), v);
   if (t.empty() || ec != std::errc() || end != t.data() + t.size()) {
-    Throw(optimiser, key, "not an integer: '" + std::string(text) + "'");
+    throw BadOptionValue("not an integer: '" + std::string(text) + "'");
   }
   return v;
 }
 
-bool ParseBool(std::string_view optimiser, std::string_view key, std::string_view text) {
+bool ParseBool(std::string_view text) {
   const std::string_view t = Trim(text);
   if (t == "true" || t == "1" || t == "yes" || t == "on") return true;
   if (t == "false" || t == "0" || t == "no" || t == "off") return false;
-  Throw(optimiser, key, "not a boolean (true/false): '" + std::string(text) + "'");
+  throw BadOptionValue("not a boolean (true/false): '" + std::string(text) + "'");
 }
 
-void CheckRange(std::string_view optimiser, std::string_view key, const Range& range, double v,
-                std::string_view text) {
-  if (!range.Contains(v)) {
-    Throw(optimiser, key, "must be " + range.Describe() + ", got " + std::string(Trim(text)));
+void Throw(std::string_view owner, std::string_view key, std::string_view reason) {
+  throw OptionError(std::string(owner), std::string(key), std::string(reason));
+}
+
+namespace {
+template <class F>
+auto WithOwner(std::string_view owner, std::string_view key, F&& parse) {
+  try {
+    return parse();
+  } catch (const BadOptionValue& e) {
+    Throw(owner, key, e.what());
   }
 }
+}  // namespace
 
-std::string Format(double v) {
-  char buffer[32];
-  const auto [end, ec] = std::to_chars(buffer, buffer + sizeof buffer, v);
-  return ec == std::errc() ? std::string(buffer, end) : std::string("?");
+double ParseDouble(std::string_view owner, std::string_view key, std::string_view text) {
+  return WithOwner(owner, key, [&] { return ParseDouble(text); });
 }
+long ParseLong(std::string_view owner, std::string_view key, std::string_view text) {
+  return WithOwner(owner, key, [&] { return ParseLong(text); });
+}
+bool ParseBool(std::string_view owner, std::string_view key, std::string_view text) {
+  return WithOwner(owner, key, [&] { return ParseBool(text); });
+}
+
+std::string Format(double v) { return FormatShortest(v); }
 std::string Format(long v) { return std::to_string(v); }
 std::string Format(bool v) { return v ? "true" : "false"; }
 

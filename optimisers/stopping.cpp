@@ -5,42 +5,32 @@
 
 namespace vsopt::optimisers {
 
-namespace {
-
-bool Fail(std::string* why, std::string message) {
-  if (why != nullptr) *why = std::move(message);
-  return false;
+const OptionTable<StoppingCriteria>& StoppingTable() {
+  using S = StoppingCriteria;
+  static const auto table =
+      OptionTable<S>("stop")
+          .Add("max_iterations", &S::max_iterations, "iterations (0: no limit)", Range::AtLeast(0))
+          .Add("max_time_s", &S::max_time_s, "s of wall time (0: no limit)", Range::NonNegative())
+          .Add("f_target", &S::f_target, "stop when a feasible f <= f_target")
+          .Add("f_tolerance_rel", &S::f_tolerance_rel, "relative change of f between iterations",
+               Range::NonNegative().AndFinite())
+          .Add("x_tolerance_rel", &S::x_tolerance_rel, "relative change of x between iterations",
+               Range::NonNegative().AndFinite())
+          .Add("gradient_tolerance", &S::gradient_tolerance,
+               "norm of the (projected) gradient, where an optimiser uses it",
+               Range::NonNegative().AndFinite());
+  return table;
 }
 
-bool NonNegativeFinite(double v) { return std::isfinite(v) && v >= 0.0; }
-
-}  // namespace
-
 bool StoppingCriteria::IsValid(std::string* why) const {
+  std::optional<std::string> problem;
   if (max_evaluations < 0) {
-    return Fail(why, "max_evaluations: must be >= 0, got " + std::to_string(max_evaluations));
+    problem = "stop: max_evaluations: must be >= 0, got " + std::to_string(max_evaluations);
+  } else {
+    problem = StoppingTable().Check(*this);
   }
-  if (max_iterations < 0) {
-    return Fail(why, "max_iterations: must be >= 0, got " + std::to_string(max_iterations));
-  }
-  // Infinite max_time_s means "not used", like 0.
-  if (std::isnan(max_time_s) || max_time_s < 0.0) {
-    return Fail(why, "max_time_s: must be >= 0, got " + std::to_string(max_time_s));
-  }
-  if (std::isnan(f_target)) return Fail(why, "f_target: must not be NaN");
-  if (!NonNegativeFinite(f_tolerance_rel)) {
-    return Fail(why,
-                "f_tolerance_rel: must be finite and >= 0, got " + std::to_string(f_tolerance_rel));
-  }
-  if (!NonNegativeFinite(x_tolerance_rel)) {
-    return Fail(why,
-                "x_tolerance_rel: must be finite and >= 0, got " + std::to_string(x_tolerance_rel));
-  }
-  if (!NonNegativeFinite(gradient_tolerance)) {
-    return Fail(why, "gradient_tolerance: must be finite and >= 0, got " +
-                         std::to_string(gradient_tolerance));
-  }
-  return true;
+  if (problem && why != nullptr) *why = *problem;
+  return !problem;
 }
 
 std::string_view ToString(Termination termination) {

@@ -6,9 +6,13 @@
 #include <string>
 #include <string_view>
 
+#include "optimisers/options.hpp"
+
 namespace vsopt::optimisers {
 
-// One struct of stopping criteria for every optimiser; zero or infinite means "not used".
+// One struct of stopping criteria for every optimiser; zero or infinite means "not used". Set by
+// `--set stop.KEY=VALUE`, a study's [stop] table and a suite's settings, all through
+// StoppingTable() (the budget, max_evaluations, by --budget or the suite's budget).
 struct StoppingCriteria {
   long max_evaluations = 0;  // the budget, enforced by the harness (0: none)
   long max_iterations = 0;
@@ -17,8 +21,13 @@ struct StoppingCriteria {
   double f_tolerance_rel = 1e-10;    // relative change of f between iterations
   double x_tolerance_rel = 1e-8;     // relative change of x between iterations
   double gradient_tolerance = 1e-6;  // norm of the (projected) gradient, where an optimiser uses it
+  // max_evaluations >= 0 and every option of StoppingTable() valid; `why` says which is not
+  // ("stop: x_tolerance_rel: must be finite, >= 0, got -1").
   bool IsValid(std::string* why) const;
 };
+
+// Every stopping criterion but the budget, by key: "stop.max_time_s=60", [stop] max_time_s = 60.
+const OptionTable<StoppingCriteria>& StoppingTable();
 
 enum class Termination {
   kNotRun,     // sentinel: the summary was never filled

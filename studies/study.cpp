@@ -93,16 +93,33 @@ GradientSettings ReadGradient(const TableReader& top) {
   return gradient;
 }
 
-// [stop]: the stopping criteria of the study's runs.
-StudyStopping ReadStop(const TableReader& top) {
-  StudyStopping stop;
-  const auto r = top.OptionalTable(
-      "stop", {"f_tolerance_rel", "x_tolerance_rel", "gradient_tolerance", "max_time_s"});
+// [stop]: the stopping criteria of the study's runs, every key of the one stopping table
+// (optimisers::StoppingTable), each value checked and its errors worded by it as for --set stop.
+optimisers::StoppingCriteria ReadStop(const TableReader& top) {
+  optimisers::StoppingCriteria stop;
+  const auto& table = optimisers::StoppingTable();
+  const std::vector<std::string> keys = table.Keys();
+  const std::vector<std::string_view> key_views(keys.begin(), keys.end());
+  const auto r = top.OptionalTable("stop", key_views);
   if (!r) return stop;
-  stop.f_tolerance_rel = r->OptionalNumber("f_tolerance_rel", NumberRange::NonNegative());
-  stop.x_tolerance_rel = r->OptionalNumber("x_tolerance_rel", NumberRange::NonNegative());
-  stop.gradient_tolerance = r->OptionalNumber("gradient_tolerance", NumberRange::NonNegative());
-  stop.max_time_s = r->OptionalNumber("max_time_s", NumberRange::Positive());
+  for (const optimisers::OptionInfo& option : table.List(stop)) {
+    if (!r->Has(option.key)) continue;
+    std::string text;
+    if (option.type == "integer") {
+      text = std::to_string(r->Integer(option.key));
+    } else if (option.type == "boolean") {
+      text = r->Bool(option.key, false) ? "true" : "false";
+    } else if (option.type == "text") {
+      text = r->String(option.key);
+    } else {
+      text = FormatShortest(r->Number(option.key));
+    }
+    try {
+      table.Set(stop, option.key, text);
+    } catch (const optimisers::OptionError& e) {
+      r->Fail(option.key, e.reason());
+    }
+  }
   return stop;
 }
 
@@ -281,11 +298,9 @@ Study ParseStudy(std::string_view toml_text, const std::filesystem::path& file,
 
 optimisers::HarnessOptions HarnessOptionsFor(const Study& study, optimisers::HarnessOptions base) {
   base.fd_scheme = study.gradient.scheme;
-  optimisers::StoppingCriteria& stop = base.stopping;
-  if (study.stop.f_tolerance_rel) stop.f_tolerance_rel = *study.stop.f_tolerance_rel;
-  if (study.stop.x_tolerance_rel) stop.x_tolerance_rel = *study.stop.x_tolerance_rel;
-  if (study.stop.gradient_tolerance) stop.gradient_tolerance = *study.stop.gradient_tolerance;
-  if (study.stop.max_time_s) stop.max_time_s = *study.stop.max_time_s;
+  const long budget = base.stopping.max_evaluations;  // not a [stop] key: --budget sets it
+  base.stopping = study.stop;
+  base.stopping.max_evaluations = budget;
   return base;
 }
 

@@ -18,10 +18,10 @@
 //               one of upper, lower
 //   [gradient]  scheme = "forward" | "central" (default forward), step (absolute step for the
 //               variables without fd_step; default: the harness's sqrt(eps) rule)
-//   [stop]      f_tolerance_rel, x_tolerance_rel, gradient_tolerance (>= 0), max_time_s (> 0):
-//               the shared stopping criteria for runs of this study (NLopt, Ceres, LFOPC and
-//               Dynamic-Q take the tolerances; a quick first design: x_tolerance_rel = 1e-3,
-//               f_tolerance_rel = 1e-5)
+//   [stop]      the shared stopping criteria of the study's runs, every key of
+//               optimisers::StoppingTable() (`vsopt optimise --help` lists them: max_iterations,
+//               max_time_s, f_target, f_tolerance_rel, x_tolerance_rel, gradient_tolerance;
+//               a quick first design: x_tolerance_rel = 1e-3, f_tolerance_rel = 1e-5)
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -72,15 +72,6 @@ struct GradientSettings {
   double step = 0.0;  // default absolute step; 0: the harness's rule
 };
 
-// [stop]: the study's own stopping tolerances, for every optimiser that takes the shared ones
-// (the harness's StoppingCriteria); unset keys keep the harness's defaults, --set stop.KEY wins.
-struct StudyStopping {
-  std::optional<double> f_tolerance_rel;
-  std::optional<double> x_tolerance_rel;
-  std::optional<double> gradient_tolerance;
-  std::optional<double> max_time_s;
-};
-
 struct Study {
   std::filesystem::path file;
   std::string name;
@@ -95,7 +86,9 @@ struct Study {
   std::vector<ObjectiveTerm> objective;
   std::vector<StudyConstraint> constraints;
   GradientSettings gradient;
-  StudyStopping stop;
+  // [stop], read through optimisers::StoppingTable(): the defaults where the file is silent;
+  // --set stop.KEY wins.
+  optimisers::StoppingCriteria stop;
 
   std::vector<double> initial() const;  // the initial design, in variable order
 };

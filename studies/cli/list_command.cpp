@@ -10,19 +10,47 @@
 #include "optimisers/registry.hpp"
 #include "studies/cli/commands.hpp"
 #include "studies/cli/format.hpp"
+#include "studies/cli/settings.hpp"
 #include "studies/study.hpp"
 #include "studies/targets.hpp"
 
 namespace vsopt::cli {
 namespace {
 
+// The optimisers, then the options of each (one block for optimisers whose options are the same):
+// every key with its default, from the optimiser's option table.
 int ListOptimisers() {
   Table table({"optimiser", "capabilities", "description"});
+  struct Block {
+    std::vector<std::string> names;
+    std::vector<optimisers::OptionInfo> options;
+  };
+  std::vector<Block> blocks;
+  auto same = [](const std::vector<optimisers::OptionInfo>& a,
+                 const std::vector<optimisers::OptionInfo>& b) {
+    return std::equal(a.begin(), a.end(), b.begin(), b.end(), [](const auto& x, const auto& y) {
+      return x.key == y.key && x.value == y.value && x.help == y.help;
+    });
+  };
   for (const auto& name : optimisers::OptimiserNames()) {
     const auto optimiser = optimisers::MakeOptimiser(name);
     table.Add({name, optimisers::Describe(optimiser->capabilities()), optimiser->description()});
+    std::vector<optimisers::OptionInfo> options = optimiser->Options();
+    if (!blocks.empty() && Family(blocks.back().names.front()) == Family(name) &&
+        same(blocks.back().options, options)) {
+      blocks.back().names.push_back(name);
+    } else {
+      blocks.push_back({{name}, std::move(options)});
+    }
   }
   table.Print(std::cout);
+  for (const Block& b : blocks) {
+    std::string names;
+    for (const std::string& n : b.names) names += (names.empty() ? "" : ", ") + n;
+    std::cout << "\nOptions of " << names << " (--set " << Family(b.names.front())
+              << ".KEY=VALUE; KEY = default: what it is):\n"
+              << SettingsHelp(Family(b.names.front()), b.options);
+  }
   return 0;
 }
 

@@ -104,50 +104,6 @@ class ProgressObjective final : public Objective {
   mutable double best_ = std::numeric_limits<double>::infinity();
 };
 
-// The settings of the harness and of the shared stopping criteria, by key ("harness.threads=1",
-// "stop.max_time_s=60"); the optimiser's own are "<family>.<key>".
-const optimisers::OptionTable<optimisers::HarnessOptions>& HarnessTable() {
-  using optimisers::FailurePolicy;
-  using optimisers::FiniteDifferenceScheme;
-  using optimisers::HarnessOptions;
-  using optimisers::Range;
-  static const auto table =
-      optimisers::OptionTable<HarnessOptions>("harness")
-          .AddEnum("fd_scheme", &HarnessOptions::fd_scheme, "finite differences",
-                   {{"forward", FiniteDifferenceScheme::kForward},
-                    {"central", FiniteDifferenceScheme::kCentral}})
-          .AddEnum("failure_policy", &HarnessOptions::failure_policy,
-                   "what a failed evaluation does",
-                   {{"penalty", FailurePolicy::kPenalty}, {"abort", FailurePolicy::kAbort}})
-          .Add("failure_penalty", &HarnessOptions::failure_penalty,
-               "f returned for a failed evaluation under the penalty policy")
-          .Add("feasibility_tolerance", &HarnessOptions::feasibility_tolerance,
-               "largest constraint value counted as feasible", Range::NonNegative())
-          .Add("threads", &HarnessOptions::threads,
-               "threads for parallel finite-difference probes (0: every core)", Range::AtLeast(0))
-          .Add("cache", &HarnessOptions::cache, "serve repeated points from the cache");
-  return table;
-}
-
-const optimisers::OptionTable<optimisers::StoppingCriteria>& StoppingTable() {
-  using optimisers::Range;
-  using optimisers::StoppingCriteria;
-  static const auto table =
-      optimisers::OptionTable<StoppingCriteria>("stop")
-          .Add("max_iterations", &StoppingCriteria::max_iterations, "iterations (0: no limit)",
-               Range::AtLeast(0))
-          .Add("max_time_s", &StoppingCriteria::max_time_s, "s of wall time (0: no limit)",
-               Range::NonNegative())
-          .Add("f_target", &StoppingCriteria::f_target, "stop when f <= f_target")
-          .Add("f_tolerance_rel", &StoppingCriteria::f_tolerance_rel,
-               "relative change of f between iterations", Range::NonNegative())
-          .Add("x_tolerance_rel", &StoppingCriteria::x_tolerance_rel,
-               "relative change of x between iterations", Range::NonNegative())
-          .Add("gradient_tolerance", &StoppingCriteria::gradient_tolerance,
-               "norm of the (projected) gradient", Range::NonNegative());
-  return table;
-}
-
 }  // namespace
 
 std::string Family(const std::string& optimiser) {
@@ -166,9 +122,9 @@ void ApplySetting(const std::string& setting, const std::string& family,
   const std::string key = setting.substr(dot + 1, eq - dot - 1);
   const std::string value = setting.substr(eq + 1);
   if (prefix == "harness") {
-    HarnessTable().Set(harness, key, value);
+    optimisers::HarnessTable().Set(harness, key, value);
   } else if (prefix == "stop") {
-    StoppingTable().Set(harness.stopping, key, value);
+    optimisers::StoppingTable().Set(harness.stopping, key, value);
   } else if (prefix == family) {
     optimiser.SetOption(key, value);
   } else {
@@ -358,16 +314,25 @@ std::string OptimiseJson(const optimisers::Summary& summary, const optimisers::O
   return SummaryJson(summary, source_key, source, budget, objective.known_optimum()).dump(2);
 }
 
+std::string SettingsHelp(const std::string& prefix,
+                         const std::vector<optimisers::OptionInfo>& options) {
+  std::string out;
+  for (const optimisers::OptionInfo& o : options) {
+    out +=
+        "  " + prefix + "." + o.key + " = " + o.value + ": " + optimisers::HelpWithValid(o) + "\n";
+  }
+  return out;
+}
+
 void AddOptimise(CLI::App& app, int& status) {
   auto args = std::make_shared<OptimiseArgs>();
   CLI::App* sub = app.add_subcommand(
       "optimise",
       "Run one optimiser on a study or a built-in analytic problem.\n"
-      "Settings: --set <optimiser family>.KEY=VALUE (see `vsopt list optimisers` and each\n"
-      "optimiser's options in its summary), harness.KEY=VALUE (fd_scheme, threads,\n"
-      "failure_policy, failure_penalty, feasibility_tolerance, cache) and stop.KEY=VALUE\n"
-      "(max_iterations, max_time_s, f_target, f_tolerance_rel, x_tolerance_rel,\n"
-      "gradient_tolerance).");
+      "Settings: --set <optimiser family>.KEY=VALUE (`vsopt list optimisers` lists each\n"
+      "optimiser's options), and these (KEY = default: what it is):\n" +
+          SettingsHelp("harness", optimisers::HarnessTable().List({})) +
+          SettingsHelp("stop", optimisers::StoppingTable().List({})));
   sub->alias("optimize");
   auto* source = sub->add_option_group("source", "what to optimise");
   source->add_option("--study", args->study,

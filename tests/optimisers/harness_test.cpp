@@ -304,15 +304,48 @@ TEST(Harness, OptionsValidity) {
   HarnessOptions o;
   o.threads = -1;
   EXPECT_FALSE(o.IsValid(&why));
-  EXPECT_EQ(why, "threads: must be >= 0, got -1");
+  EXPECT_EQ(why, "harness: threads: must be >= 0, got -1");
   StoppingCriteria s;
   EXPECT_TRUE(s.IsValid(&why));
   s.x_tolerance_rel = -1.0;
   EXPECT_FALSE(s.IsValid(&why));
-  EXPECT_NE(why.find("x_tolerance_rel"), std::string::npos);
+  EXPECT_EQ(why, "stop: x_tolerance_rel: must be >= 0, got -1");
+  s.x_tolerance_rel = 1e-3;
+  EXPECT_TRUE(s.IsValid(&why));
+  s.gradient_tolerance = kInfinity;
+  EXPECT_FALSE(s.IsValid(&why));
+  EXPECT_EQ(why, "stop: gradient_tolerance: must be finite, got inf");
   s = {};
   s.f_target = std::nan("");
   EXPECT_FALSE(s.IsValid(nullptr));
+}
+
+// The tables behind --set harness.KEY and stop.KEY (and a study's [stop]): every default listed
+// reads back, and a bad value is refused with "<table>: <key>: <reason>".
+TEST(Harness, SettingsTablesRoundTripAndRefuseBadValues) {
+  HarnessOptions o;
+  for (const OptionInfo& i : HarnessTable().List(o)) HarnessTable().Set(o, i.key, i.value);
+  for (const OptionInfo& i : StoppingTable().List(o.stopping)) {
+    StoppingTable().Set(o.stopping, i.key, i.value);
+  }
+  EXPECT_EQ(StoppingTable().Get(o.stopping, "f_target"), "-inf");
+  EXPECT_TRUE(o.IsValid(nullptr));
+  HarnessTable().Set(o, "fd_scheme", "central");
+  EXPECT_EQ(o.fd_scheme, FiniteDifferenceScheme::kCentral);
+  try {
+    HarnessTable().Set(o, "failure_penalty", "-1");
+    FAIL() << "no exception";
+  } catch (const OptionError& e) {
+    EXPECT_STREQ(e.what(), "harness: failure_penalty: must be > 0, got -1");
+  }
+  try {
+    StoppingTable().Set(o.stopping, "max_evaluations", "10");  // the budget: --budget
+    FAIL() << "no exception";
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.reason(),
+              "unknown option (known: max_iterations, max_time_s, f_target, f_tolerance_rel, "
+              "x_tolerance_rel, gradient_tolerance)");
+  }
 }
 
 TEST(Harness, EnumNamesRoundTrip) {

@@ -167,10 +167,20 @@ TEST(StudyFile, StopTableSetsTheSharedStoppingCriteria) {
   EXPECT_EQ(plain.stopping.x_tolerance_rel, optimisers::StoppingCriteria{}.x_tolerance_rel);
 
   const std::string rest = kCase + kVariable + kObjective;
+  // The reasons of the one stopping table (optimisers::StoppingTable), as --set stop.KEY words
+  // them.
   EXPECT_EQ(ErrorOf(kHeader + "[stop]\nx_tolerance_rel = -1\n" + rest, "stop.x_tolerance_rel"),
             "must be >= 0, got -1");
-  EXPECT_EQ(ErrorOf(kHeader + "[stop]\nmax_time_s = 0\n" + rest, "stop.max_time_s"),
-            "must be > 0, got 0");
+  EXPECT_EQ(ErrorOf(kHeader + "[stop]\nmax_time_s = -1\n" + rest, "stop.max_time_s"),
+            "must be >= 0, got -1");
+  EXPECT_EQ(ErrorOf(kHeader + "[stop]\nmax_iterations = 2.5\n" + rest, "stop.max_iterations"),
+            "must be an integer, got a float");
+  // Every key of the table is a [stop] key.
+  const Study all = Parse(kHeader + "[stop]\nmax_iterations = 7\nf_target = 1.5\n" + rest);
+  EXPECT_EQ(all.stop.max_iterations, 7);
+  EXPECT_EQ(all.stop.f_target, 1.5);
+  // max_time_s = 0 is no limit, as for --set stop.max_time_s=0.
+  EXPECT_EQ(Parse(kHeader + "[stop]\nmax_time_s = 0\n" + rest).stop.max_time_s, 0.0);
   EXPECT_THAT(ErrorOf(kHeader + "[stop]\nbudget = 10\n" + rest, "stop.budget"),
               ::testing::HasSubstr("unknown"));
 }
