@@ -193,17 +193,23 @@ const HistoryRow& Harness::best() const {
   return history_.rows[static_cast<std::size_t>(best_index_)];
 }
 
+std::string Harness::BudgetMessage(long n_new) const {
+  return "budget of " + std::to_string(options_.stopping.max_evaluations) +
+         " evaluations: " + std::to_string(n_new) + " more needed, " +
+         std::to_string(evaluations_left()) + " left";
+}
+
+void Harness::CheckTimeLimit() const {
+  const double limit = options_.stopping.max_time_s;
+  if (limit > 0.0 && std::isfinite(limit) && elapsed_s() >= limit) {
+    throw TimeLimitReached("time limit of " + Num(limit) + " s reached");
+  }
+}
+
 void Harness::CheckBudget(long n_new) const {
   if (budget_mode_ != BudgetMode::kStrict || n_new <= 0) return;
-  const StoppingCriteria& s = options_.stopping;
-  if (s.max_evaluations > 0 && n_evaluations_ + n_new > s.max_evaluations) {
-    throw BudgetExhausted("budget of " + std::to_string(s.max_evaluations) +
-                          " evaluations: " + std::to_string(n_new) + " more needed, " +
-                          std::to_string(evaluations_left()) + " left");
-  }
-  if (s.max_time_s > 0.0 && std::isfinite(s.max_time_s) && elapsed_s() >= s.max_time_s) {
-    throw TimeLimitReached("time limit of " + Num(s.max_time_s) + " s reached");
-  }
+  if (n_new > evaluations_left()) throw BudgetExhausted(BudgetMessage(n_new));
+  CheckTimeLimit();
 }
 
 void Harness::Sanitise(Evaluation& e) const {
@@ -225,12 +231,46 @@ void Harness::Sanitise(Evaluation& e) const {
   }
 }
 
-Evaluation Harness::Call(const Eigen::VectorXd& x, double* seconds) const {
-  const auto t0 = std::chrono::steady_clock::now();
-  Evaluation e = objective_.Evaluate(std::span<const double>(x.data(), x.size()));
-  *seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  Sanitise(e);
-  return e;
+std::vector<Evaluation> Harness::Call(const std::vector<Eigen::VectorXd>& xs,
+                                      std::span<const std::size_t> which,
+                                      std::vector<double>* seconds) const {
+  // Contiguous chunks, one per thread, each one call of the objective's batch: a design's result
+  // does not depend on the chunk it falls in (Objective::DoEvaluateBatch), so neither the
+  // results nor their order depend on the number of threads.
+  const std::size_t n = which.size();
+  const std::size_t n_chunks = std::min<std::size_t>(n, static_cast<std::size_t>(BatchThreads()));
+  std::vector<Evaluation> results(n);
+  seconds->assign(n, 0.0);
+  std::vector<std::exception_ptr> errors(n_chunks);
+  auto run_chunk = [&](std::size_t c) {
+    const std::size_t begin = c * n / n_chunks, end = (c + 1) * n / n_chunks;
+    std::vector<std::vector<double>> designs;
+    designs.reserve(end - begin);
+    for (std::size_t j = begin; j < end; ++j) {
+      const Eigen::VectorXd& x = xs[which[j]];
+      designs.emplace_back(x.data(), x.data() + x.size());
+    }
+    try {
+      const auto t0 = std::chrono::steady_clock::now();
+      std::vector<Evaluation> chunk = objective_.EvaluateBatch(designs);
+      const double each =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
+          static_cast<double>(end - begin);
+      for (std::size_t j = begin; j < end; ++j) {
+        results[j] = std::move(chunk[j - begin]);
+        (*seconds)[j] = each;
+      }
+    } catch (...) {
+      errors[c] = std::current_exception();
+    }
+  };
+  ParallelFor(n_chunks, static_cast<int>(n_chunks), run_chunk);
+  // The first chunk's exception in batch order, whichever thread was first.
+  for (const std::exception_ptr& error : errors) {
+    if (error) std::rethrow_exception(error);
+  }
+  for (Evaluation& e : results) Sanitise(e);
+  return results;
 }
 
 PointValues Harness::ToPointValues(const Evaluation& e) const {
@@ -317,90 +357,75 @@ PointValues Harness::Record(const Eigen::VectorXd& x, std::string key, Evaluatio
 }
 
 PointValues Harness::Evaluate(const Eigen::VectorXd& x, EvaluationKind kind) {
-  if (x.size() != dimension()) {
-    throw std::logic_error(objective_.name() + ": Harness::Evaluate got " +
-                           std::to_string(x.size()) + " variables, expected " +
-                           std::to_string(dimension()));
-  }
-  std::string key = KeyOf(x);
-  if (options_.cache) {
-    if (auto it = cache_.find(key); it != cache_.end()) {
-      ++n_cache_hits_;
-      PointValues pv = ToPointValues(it->second);
-      if (!pv.ok && options_.failure_policy == FailurePolicy::kAbort) {
-        throw EvaluationAborted(it->second.failure_reason);
-      }
-      return pv;
-    }
-  }
-  CheckBudget(1);
-  double seconds = 0.0;
-  Evaluation e = Call(x, &seconds);  // an exception from the objective leaves the harness as it was
-  const std::string reason = e.failure_reason;
-  PointValues pv = Record(x, std::move(key), std::move(e), kind, seconds);
-  if (!pv.ok && options_.failure_policy == FailurePolicy::kAbort) throw EvaluationAborted(reason);
-  return pv;
+  return EvaluateBatch({x}, kind).front();
 }
 
-int Harness::ProbeThreads() const {
+int Harness::BatchThreads() const {
   if (objective_.thread_safety() != ThreadSafety::kConcurrent) return 1;
   if (options_.threads > 0) return options_.threads;
   return std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
 }
 
-std::vector<PointValues> Harness::EvaluateBatch(const std::vector<Eigen::VectorXd>& points,
+std::vector<PointValues> Harness::EvaluateBatch(const std::vector<Eigen::VectorXd>& xs,
                                                 EvaluationKind kind) {
-  const std::size_t n = points.size();
+  const std::size_t n = xs.size();
+  for (const Eigen::VectorXd& x : xs) {
+    if (x.size() != dimension()) {
+      throw std::logic_error(objective_.name() + ": Harness::Evaluate got " +
+                             std::to_string(x.size()) + " variables, expected " +
+                             std::to_string(dimension()));
+    }
+  }
+  // The designs the objective must see: neither cached nor repeated earlier in the batch.
   std::vector<std::string> keys(n);
-  std::vector<std::size_t> to_evaluate;  // indices of the points the objective must see
+  std::vector<std::size_t> to_evaluate;
   std::unordered_set<std::string> seen;
   for (std::size_t k = 0; k < n; ++k) {
-    keys[k] = KeyOf(points[k]);
+    keys[k] = KeyOf(xs[k]);
     if (options_.cache && (cache_.count(keys[k]) > 0 || !seen.insert(keys[k]).second)) continue;
     to_evaluate.push_back(k);
   }
-  CheckBudget(static_cast<long>(to_evaluate.size()));
-
-  std::vector<Evaluation> results(n);
-  std::vector<double> seconds(n, 0.0);
-  std::vector<std::exception_ptr> errors(n);
-  auto run = [&](std::size_t k) {
-    try {
-      results[k] = Call(points[k], &seconds[k]);
-    } catch (...) {
-      errors[k] = std::current_exception();
+  // kStrict: nothing once the time is up; else as many designs as the budget takes, in order.
+  // Those are recorded, then BudgetExhausted says why the rest were not evaluated.
+  std::optional<BudgetExhausted> exhausted;
+  std::size_t end = n;  // designs [0, end) are evaluated or served from the cache
+  if (budget_mode_ == BudgetMode::kStrict && !to_evaluate.empty()) {
+    CheckTimeLimit();
+    const long left = evaluations_left();
+    if (static_cast<long>(to_evaluate.size()) > left) {
+      exhausted.emplace(BudgetMessage(static_cast<long>(to_evaluate.size())));
+      end = to_evaluate[static_cast<std::size_t>(left)];
+      to_evaluate.resize(static_cast<std::size_t>(left));
     }
-  };
-  ParallelFor(to_evaluate.size(), ProbeThreads(), [&](std::size_t j) { run(to_evaluate[j]); });
+  }
 
-  // Record in probe order, so the history does not depend on the number of threads.
+  std::vector<double> seconds;
+  std::vector<Evaluation> results;
+  if (!to_evaluate.empty()) results = Call(xs, to_evaluate, &seconds);
+
+  // Recorded in the order of xs, so that the history does not depend on the number of threads;
+  // an exception from the objective left the harness as it was.
   std::vector<PointValues> values(n);
-  std::vector<bool> evaluated(n, false);
-  for (std::size_t k : to_evaluate) evaluated[k] = true;
-  std::string first_failure;
-  bool failed = false;
-  for (std::size_t k = 0; k < n; ++k) {
-    if (evaluated[k]) {
-      if (errors[k]) std::rethrow_exception(errors[k]);
-      const std::string reason = results[k].failure_reason;
-      values[k] = Record(points[k], keys[k], std::move(results[k]), kind, seconds[k]);
-      if (!values[k].ok && !failed) {
-        failed = true;
-        first_failure = reason;
-      }
+  std::optional<std::string> first_failure;
+  std::size_t j = 0;  // the next entry of to_evaluate
+  for (std::size_t k = 0; k < end; ++k) {
+    std::string reason;
+    if (j < to_evaluate.size() && to_evaluate[j] == k) {
+      reason = results[j].failure_reason;
+      values[k] = Record(xs[k], std::move(keys[k]), std::move(results[j]), kind, seconds[j]);
+      ++j;
     } else {
       const Evaluation& cached = cache_.at(keys[k]);
       ++n_cache_hits_;
+      reason = cached.failure_reason;
       values[k] = ToPointValues(cached);
-      if (!values[k].ok && !failed) {
-        failed = true;
-        first_failure = cached.failure_reason;
-      }
     }
+    if (!values[k].ok && !first_failure) first_failure = std::move(reason);
   }
-  if (failed && options_.failure_policy == FailurePolicy::kAbort) {
-    throw EvaluationAborted(first_failure);
+  if (first_failure && options_.failure_policy == FailurePolicy::kAbort) {
+    throw EvaluationAborted(*first_failure);
   }
+  if (exhausted) throw *exhausted;
   return values;
 }
 

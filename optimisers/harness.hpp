@@ -138,6 +138,16 @@ class Harness {
   // One counted evaluation (or a cache hit, not counted). Throws BudgetExhausted in kStrict mode
   // when the budget is used up, EvaluationAborted under kAbort on a failure.
   PointValues Evaluate(const Eigen::VectorXd& x, EvaluationKind kind = EvaluationKind::kValue);
+  // Several designs (docs/interface.md §9), values in the order of xs, as Evaluate one by one
+  // would give them: each design not in the cache (nor repeated earlier in xs) counts one
+  // evaluation, cache hits count none, history rows follow the order of xs. A kConcurrent
+  // objective's batch is split over `threads` (each part one Objective::EvaluateBatch); the
+  // results do not depend on that. In kStrict mode a batch larger than the budget left is
+  // evaluated up to the budget, those designs recorded, and then BudgetExhausted is thrown; in
+  // kIterationBoundary mode all are evaluated and the overshoot recorded. Under kAbort the
+  // whole batch is recorded and then EvaluationAborted names its first failure.
+  std::vector<PointValues> EvaluateBatch(const std::vector<Eigen::VectorXd>& xs,
+                                         EvaluationKind kind = EvaluationKind::kValue);
   // Values and first derivatives: the objective's exact gradient when it has one (one gradient
   // evaluation), otherwise finite differences in the harness, every probe counted and logged.
   // Probes are one-sided at a bound so that none leaves [lower, upper]; with a thread-safe
@@ -175,17 +185,21 @@ class Harness {
  private:
   // (implementation details: cache, counters, clock)
   struct Probe;
+  // kStrict: BudgetExhausted when n_new more evaluations do not fit, TimeLimitReached when the
+  // time limit is reached; nothing in kIterationBoundary mode.
   void CheckBudget(long n_new) const;
+  void CheckTimeLimit() const;
+  std::string BudgetMessage(long n_new) const;
   void Sanitise(Evaluation& e) const;
-  Evaluation Call(const Eigen::VectorXd& x, double* seconds) const;
+  // The objective's evaluations of xs[which[j]] (sanitised), seconds[j] the time of each.
+  std::vector<Evaluation> Call(const std::vector<Eigen::VectorXd>& xs,
+                               std::span<const std::size_t> which,
+                               std::vector<double>* seconds) const;
   PointValues ToPointValues(const Evaluation& e) const;
   // Counts one evaluation, appends its history row, updates the best point and the cache.
   PointValues Record(const Eigen::VectorXd& x, std::string key, Evaluation e, EvaluationKind kind,
                      double seconds);
-  // Evaluates a batch of points (in parallel when allowed) and records them in order.
-  std::vector<PointValues> EvaluateBatch(const std::vector<Eigen::VectorXd>& points,
-                                         EvaluationKind kind);
-  int ProbeThreads() const;
+  int BatchThreads() const;  // 1 unless the objective is kConcurrent
   const Objective& objective_;
   HarnessOptions options_;
   Eigen::VectorXd lower_, upper_, initial_;

@@ -95,14 +95,23 @@ class Objective {
   // Checks the size of x and of the result (a wrong size is a programming error and throws
   // std::logic_error), then calls DoEvaluate. Never counts: the Harness does.
   Evaluation Evaluate(std::span<const double> x) const;
+  // Several designs in one call, results in the order of xs (docs/interface.md §9): checks every
+  // size as Evaluate does, then calls DoEvaluateBatch. Never counts either.
+  std::vector<Evaluation> EvaluateBatch(std::span<const std::vector<double>> xs) const;
   // Exact gradient; throws std::logic_error when has_gradient() is false.
   Gradient EvaluateGradient(std::span<const double> x) const;
 
  protected:
   virtual Evaluation DoEvaluate(std::span<const double> x) const = 0;
+  // By default DoEvaluate on each design, in order. An objective that evaluates several designs
+  // at once (SIMD lanes, a vectorised library) overrides it; a design's result must not depend
+  // on the others in the batch.
+  virtual std::vector<Evaluation> DoEvaluateBatch(std::span<const std::vector<double>> xs) const;
   virtual Gradient DoEvaluateGradient(std::span<const double> x) const;
 
  private:
+  void CheckSizeOfX(std::size_t size, const char* caller) const;
+  void CheckSizesOf(const Evaluation& e, const char* callee) const;
   static const std::vector<ConstraintInfo> kNoConstraints;
   static const std::vector<std::string> kNoCriteria;
 };
