@@ -309,6 +309,15 @@ optimisers::Evaluation StudyObjective::DoEvaluate(std::span<const double> x) con
   return Assemble(Run(x));
 }
 
+std::vector<optimisers::Evaluation> StudyObjective::DoEvaluateBatch(
+    std::span<const std::vector<double>> xs) const {
+  std::vector<Outcome> runs = RunBatch(xs);
+  std::vector<optimisers::Evaluation> out;
+  out.reserve(runs.size());
+  for (Outcome& run : runs) out.push_back(Assemble(std::move(run)));
+  return out;
+}
+
 optimisers::Evaluation StudyObjective::Assemble(Outcome run) const {
   if (!run.ok) return optimisers::Evaluation::Failed(std::move(run.failure_reason));
   optimisers::Evaluation e;

@@ -88,6 +88,9 @@ class StudyObjective final : public optimisers::Objective {
 
  protected:
   optimisers::Evaluation DoEvaluate(std::span<const double> x) const override;
+  // The designs in lockstep (RunBatch): each Evaluation equal to DoEvaluate's bit for bit.
+  std::vector<optimisers::Evaluation> DoEvaluateBatch(
+      std::span<const std::vector<double>> xs) const override;
 
  private:
   struct Outcome;

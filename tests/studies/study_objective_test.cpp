@@ -353,6 +353,50 @@ TEST(StudyObjective, EvaluateStudiesEqualsEvaluateStudyBitForBit) {
   EXPECT_NE(alone[0].objective, alone[1].objective);
 }
 
+// The harness's batches (docs/interface.md §9) run the study's designs in lockstep: on 1 and 2
+// threads every design gets what Objective::Evaluate gives it alone, bit for bit, one history row
+// per design in order, each counted; the forward-difference gradient (its probes one batch) is
+// the one of probes evaluated one at a time.
+TEST(StudyObjective, HarnessBatchesRunInLockstepAndEqualSingleEvaluations) {
+  const StudyObjective objective(Parse(StudyText(kWk)));
+  std::vector<Eigen::VectorXd> xs;
+  for (int i = 0; i < 5; ++i) {
+    Eigen::VectorXd x(2);
+    x << 0.7 + 0.3 * i, 1.6 - 0.2 * i;
+    xs.push_back(x);
+  }
+  for (int threads : {1, 2}) {
+    optimisers::HarnessOptions options;
+    options.threads = threads;
+    optimisers::Harness harness(objective, options);
+    const std::vector<optimisers::PointValues> batch = harness.EvaluateBatch(xs);
+    ASSERT_EQ(batch.size(), xs.size());
+    EXPECT_EQ(harness.n_evaluations(), 5);
+    ASSERT_EQ(harness.history().rows.size(), 5u);
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+      const std::vector<double> x(xs[k].data(), xs[k].data() + 2);
+      const optimisers::Evaluation alone = objective.Evaluate(x);
+      ASSERT_TRUE(alone.ok && batch[k].ok) << k;
+      EXPECT_EQ(std::memcmp(&batch[k].f, &alone.value, sizeof(double)), 0) << k;
+      EXPECT_EQ(harness.history().rows[k].x, x);
+      EXPECT_EQ(harness.history().rows[k].criteria, alone.criteria) << k;
+    }
+  }
+  optimisers::HarnessOptions options = HarnessOptionsFor(objective.study());
+  options.fd_scheme = optimisers::FiniteDifferenceScheme::kForward;
+  options.cache = false;
+  optimisers::Harness harness(objective, options);
+  optimisers::PointGradients g;
+  ASSERT_TRUE(harness.EvaluateWithGradient(xs[1], &g).ok);
+  ASSERT_EQ(harness.history().rows.size(), 3u);  // the point, then one probe per variable
+  const double f0 = objective.Evaluate(harness.history().rows[0].x).value;
+  for (int i = 0; i < 2; ++i) {
+    const std::vector<double>& probe = harness.history().rows[1 + i].x;
+    const double h = probe[i] - xs[1][i];
+    EXPECT_EQ(g.df[i], (objective.Evaluate(probe).value - f0) / h) << i;
+  }
+}
+
 // The constrained studies encode the trade-off their comments claim: the shipped design is
 // feasible, and the softer designs that ride better on the dirt road break the limit there
 // (bump-stop contact at 0.30 m compression; tyre deflection beyond the tabulated 0.10 m).
