@@ -52,6 +52,12 @@ endif()
 if(VSOPT_SANITIZED_OPTIMISER_TESTS)
   vsopt_sanitized_tests(optimisers "${VSOPT_OPTIMISER_SOURCES}" Eigen3::Eigen Threads::Threads
                         NLopt::nlopt_cxx PkgConfig::IPOPT Ceres::ceres Pagmo::pagmo)
+  # Not the pagmo adapter's tests: pagmo's algorithms hold Eigen vectors that libpagmo (not
+  # instrumented) allocates and the destructors inlined into this -O1 ASan build free, which ASan
+  # reports as a heap-buffer-overflow in pagmo::cmaes::~cmaes() (Eigen's aligned free reads the
+  # word before the block). The uninstrumented build runs them (optimisers.Pagmo*).
+  set_tests_properties(optimisers_sanitized PROPERTIES
+                       ENVIRONMENT "GTEST_FILTER=-*Pagmo*:*pagmo*")
 endif()
 
 # The regression gate on counts and optima: the CI suite against the committed baseline.
