@@ -1,7 +1,7 @@
 #pragma once
 // The analytic test problems with known optima (docs/test_problems.md): Hock and Schittkowski
-// (1981), the unconstrained classics and the CEC 2006 constrained set, each an Objective with exact first derivatives, run by
-// every optimiser (NLopt testfuncs, Drake optimization_examples).
+// (1981), the unconstrained classics and the CEC 2006 constrained set, each an Objective with exact
+// first derivatives, run by every optimiser (NLopt testfuncs, Drake optimization_examples).
 #include <memory>
 #include <string>
 #include <string_view>
