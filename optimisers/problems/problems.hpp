@@ -1,7 +1,8 @@
 #pragma once
 // The analytic test problems with known optima (docs/test_problems.md): Hock and Schittkowski
-// (1981), the unconstrained classics and the CEC 2006 constrained set, each an Objective with exact
-// first derivatives, run by every optimiser (NLopt testfuncs, Drake optimization_examples).
+// (1981) and the unconstrained classics, each an Objective with exact first derivatives, and the
+// CEC 2006 constrained set (pagmo2's implementation, no exact derivatives), run by every optimiser
+// (NLopt testfuncs, Drake optimization_examples).
 #include <memory>
 #include <string>
 #include <string_view>
