@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <sstream>
 
+#include "optimisers/summary_fields.hpp"
+
 namespace vsopt::optimisers {
 
 namespace {
@@ -78,7 +80,7 @@ void FinishSummary(const Harness& problem, Summary* summary) {
     const HistoryRow& b = problem.best();
     s.x_best = b.x;
     s.f_best = b.f;
-    s.constraint_violation_best = b.constraint_violation;
+    s.max_constraint_violation = b.constraint_violation;
     s.criteria_best = b.criteria;
   }
   s.n_evaluations = problem.n_evaluations();
@@ -98,7 +100,7 @@ Summary Optimiser::Minimise(Harness& problem, std::uint64_t seed) {
   for (OptionInfo& o : Options()) s.options.emplace_back(std::move(o.key), std::move(o.value));
 
   if (std::optional<std::string> why = Refusal(problem)) {
-    s.termination = Termination::kRefused;
+    s.status = Termination::kRefused;
     s.message = *why;
   } else {
     try {
@@ -107,20 +109,20 @@ Summary Optimiser::Minimise(Harness& problem, std::uint64_t seed) {
       // for methods that never evaluate x0).
       problem.Evaluate(problem.initial(), EvaluationKind::kValue);
       const Outcome outcome = DoMinimise(problem, seed);
-      s.termination = outcome.termination;
+      s.status = outcome.termination;
       s.message = outcome.message;
-      if (s.termination == Termination::kNotRun) {
-        s.termination = Termination::kFailure;
+      if (s.status == Termination::kNotRun) {
+        s.status = Termination::kFailure;
         s.message = name() + ": DoMinimise returned no termination reason";
       }
     } catch (const TimeLimitReached& e) {
-      s.termination = Termination::kMaxTime;
+      s.status = Termination::kMaxTime;
       s.message = e.what();
     } catch (const BudgetExhausted& e) {
-      s.termination = Termination::kMaxEvaluations;
+      s.status = Termination::kMaxEvaluations;
       s.message = e.what();
     } catch (const EvaluationAborted& e) {
-      s.termination = Termination::kEvaluationFailed;
+      s.status = Termination::kEvaluationFailed;
       s.message = std::string("evaluation failed: ") + e.what();
     }
   }
@@ -130,10 +132,10 @@ Summary Optimiser::Minimise(Harness& problem, std::uint64_t seed) {
 }
 
 std::string Summary::BriefReport() const {
-  std::string out = optimiser + " on " + problem + ": " + std::string(ToString(termination));
-  if (termination == Termination::kRefused) return out + " (" + message + ")";
+  std::string out = optimiser + " on " + problem + ": " + std::string(ToString(status));
+  if (status == Termination::kRefused) return out + " (" + message + ")";
   out += ", f_best " + Num(f_best) + " (initial " + Num(f_initial) + "), violation " +
-         Num(constraint_violation_best, "%.3g") + ", " + std::to_string(n_evaluations) +
+         Num(max_constraint_violation, "%.3g") + ", " + std::to_string(n_evaluations) +
          " evaluations, " + std::to_string(n_gradient_evaluations) + " gradients, " +
          std::to_string(n_iterations) + " iterations, " + Num(wall_time_s, "%.3g") + " s";
   return out;
@@ -141,29 +143,15 @@ std::string Summary::BriefReport() const {
 
 std::string Summary::FullReport() const {
   std::ostringstream out;
-  out << "optimiser:        " << optimiser << "\n";
-  out << "problem:          " << problem << "\n";
-  out << "seed:             " << seed << "\n";
-  out << "termination:      " << ToString(termination) << (message.empty() ? "" : ": ") << message
-      << "\n";
-  out << "f initial / best: " << Num(f_initial) << " / " << Num(f_best) << "\n";
-  out << "violation (best): " << Num(constraint_violation_best, "%.3g") << "\n";
-  out << "x best:          ";
-  for (std::size_t i = 0; i < x_best.size(); ++i) {
-    out << " " << (i < variable_names.size() ? variable_names[i] : "?") << "=" << Num(x_best[i]);
+  out << "optimiser:                " << optimiser << "\n";
+  out << "seed:                     " << seed << "\n";
+  for (const SummaryField& f : SummaryFields()) {
+    if (LabelsAnotherField(f)) continue;  // shown with the values it names
+    out << f.name << ":" << std::string(f.name.size() < 25 ? 25 - f.name.size() : 1, ' ')
+        << FieldText(*this, f, [](double v) { return Num(v); }) << "\n";
   }
-  out << "\n";
-  for (std::size_t k = 0; k < criteria_best.size() && k < criterion_names.size(); ++k) {
-    out << "  " << criterion_names[k] << " = " << Num(criteria_best[k]) << "\n";
-  }
-  out << "evaluations:      " << n_evaluations << " (" << n_failed_evaluations << " failed, "
-      << n_cache_hits << " cache hits, overshoot " << budget_overshoot << ")\n";
-  out << "gradients:        " << n_gradient_evaluations << "\n";
-  out << "iterations:       " << n_iterations << "\n";
-  out << "time:             " << Num(wall_time_s, "%.3g") << " s wall, "
-      << Num(evaluation_time_s, "%.3g") << " s in the objective\n";
   if (!options.empty()) {
-    out << "options:         ";
+    out << "options:                 ";
     for (const auto& [key, value] : options) out << " " << key << "=" << value;
     out << "\n";
   }

@@ -31,14 +31,14 @@ struct Summary {
   std::string optimiser;
   std::string problem;
   std::uint64_t seed = 0;
-  Termination termination = Termination::kNotRun;
+  Termination status = Termination::kNotRun;  // docs/interface.md §6: a run's `status`
   std::string message;
 
   std::vector<std::string> variable_names;
   std::vector<double> lower, upper, x_initial, x_best;
   double f_initial = std::numeric_limits<double>::quiet_NaN();
   double f_best = std::numeric_limits<double>::quiet_NaN();
-  double constraint_violation_best = std::numeric_limits<double>::quiet_NaN();
+  double max_constraint_violation = std::numeric_limits<double>::quiet_NaN();
   std::vector<std::string> criterion_names;
   std::vector<double> criteria_best;
 
@@ -55,9 +55,9 @@ struct Summary {
   std::vector<IterationRecord> iterations;
   History history;  // one row per counted evaluation
 
-  bool succeeded() const { return IsSuccess(termination); }
+  bool succeeded() const { return IsSuccess(status); }
   std::string BriefReport() const;  // one line
-  std::string FullReport() const;   // several lines, for people
+  std::string FullReport() const;   // several lines, for people: every field of SummaryFields()
 };
 
 // A summary of a run on `problem` by `optimiser` before it starts: the names, the box, the start.

@@ -34,41 +34,11 @@ bool StoppingCriteria::IsValid(std::string* why) const {
 }
 
 std::string_view ToString(Termination termination) {
-  switch (termination) {
-    case Termination::kNotRun:
-      return "not_run";
-    case Termination::kConverged:
-      return "converged";
-    case Termination::kFTolerance:
-      return "f_tolerance";
-    case Termination::kXTolerance:
-      return "x_tolerance";
-    case Termination::kGradientTolerance:
-      return "gradient_tolerance";
-    case Termination::kFTargetReached:
-      return "f_target_reached";
-    case Termination::kMaxEvaluations:
-      return "max_evaluations";
-    case Termination::kMaxIterations:
-      return "max_iterations";
-    case Termination::kMaxTime:
-      return "max_time";
-    case Termination::kRefused:
-      return "refused";
-    case Termination::kEvaluationFailed:
-      return "evaluation_failed";
-    case Termination::kFailure:
-      return "failure";
-  }
-  return "unknown";
+  return NameOf(kTerminationNames, termination);
 }
 
 std::optional<Termination> ParseTermination(std::string_view text) {
-  for (int i = 0; i <= static_cast<int>(Termination::kFailure); ++i) {
-    const auto t = static_cast<Termination>(i);
-    if (ToString(t) == text) return t;
-  }
-  return std::nullopt;
+  return ValueOf(kTerminationNames, text);
 }
 
 bool IsSuccess(Termination termination) {

@@ -6,6 +6,7 @@
 #include <string>
 #include <string_view>
 
+#include "optimisers/enum_names.hpp"
 #include "optimisers/options.hpp"
 
 namespace vsopt::optimisers {
@@ -42,6 +43,21 @@ enum class Termination {
   kRefused,           // the optimiser cannot take this problem (reason in the message)
   kEvaluationFailed,  // a failed evaluation under the abort policy
   kFailure,           // the optimiser itself failed (a library error code, ...)
+};
+// The names of docs/interface.md §6 (a run's `status` in the result file and in --json).
+inline constexpr EnumName<Termination> kTerminationNames[] = {
+    {Termination::kNotRun, "not_run"},
+    {Termination::kConverged, "converged"},
+    {Termination::kFTolerance, "f_tolerance"},
+    {Termination::kXTolerance, "x_tolerance"},
+    {Termination::kGradientTolerance, "gradient_tolerance"},
+    {Termination::kFTargetReached, "f_target_reached"},
+    {Termination::kMaxEvaluations, "max_evaluations"},
+    {Termination::kMaxIterations, "max_iterations"},
+    {Termination::kMaxTime, "max_time"},
+    {Termination::kRefused, "refused"},
+    {Termination::kEvaluationFailed, "evaluation_failed"},
+    {Termination::kFailure, "failure"},
 };
 std::string_view ToString(Termination termination);  // "converged", "max_evaluations", ...
 // The inverse of ToString (for results read back from files); nullopt for an unknown text.

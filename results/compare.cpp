@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 
+#include "optimisers/summary_fields.hpp"
 #include "results/rank_sum.hpp"
 
 namespace vsopt::results {
@@ -29,15 +30,14 @@ RunComparison Compare(const RunRecord& b, const RunRecord& c, const CompareToler
   r.n_candidate = c.summary.n_evaluations;
   const double allowed = r.f_baseline + tol.f_relative * std::abs(r.f_baseline) + tol.f_absolute;
   const bool baseline_feasible =
-      !(b.summary.constraint_violation_best > tol.feasibility_tolerance);  // NaN: no constraints
-  const bool candidate_feasible =
-      !(c.summary.constraint_violation_best > tol.feasibility_tolerance);
+      !(b.summary.max_constraint_violation > tol.feasibility_tolerance);  // NaN: no constraints
+  const bool candidate_feasible = !(c.summary.max_constraint_violation > tol.feasibility_tolerance);
   if (!std::isnan(r.f_baseline) && (std::isnan(r.f_candidate) || r.f_candidate > allowed)) {
     r.verdict = Verdict::kWorseF;
     r.detail = "f_best " + Number(r.f_candidate) + " > allowed " + Number(allowed);
   } else if (baseline_feasible && !candidate_feasible) {
     r.verdict = Verdict::kInfeasible;
-    r.detail = "constraint violation " + Number(c.summary.constraint_violation_best);
+    r.detail = "constraint violation " + Number(c.summary.max_constraint_violation);
   } else if (static_cast<double>(r.n_candidate) >
              tol.evaluations_factor * static_cast<double>(r.n_baseline)) {
     r.verdict = Verdict::kMoreEvaluations;
@@ -107,12 +107,12 @@ void StochasticGate(const std::vector<RunRecord>& baseline, const std::vector<Ru
     int feasible_b = 0, feasible_c = 0;
     for (const RunRecord* r : base) {
       nb.push_back(static_cast<double>(r->summary.n_evaluations));
-      feasible_b += !(r->summary.constraint_violation_best > tol.feasibility_tolerance);
+      feasible_b += !(r->summary.max_constraint_violation > tol.feasibility_tolerance);
       group_of[r->run_id] = key;
     }
     for (const RunRecord* r : cand) {
       nc.push_back(static_cast<double>(r->summary.n_evaluations));
-      feasible_c += !(r->summary.constraint_violation_best > tol.feasibility_tolerance);
+      feasible_c += !(r->summary.max_constraint_violation > tol.feasibility_tolerance);
       group_of[r->run_id] = key;
     }
     const double median_nb = Median(nb), median_nc = Median(nc);
@@ -264,6 +264,12 @@ std::string Comparison::Table() const {
 }
 
 std::string ReportRuns(const std::filesystem::path& path) {
+  std::vector<const optimisers::SummaryField*> columns;
+  for (const char* name :
+       {"status", "f_initial", "f_best", "max_constraint_violation", "n_evaluations",
+        "n_gradient_evaluations", "n_iterations", "wall_time_s"}) {
+    columns.push_back(&optimisers::SummaryFieldNamed(name));
+  }
   const FileMetadata metadata = ReadRunsMetadata(path);
   std::vector<RunRecord> runs = ReadRuns(path, false);
   std::ostringstream out;
@@ -279,16 +285,17 @@ std::string ReportRuns(const std::filesystem::path& path) {
       return fa < fb;
     });
     out << "\n## " << Cell(key.first) << (key.second.empty() ? "" : " / " + Cell(key.second))
-        << "\n\n| optimiser | seed | status | f_initial | f_best | max_constraint_violation | "
-           "n_evaluations | n_gradient_evaluations | n_iterations | wall_time_s |\n"
-           "|---|---|---|---|---|---|---|---|---|---|\n";
+        << "\n\n| optimiser | seed |";
+    for (const optimisers::SummaryField* f : columns) out << " " << f->name << " |";
+    out << "\n|---|---|";
+    for (std::size_t i = 0; i < columns.size(); ++i) out << "---|";
+    out << "\n";
     for (const RunRecord* r : members) {
-      const optimisers::Summary& s = r->summary;
-      out << "| " << Cell(r->optimiser) << " | " << r->seed << " | "
-          << TerminationName(s.termination) << " | " << Number(s.f_initial) << " | "
-          << Number(s.f_best) << " | " << Number(s.constraint_violation_best) << " | "
-          << s.n_evaluations << " | " << s.n_gradient_evaluations << " | " << s.n_iterations
-          << " | " << Number(s.wall_time_s) << " |\n";
+      out << "| " << Cell(r->optimiser) << " | " << r->seed << " |";
+      for (const optimisers::SummaryField* f : columns) {
+        out << " " << Cell(optimisers::FieldText(r->summary, *f, Number)) << " |";
+      }
+      out << "\n";
     }
   }
   return out.str();

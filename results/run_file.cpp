@@ -7,38 +7,19 @@
 #include <map>
 #include <set>
 #include <stdexcept>
+#include <variant>
+
+#include "optimisers/summary_fields.hpp"
 
 namespace vsopt::results {
 
 using optimisers::EvaluationKind;
+using optimisers::Summary;
 using optimisers::Termination;
 
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-constexpr std::array<std::pair<Termination, std::string_view>, 12> kTerminationNames = {{
-    {Termination::kNotRun, "not_run"},
-    {Termination::kConverged, "converged"},
-    {Termination::kFTolerance, "f_tolerance"},
-    {Termination::kXTolerance, "x_tolerance"},
-    {Termination::kGradientTolerance, "gradient_tolerance"},
-    {Termination::kFTargetReached, "f_target_reached"},
-    {Termination::kMaxEvaluations, "max_evaluations"},
-    {Termination::kMaxIterations, "max_iterations"},
-    {Termination::kMaxTime, "max_time"},
-    {Termination::kRefused, "refused"},
-    {Termination::kEvaluationFailed, "evaluation_failed"},
-    {Termination::kFailure, "failure"},
-}};
-
-constexpr std::array<std::pair<EvaluationKind, std::string_view>, 5> kKindNames = {{
-    {EvaluationKind::kValue, "value"},
-    {EvaluationKind::kGradientProbe, "gradient_probe"},
-    {EvaluationKind::kGradientBase, "gradient_base"},
-    {EvaluationKind::kLineSearch, "line_search"},
-    {EvaluationKind::kSubproblem, "subproblem"},
-}};
 
 std::string RunWhere(const RunRecord& run) { return "WriteRuns: run '" + run.run_id + "': "; }
 
@@ -88,6 +69,53 @@ void CheckRun(const RunRecord& run) {
   }
 }
 
+template <class... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
+
+// A scalar field is an attribute of the run's group, a vector one a dataset (docs/interface.md §6).
+void WriteField(hdf5::Group& g, const Summary& s, const optimisers::SummaryField& field) {
+  const std::string_view name = field.name;
+  std::visit(Overloaded{
+                 [&](Termination Summary::*m) { g.SetString(name, optimisers::ToString(s.*m)); },
+                 [&](std::string Summary::*m) { g.SetString(name, s.*m); },
+                 [&](double Summary::*m) { g.SetDouble(name, s.*m); },
+                 [&](long Summary::*m) { g.SetInt(name, s.*m); },
+                 [&](std::vector<std::string> Summary::*m) { g.WriteStrings(name, s.*m); },
+                 [&](std::vector<double> Summary::*m) {
+                   // No best point: NaN for each name, so that the shapes stay those of §6.
+                   if ((s.*m).empty() && field.names != nullptr) {
+                     g.WriteDoubles(name, std::vector<double>((s.*field.names).size(), kNaN));
+                   } else {
+                     g.WriteDoubles(name, s.*m);
+                   }
+                 },
+             },
+             field.member);
+}
+
+void ReadField(const hdf5::Group& g, const optimisers::SummaryField& field, Summary& s) {
+  const std::string_view name = field.name;
+  std::visit(Overloaded{
+                 [&](Termination Summary::*m) {
+                   const std::string text = g.GetString(name);
+                   const auto value = optimisers::ParseTermination(text);
+                   if (!value) {
+                     throw hdf5::Error(g.file_name(), g.path() + "@" + std::string(name),
+                                       "unknown " + std::string(name) + " '" + text + "'");
+                   }
+                   s.*m = *value;
+                 },
+                 [&](std::string Summary::*m) { s.*m = g.GetString(name); },
+                 [&](double Summary::*m) { s.*m = g.GetDouble(name); },
+                 [&](long Summary::*m) { s.*m = g.GetInt(name); },
+                 [&](std::vector<std::string> Summary::*m) { s.*m = g.ReadStrings(name); },
+                 [&](std::vector<double> Summary::*m) { s.*m = g.ReadDoubles(name); },
+             },
+             field.member);
+}
+
 void WriteRun(hdf5::Group& runs, const RunRecord& run, const FileMetadata& provenance) {
   const optimisers::Summary& s = run.summary;
   const std::size_t n = s.variable_names.size();
@@ -96,39 +124,10 @@ void WriteRun(hdf5::Group& runs, const RunRecord& run, const FileMetadata& prove
   g.SetString("case", run.case_name);
   g.SetString("optimiser", run.optimiser);
   g.SetInt("seed", static_cast<std::int64_t>(run.seed));
-  g.SetString("status", TerminationName(s.termination));
-  g.SetString("message", s.message);
-  g.SetString("problem", s.problem);
-  g.SetDouble("f_initial", s.f_initial);
-  g.SetDouble("f_best", s.f_best);
-  g.SetDouble("max_constraint_violation", s.constraint_violation_best);
-  g.SetInt("n_evaluations", s.n_evaluations);
-  g.SetInt("n_iterations", s.n_iterations);
-  g.SetInt("n_gradient_evaluations", s.n_gradient_evaluations);
-  g.SetInt("n_failed_evaluations", s.n_failed_evaluations);
-  g.SetInt("n_cache_hits", s.n_cache_hits);
-  g.SetInt("budget_overshoot", s.budget_overshoot);
-  g.SetDouble("wall_time_s", s.wall_time_s);
-  g.SetDouble("evaluation_time_s", s.evaluation_time_s);
   g.SetString("vsopt_version", provenance.vsopt_version);
   g.SetString("git_commit", provenance.git_commit);
   g.SetString("created_utc", provenance.created_utc);
-
-  g.WriteStrings("variable_names", s.variable_names);
-  g.WriteDoubles("lower", s.lower);
-  g.WriteDoubles("upper", s.upper);
-  g.WriteDoubles("x_initial", s.x_initial);
-  if (s.x_best.empty()) {
-    g.WriteDoubles("x_best", std::vector<double>(n, kNaN));
-  } else {
-    g.WriteDoubles("x_best", s.x_best);
-  }
-  g.WriteStrings("criterion_names", s.criterion_names);
-  if (s.criteria_best.empty()) {
-    g.WriteDoubles("criteria_best", std::vector<double>(s.criterion_names.size(), kNaN));
-  } else {
-    g.WriteDoubles("criteria_best", s.criteria_best);
-  }
+  for (const optimisers::SummaryField& field : optimisers::SummaryFields()) WriteField(g, s, field);
   hdf5::Group options = g.CreateGroup("options");
   for (const auto& [key, value] : s.options) options.SetString(key, value);
 
@@ -151,7 +150,7 @@ void WriteRun(hdf5::Group& runs, const RunRecord& run, const FileMetadata& prove
     }
     iteration[i] = r.iteration;
     ok[i] = r.ok ? 1 : 0;
-    kind[i] = EvaluationKindName(r.kind);
+    kind[i] = optimisers::ToString(r.kind);
     failure[i] = r.failure_reason;
   }
   hdf5::Group h = g.CreateGroup("history");
@@ -209,36 +208,10 @@ RunRecord ReadRun(const hdf5::Group& runs, const std::string& id, bool with_hist
   run.seed = static_cast<std::uint64_t>(seed);
   s.optimiser = run.optimiser;
   s.seed = run.seed;
-  const std::string status = g.GetString("status");
-  const auto termination = ParseTermination(status);
-  if (!termination) {
-    throw hdf5::Error(g.file_name(), g.path() + "@status", "unknown status '" + status + "'");
-  }
-  s.termination = *termination;
-  s.message = g.GetString("message");
-  s.problem = g.GetString("problem");
-  s.f_initial = g.GetDouble("f_initial");
-  s.f_best = g.GetDouble("f_best");
-  s.constraint_violation_best = g.GetDouble("max_constraint_violation");
-  s.n_evaluations = g.GetInt("n_evaluations");
-  s.n_iterations = g.GetInt("n_iterations");
-  s.n_gradient_evaluations = g.GetInt("n_gradient_evaluations");
-  s.n_failed_evaluations = g.GetInt("n_failed_evaluations");
-  s.n_cache_hits = g.GetInt("n_cache_hits");
-  s.budget_overshoot = g.GetInt("budget_overshoot");
-  s.wall_time_s = g.GetDouble("wall_time_s");
-  s.evaluation_time_s = g.GetDouble("evaluation_time_s");
   run.vsopt_version = g.GetString("vsopt_version");
   run.git_commit = g.GetString("git_commit");
   run.created_utc = g.GetString("created_utc");
-
-  s.variable_names = g.ReadStrings("variable_names");
-  s.lower = g.ReadDoubles("lower");
-  s.upper = g.ReadDoubles("upper");
-  s.x_initial = g.ReadDoubles("x_initial");
-  s.x_best = g.ReadDoubles("x_best");
-  s.criterion_names = g.ReadStrings("criterion_names");
-  s.criteria_best = g.ReadDoubles("criteria_best");
+  for (const optimisers::SummaryField& field : optimisers::SummaryFields()) ReadField(g, field, s);
   const hdf5::Group options = g.OpenGroup("options");
   for (const std::string& key : options.AttributeNames()) {
     s.options.emplace_back(key, options.GetString(key));
@@ -275,7 +248,7 @@ RunRecord ReadRun(const hdf5::Group& runs, const std::string& id, bool with_hist
     r.criteria.assign(criteria.data.begin() + static_cast<std::ptrdiff_t>(i * criteria.cols),
                       criteria.data.begin() + static_cast<std::ptrdiff_t>((i + 1) * criteria.cols));
     r.iteration = iteration[i];
-    const auto k = ParseEvaluationKind(kind[i]);
+    const auto k = optimisers::ParseEvaluationKind(kind[i]);
     if (!k) {
       throw hdf5::Error(g.file_name(), g.path() + "/history/kind",
                         "unknown kind '" + kind[i] + "' in row " + std::to_string(i));
@@ -307,36 +280,6 @@ RunRecord ReadRun(const hdf5::Group& runs, const std::string& id, bool with_hist
 }
 
 }  // namespace
-
-std::string_view TerminationName(Termination termination) {
-  for (const auto& [t, name] : kTerminationNames) {
-    if (t == termination) return name;
-  }
-  throw std::logic_error("TerminationName: unknown Termination value " +
-                         std::to_string(static_cast<int>(termination)));
-}
-
-std::optional<Termination> ParseTermination(std::string_view name) {
-  for (const auto& [t, n] : kTerminationNames) {
-    if (n == name) return t;
-  }
-  return std::nullopt;
-}
-
-std::string_view EvaluationKindName(EvaluationKind kind) {
-  for (const auto& [k, name] : kKindNames) {
-    if (k == kind) return name;
-  }
-  throw std::logic_error("EvaluationKindName: unknown EvaluationKind value " +
-                         std::to_string(static_cast<int>(kind)));
-}
-
-std::optional<EvaluationKind> ParseEvaluationKind(std::string_view name) {
-  for (const auto& [k, n] : kKindNames) {
-    if (n == name) return k;
-  }
-  return std::nullopt;
-}
 
 std::string MakeRunId(std::string_view study, std::string_view case_name,
                       std::string_view optimiser, std::uint64_t seed) {

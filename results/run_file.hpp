@@ -2,18 +2,17 @@
 // Optimisation results (docs/interface.md §6): one file per task, merged into one suite file (§7).
 //
 // /                      root attributes of metadata.hpp, content = "runs"
-// /runs/<run_id>         attributes study, case, optimiser, seed (int64), status (Termination
-//                        name, below), message, problem, f_initial, f_best,
-//                        max_constraint_violation (at the best point), n_evaluations,
-//                        n_iterations, n_gradient_evaluations, n_failed_evaluations, n_cache_hits,
-//                        budget_overshoot, wall_time_s, evaluation_time_s, and the provenance of
-//                        the file the run was written in: vsopt_version, git_commit, created_utc
-//   variable_names (strings), lower, upper, x_initial, x_best (float64, one per variable; x_best
-//   is NaN when there is no best point), criterion_names (strings), criteria_best (float64)
+// /runs/<run_id>         attributes study, case, optimiser, seed (int64), the provenance of the
+//                        file the run was written in (vsopt_version, git_commit, created_utc),
+//                        and every scalar of optimisers::SummaryFields() (status, message,
+//                        f_best, ...: int64, float64 or string; status a kTerminationNames name)
+//   the vectors of SummaryFields(): variable_names, criterion_names (strings), lower, upper,
+//   x_initial, x_best, criteria_best (float64; x_best and criteria_best NaN when there is no
+//   best point)
 //   options/             one string attribute per option, key -> value as used
 //   history/             one row per counted evaluation, in order; n_evaluations == rows
 //     f, constraint_violation, time_s (float64), x (rows x variables), iteration (int64),
-//     kind (strings: value, gradient_probe, gradient_base, line_search, subproblem),
+//     kind (strings: optimisers::ToString(EvaluationKind): value, gradient_probe, ...),
 //     ok (int64, 1 or 0), failure_reason (strings, "" when ok),
 //     criteria (rows x criteria, float64, NaN where a failed evaluation has none; its attribute
 //     `names` holds the column names)
@@ -34,12 +33,6 @@
 #include "results/metadata.hpp"
 
 namespace vsopt::results {
-
-// The names written to the files (status, history/kind), and back.
-std::string_view TerminationName(optimisers::Termination termination);
-std::optional<optimisers::Termination> ParseTermination(std::string_view name);
-std::string_view EvaluationKindName(optimisers::EvaluationKind kind);
-std::optional<optimisers::EvaluationKind> ParseEvaluationKind(std::string_view name);
 
 struct RunRecord {
   std::string run_id;      // unique in a file: an HDF5 name (no '/', not "." or "..")

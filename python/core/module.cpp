@@ -417,7 +417,7 @@ class RunCore {
     optimisers::Termination t = optimisers::Termination::kMaxIterations;
     std::string why = message;
     if (!status.empty()) {
-      const auto parsed = results::ParseTermination(status);
+      const auto parsed = optimisers::ParseTermination(status);
       if (!parsed || *parsed == optimisers::Termination::kNotRun) {
         throw std::invalid_argument("Run.close: unknown status '" + status + "'");
       }
@@ -438,7 +438,7 @@ class RunCore {
     for (optimisers::OptionInfo& o : optimiser_.Options()) {
       summary_.options.emplace_back(std::move(o.key), std::move(o.value));
     }
-    summary_.termination = t;
+    summary_.status = t;
     summary_.message = why;
     optimisers::FinishSummary(*harness_, &summary_);
     summary_.wall_time_s =
@@ -694,7 +694,7 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("seed", &optimisers::Summary::seed)
       .def_property_readonly("status",
                              [](const optimisers::Summary& s) {
-                               return std::string(results::TerminationName(s.termination));
+                               return std::string(optimisers::ToString(s.status));
                              })
       .def_readonly("message", &optimisers::Summary::message)
       .def_property_readonly("succeeded", &optimisers::Summary::succeeded)
@@ -704,7 +704,7 @@ PYBIND11_MODULE(_core, m) {
                              [](const optimisers::Summary& s) { return Copy(s.x_initial); })
       .def_readonly("f_best", &optimisers::Summary::f_best)
       .def_readonly("f_initial", &optimisers::Summary::f_initial)
-      .def_readonly("constraint_violation_best", &optimisers::Summary::constraint_violation_best)
+      .def_readonly("max_constraint_violation", &optimisers::Summary::max_constraint_violation)
       .def_property_readonly("criteria_best",
                              [](const optimisers::Summary& s) {
                                return CriteriaByCase(s.criterion_names, s.criteria_best);

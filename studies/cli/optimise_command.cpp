@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <type_traits>
+#include <variant>
 #include <vector>
 
 #include "optimisers/harness.hpp"
@@ -16,6 +18,7 @@
 #include "optimisers/options.hpp"
 #include "optimisers/problems/problems.hpp"
 #include "optimisers/registry.hpp"
+#include "optimisers/summary_fields.hpp"
 #include "results/run_file.hpp"
 #include "studies/cli/commands.hpp"
 #include "studies/cli/design.hpp"
@@ -158,21 +161,21 @@ nlohmann::ordered_json SummaryJson(const optimisers::Summary& s, const std::stri
   nlohmann::ordered_json j;
   j[source_key] = source;
   j["optimiser"] = s.optimiser;
-  j["status"] = std::string(optimisers::ToString(s.termination));
-  j["message"] = s.message;
   j["seed"] = s.seed;
   j["budget"] = budget;
-  j["f_initial"] = s.f_initial;
-  j["f_best"] = s.f_best;
-  j["x_best"] = s.x_best;
-  j["variables"] = s.variable_names;
-  j["n_evaluations"] = s.n_evaluations;
-  j["n_iterations"] = s.n_iterations;
-  j["n_gradient_evaluations"] = s.n_gradient_evaluations;
-  j["n_failed_evaluations"] = s.n_failed_evaluations;
-  j["budget_overshoot"] = s.budget_overshoot;
-  j["max_constraint_violation"] = s.constraint_violation_best;
-  j["wall_time_s"] = s.wall_time_s;
+  for (const optimisers::SummaryField& field : optimisers::SummaryFields()) {
+    if (!field.in_json) continue;
+    std::visit(
+        [&](auto member) {
+          using Member = decltype(member);
+          if constexpr (std::is_same_v<Member, optimisers::Termination optimisers::Summary::*>) {
+            j[std::string(field.json())] = std::string(optimisers::ToString(s.*member));
+          } else {
+            j[std::string(field.json())] = s.*member;
+          }
+        },
+        field.member);
+  }
   if (known) {
     j["f_known_optimum"] = known->f;
     j["relative_error"] = RelativeError(s.f_best, known->f);
@@ -301,8 +304,8 @@ int RunOptimise(const OptimiseArgs& args) {
       }
     }
   }
-  return summary.termination == optimisers::Termination::kFailure ||
-                 summary.termination == optimisers::Termination::kEvaluationFailed
+  return summary.status == optimisers::Termination::kFailure ||
+                 summary.status == optimisers::Termination::kEvaluationFailed
              ? 1
              : 0;
 }

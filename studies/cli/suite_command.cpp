@@ -297,9 +297,9 @@ class SuiteProgress {
     const fs::path stderr_log = f.task.StderrLog(plan_.out);
     if (const auto run = ReadTaskRun(f.task.ResultFile(plan_.out))) {
       const optimisers::Summary& s = run->summary;
-      const std::string status(results::TerminationName(s.termination));
+      const std::string status(optimisers::ToString(s.status));
       ++statuses_[status];
-      const std::string outcome = s.termination == optimisers::Termination::kRefused
+      const std::string outcome = s.status == optimisers::Termination::kRefused
                                       ? ": " + s.message
                                       : "  f_best " + FormatNumber(s.f_best) + "  evaluations " +
                                             std::to_string(s.n_evaluations);

@@ -146,11 +146,11 @@ TEST(Suite, RunsOneFilePerTaskRecordsRefusalsAndResumes) {
     EXPECT_EQ(static_cast<long>(run.summary.history.rows.size()), run.summary.n_evaluations);
     EXPECT_NE(r.err.find(id), std::string::npos) << "a progress line per task: " << r.err;
     if (id == "problem:hs035__ceres__s7") {
-      EXPECT_EQ(run.summary.termination, vsopt::optimisers::Termination::kRefused);
+      EXPECT_EQ(run.summary.status, vsopt::optimisers::Termination::kRefused);
       EXPECT_NE(run.summary.message.find("inequality"), std::string::npos) << run.summary.message;
       EXPECT_EQ(run.summary.n_evaluations, 0);
     } else {
-      EXPECT_NE(run.summary.termination, vsopt::optimisers::Termination::kRefused) << id;
+      EXPECT_NE(run.summary.status, vsopt::optimisers::Termination::kRefused) << id;
       EXPECT_GT(run.summary.n_evaluations, 0) << id;
       // The budget of the suite reached the run (overshoot: optimisers stopped at a boundary).
       EXPECT_LE(run.summary.n_evaluations, 40 + run.summary.budget_overshoot) << id;

@@ -15,7 +15,7 @@ TEST(Ceres, WithoutResidualsAndNegativeFItAsksForALowerBound) {
   const std::unique_ptr<Objective> p = MakeProblem("hs005");  // f(x0) = 1 > 0, f* < 0
   Harness h(*p, OptionsWithBudget(1000));
   const Summary s = MakeOptimiser("ceres")->Minimise(h, 1);
-  EXPECT_EQ(s.termination, Termination::kFailure);
+  EXPECT_EQ(s.status, Termination::kFailure);
   EXPECT_NE(s.message.find("ceres.f_lower"), std::string::npos) << s.message;
   EXPECT_GT(s.n_evaluations, 0);  // the run and its best point are kept
   EXPECT_LE(s.f_best, s.f_initial);
@@ -48,7 +48,7 @@ TEST(Ceres, MaxIterationsIsReported) {
   const std::unique_ptr<Optimiser> o = MakeOptimiser("ceres");
   o->SetOption("max_num_iterations", "3");
   const Summary s = o->Minimise(h, 1);
-  EXPECT_EQ(s.termination, Termination::kMaxIterations) << s.message;
+  EXPECT_EQ(s.status, Termination::kMaxIterations) << s.message;
 }
 
 }  // namespace

@@ -40,7 +40,7 @@ TEST(DynamicQ, SharedTolerancesStopItSooner) {
   loose.stopping.f_tolerance_rel = 1e-3;
   Harness harness(*problem, loose);
   const Summary s = MakeOptimiser("dynamic-q")->Minimise(harness, 0);
-  EXPECT_EQ(s.termination, Termination::kXTolerance) << s.BriefReport();
+  EXPECT_EQ(s.status, Termination::kXTolerance) << s.BriefReport();
   Harness plain_harness(*problem, HarnessOptions{});
   const Summary plain = MakeOptimiser("dynamic-q")->Minimise(plain_harness, 0);
   EXPECT_LT(s.n_evaluations, plain.n_evaluations);

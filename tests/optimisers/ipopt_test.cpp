@@ -35,7 +35,7 @@ TEST(Ipopt, MaxIterOptionStopsIt) {
   const std::unique_ptr<Optimiser> o = MakeOptimiser("ipopt");
   o->SetOption("max_iter", "2");
   const Summary s = o->Minimise(h, 1);
-  EXPECT_EQ(s.termination, Termination::kMaxIterations) << s.message;
+  EXPECT_EQ(s.status, Termination::kMaxIterations) << s.message;
 }
 
 TEST(Ipopt, NeverEvaluatesOutsideTheBoundsFromAStartOnThem) {

@@ -164,7 +164,7 @@ TEST(Lfopc, SharedTolerancesEndThePhasesSooner) {
   loose.stopping.f_tolerance_rel = 1e-3;
   Harness harness(*problem, loose);
   const Summary s = MakeOptimiser("lfopc")->Minimise(harness, 0);
-  EXPECT_EQ(s.termination, Termination::kXTolerance) << s.BriefReport();
+  EXPECT_EQ(s.status, Termination::kXTolerance) << s.BriefReport();
   EXPECT_NE(s.message.find("stopped on relative tolerances"), std::string::npos) << s.message;
   Harness plain_harness(*problem, HarnessOptions{});
   const Summary plain = MakeOptimiser("lfopc")->Minimise(plain_harness, 0);
@@ -181,7 +181,7 @@ TEST_P(StoppedByTheBudget, ReportsMaxEvaluations) {
   options.stopping.max_evaluations = 15;
   Harness harness(*problem, options);
   const Summary s = MakeOptimiser(GetParam())->Minimise(harness, 0);
-  EXPECT_EQ(s.termination, Termination::kMaxEvaluations) << s.BriefReport();
+  EXPECT_EQ(s.status, Termination::kMaxEvaluations) << s.BriefReport();
   EXPECT_LE(s.n_evaluations, 15);
 }
 

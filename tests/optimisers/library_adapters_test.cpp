@@ -124,12 +124,12 @@ TEST_P(TestProblemTable, SolvesWithinTolerance) {
   const std::unique_ptr<Optimiser> optimiser = MakeOptimiser(k.optimiser);
   for (const auto& [key, value] : k.options) optimiser->SetOption(key, value);
   const Summary s = optimiser->Minimise(harness, /*seed=*/1);
-  ASSERT_NE(s.termination, Termination::kRefused) << s.message;
+  ASSERT_NE(s.status, Termination::kRefused) << s.message;
   ASSERT_FALSE(s.x_best.empty()) << s.BriefReport();
   const testing::PointScore score = ScoreAt(*problem, s.x_best);
   std::printf("[table] %-32s %-6s f=%-14.10g relerr=%-9.2e viol=%-9.2e evals=%-6ld %s\n",
               k.optimiser.c_str(), k.problem.c_str(), score.f, score.relative_error,
-              score.violation, s.n_evaluations, std::string(ToString(s.termination)).c_str());
+              score.violation, s.n_evaluations, std::string(ToString(s.status)).c_str());
   if (!k.expected_failure.empty()) {
     ASSERT_FALSE(score.relative_error <= k.f_tolerance && score.violation <= k.violation_tolerance)
         << "expected failure now solved: remove it from the table";
@@ -159,7 +159,7 @@ TEST_P(EveryAdapter, HarnessCountEqualsObjectiveCountAndNoPointLeavesTheBounds) 
   RecordingObjective recorder(*problem, 0, /*hide_gradient=*/true);
   Harness harness(recorder, OptionsWithBudget(400));
   const Summary s = optimiser->Minimise(harness, 7);
-  ASSERT_NE(s.termination, Termination::kRefused) << s.message;
+  ASSERT_NE(s.status, Termination::kRefused) << s.message;
   EXPECT_GT(recorder.calls(), 1);
   EXPECT_EQ(harness.n_evaluations(), recorder.calls());
   EXPECT_EQ(s.n_evaluations, recorder.calls());
@@ -177,7 +177,7 @@ TEST_P(EveryAdapter, BudgetHoldsOrOvershootIsRecorded) {
   Harness harness(recorder, OptionsWithBudget(kBudget));
   const Summary s = optimiser->Minimise(harness, 3);
   EXPECT_EQ(s.n_evaluations, recorder.calls());
-  EXPECT_EQ(s.termination, Termination::kMaxEvaluations) << s.message;
+  EXPECT_EQ(s.status, Termination::kMaxEvaluations) << s.message;
   const std::string name = GetParam();
   if (name.starts_with("nlopt:")) {
     // Strict budget: never exceeded; it stops short only by less than one gradient (n + 1
@@ -237,7 +237,7 @@ TEST(LibraryAdapters, RefuseConstrainedProblemsTheyCannotTake) {
     RecordingObjective recorder(*problem);
     Harness harness(recorder, OptionsWithBudget(100));
     const Summary s = MakeOptimiser(name)->Minimise(harness, 1);
-    EXPECT_EQ(s.termination, Termination::kRefused) << name;
+    EXPECT_EQ(s.status, Termination::kRefused) << name;
     EXPECT_NE(s.message.find("constraints"), std::string::npos) << s.message;
     EXPECT_EQ(s.n_evaluations, 0) << name;
     EXPECT_EQ(recorder.calls(), 0) << name;
@@ -246,7 +246,7 @@ TEST(LibraryAdapters, RefuseConstrainedProblemsTheyCannotTake) {
   const std::unique_ptr<Objective> problem = MakeProblem("hs071");
   Harness harness(*problem, OptionsWithBudget(100));
   const Summary s = MakeOptimiser("nlopt:LD_MMA")->Minimise(harness, 1);
-  EXPECT_EQ(s.termination, Termination::kRefused);
+  EXPECT_EQ(s.status, Termination::kRefused);
   EXPECT_NE(s.message.find("equality"), std::string::npos) << s.message;
 }
 
@@ -254,13 +254,13 @@ TEST(LibraryAdapters, GlobalMethodsRefuseInfiniteBoundsAndMissingBudgets) {
   const std::unique_ptr<Objective> hs001 = MakeProblem("hs001");  // x1 free
   Harness h1(*hs001, OptionsWithBudget(100));
   const Summary s1 = MakeOptimiser("nlopt:GN_DIRECT_L")->Minimise(h1, 1);
-  EXPECT_EQ(s1.termination, Termination::kRefused);
+  EXPECT_EQ(s1.status, Termination::kRefused);
   EXPECT_NE(s1.message.find("finite bounds"), std::string::npos) << s1.message;
 
   const std::unique_ptr<Objective> hs005 = MakeProblem("hs005");
   Harness h2(*hs005, OptionsWithBudget(0));  // no budget, no time limit
   const Summary s2 = MakeOptimiser("nlopt:GN_ESCH")->Minimise(h2, 1);
-  EXPECT_EQ(s2.termination, Termination::kRefused);
+  EXPECT_EQ(s2.status, Termination::kRefused);
   EXPECT_NE(s2.message.find("budget"), std::string::npos) << s2.message;
 }
 

@@ -39,7 +39,7 @@ TEST(Nlopt, FTargetStopsTheRunAsStopval) {
   options.stopping.f_target = 1.0;  // f(x0) = 19192; f* = 0
   Harness h(*p, options);
   const Summary s = MakeOptimiser("nlopt:LN_BOBYQA")->Minimise(h, 1);
-  EXPECT_EQ(s.termination, Termination::kFTargetReached) << s.message;
+  EXPECT_EQ(s.status, Termination::kFTargetReached) << s.message;
   EXPECT_LE(s.f_best, 1.0);
   EXPECT_GT(s.f_best, 0.0);  // stopped early, not at the optimum
 }
@@ -50,7 +50,7 @@ TEST(Nlopt, MaxIterationsLimitsObjectiveCalls) {
   options.stopping.max_iterations = 40;  // NLopt's maxeval: objective calls
   Harness h(*p, options);
   const Summary s = MakeOptimiser("nlopt:LN_NELDERMEAD")->Minimise(h, 1);
-  EXPECT_EQ(s.termination, Termination::kMaxIterations) << s.message;
+  EXPECT_EQ(s.status, Termination::kMaxIterations) << s.message;
   EXPECT_LE(s.n_evaluations, 40 + 1);  // + the harness's own evaluation of x0
 }
 

@@ -2,10 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <set>
+
 #include "harness_test_objective.hpp"
 #include "optimisers/options.hpp"
 #include "optimisers/problems/problems.hpp"
 #include "optimisers/registry.hpp"
+#include "optimisers/summary_fields.hpp"
 
 namespace vsopt::optimisers {
 namespace {
@@ -74,7 +77,7 @@ TEST(Optimiser, RefusesConstraintsItDoesNotTakeWithoutEvaluating) {
   d.caps.inequality_constraints = true;  // but no equalities
   Harness h(obj, {});
   const Summary s = d.Minimise(h, 7);
-  EXPECT_EQ(s.termination, Termination::kRefused);
+  EXPECT_EQ(s.status, Termination::kRefused);
   EXPECT_NE(s.message.find("does not take equality"), std::string::npos) << s.message;
   EXPECT_EQ(s.n_evaluations, 0);
   EXPECT_EQ(obj.count(), 0);
@@ -85,7 +88,7 @@ TEST(Optimiser, RefusesConstraintsItDoesNotTakeWithoutEvaluating) {
 
   Descent no_ineq;
   const Summary s2 = no_ineq.Minimise(h, 0);
-  EXPECT_EQ(s2.termination, Termination::kRefused);
+  EXPECT_EQ(s2.status, Termination::kRefused);
   EXPECT_NE(s2.message.find("inequality"), std::string::npos) << s2.message;
 }
 
@@ -104,7 +107,7 @@ TEST(Optimiser, SummaryBestPointIsInsideTheBounds) {
   ASSERT_LT(f_min, s.f_initial);  // a lower f was seen, outside the box
   EXPECT_EQ(s.x_best, (std::vector<double>{-0.9}));
   EXPECT_EQ(s.f_best, s.f_initial);
-  EXPECT_EQ(s.constraint_violation_best, 0.0);
+  EXPECT_EQ(s.max_constraint_violation, 0.0);
 }
 
 TEST(Optimiser, RefusesInfiniteBoundsWhenFiniteOnesAreNeeded) {
@@ -113,7 +116,7 @@ TEST(Optimiser, RefusesInfiniteBoundsWhenFiniteOnesAreNeeded) {
   d.caps.needs_finite_bounds = true;
   Harness h(*p, {});
   const Summary s = d.Minimise(h, 0);
-  EXPECT_EQ(s.termination, Termination::kRefused);
+  EXPECT_EQ(s.status, Termination::kRefused);
   EXPECT_NE(s.message.find("finite bounds"), std::string::npos) << s.message;
   EXPECT_NE(s.message.find("x1"), std::string::npos) << s.message;
   EXPECT_EQ(s.n_evaluations, 0);
@@ -125,7 +128,7 @@ TEST(Optimiser, ExtraRefusalReason) {
   d.extra_refusal = "too many variables";
   Harness h(obj, {});
   EXPECT_EQ(d.Refusal(h), std::optional<std::string>("too many variables"));
-  EXPECT_EQ(d.Minimise(h, 0).termination, Termination::kRefused);
+  EXPECT_EQ(d.Minimise(h, 0).status, Termination::kRefused);
 }
 
 TEST(Optimiser, GradientMethodTakesAGradientFreeProblem) {
@@ -144,7 +147,7 @@ TEST(Optimiser, BudgetExhaustedGivesMaxEvaluationsAndACompleteSummary) {
   o.stopping.max_evaluations = 10;
   Harness h(obj, o);
   const Summary s = d.Minimise(h, 3);
-  EXPECT_EQ(s.termination, Termination::kMaxEvaluations);
+  EXPECT_EQ(s.status, Termination::kMaxEvaluations);
   EXPECT_FALSE(s.message.empty());
   // Each gradient costs 3 (base + 2 probes); x0 is the first base: 3 full gradients = 9, the
   // fourth needs 3 evaluations and 1 is left, so none of it is made.
@@ -161,7 +164,7 @@ TEST(Optimiser, BudgetExhaustedGivesMaxEvaluationsAndACompleteSummary) {
   EXPECT_LT(s.f_best, s.f_initial);
   EXPECT_EQ(s.x_best.size(), 2u);
   EXPECT_DOUBLE_EQ(TestObjective::F(s.x_best), s.f_best);
-  EXPECT_EQ(s.constraint_violation_best, 0.0);
+  EXPECT_EQ(s.max_constraint_violation, 0.0);
   EXPECT_EQ(s.criteria_best.size(), 1u);
   EXPECT_EQ(s.variable_names, (std::vector<std::string>{"v0", "v1"}));
   EXPECT_EQ(s.lower, (std::vector<double>{-10.0, -10.0}));
@@ -185,7 +188,7 @@ TEST(Optimiser, ConvergesAndReportsSuccess) {
   o.stopping.gradient_tolerance = 1e-6;
   Harness h(*p, o);
   const Summary s = d.Minimise(h, 0);
-  EXPECT_EQ(s.termination, Termination::kGradientTolerance);
+  EXPECT_EQ(s.status, Termination::kGradientTolerance);
   EXPECT_TRUE(s.succeeded());
   EXPECT_NEAR(s.f_best, 0.0, 1e-9);
   EXPECT_EQ(s.n_gradient_evaluations, s.n_evaluations);  // exact gradients: no probes
@@ -208,7 +211,7 @@ TEST(Optimiser, InitialPointIsEvaluatedEvenIfTheMethodStartsElsewhere) {
   const Summary s = d.Minimise(h, 0);
   EXPECT_DOUBLE_EQ(s.f_initial, TestObjective::F(std::vector<double>{0.5, 0.5}));
   EXPECT_EQ(s.history.rows[0].x, (std::vector<double>{0.5, 0.5}));
-  EXPECT_EQ(s.termination, Termination::kMaxIterations);
+  EXPECT_EQ(s.status, Termination::kMaxIterations);
 }
 
 TEST(Optimiser, FailedEvaluationUnderAbort) {
@@ -219,7 +222,7 @@ TEST(Optimiser, FailedEvaluationUnderAbort) {
   Harness h(obj, o);
   d.start_elsewhere = true;  // x0 + 0.5 fails
   const Summary s = d.Minimise(h, 0);
-  EXPECT_EQ(s.termination, Termination::kEvaluationFailed);
+  EXPECT_EQ(s.status, Termination::kEvaluationFailed);
   EXPECT_NE(s.message.find("diverged"), std::string::npos) << s.message;
   EXPECT_EQ(s.n_failed_evaluations, 1);
   EXPECT_EQ(s.n_evaluations, 2);
@@ -240,7 +243,7 @@ TEST(Optimiser, NoTerminationIsAFailure) {
   Descent d;
   d.return_nothing = true;
   Harness h(obj, {});
-  EXPECT_EQ(d.Minimise(h, 0).termination, Termination::kFailure);
+  EXPECT_EQ(d.Minimise(h, 0).status, Termination::kFailure);
 }
 
 TEST(Optimiser, IterationBoundaryRunRecordsTheOvershoot) {
@@ -284,9 +287,52 @@ TEST(Capabilities, Describe) {
 
 TEST(Summary, StartsAtSentinels) {
   const Summary s;
-  EXPECT_EQ(s.termination, Termination::kNotRun);
+  EXPECT_EQ(s.status, Termination::kNotRun);
   EXPECT_TRUE(std::isnan(s.f_best));
   EXPECT_EQ(s.n_evaluations, -1);
+}
+
+// The names docs/interface.md fixes: §6's attributes and datasets of a run, §1's keys of
+// `optimise --json`; each field once.
+TEST(Summary, FieldsCarryTheNamesOfTheInterface) {
+  std::set<std::string_view> file, json;
+  for (const SummaryField& f : SummaryFields()) {
+    EXPECT_TRUE(file.insert(f.name).second) << f.name;
+    if (f.in_json) {
+      EXPECT_TRUE(json.insert(f.json()).second) << f.json();
+    }
+  }
+  for (const char* name :
+       {"status", "f_initial", "f_best", "n_evaluations", "n_iterations", "n_gradient_evaluations",
+        "wall_time_s", "variable_names", "lower", "upper", "x_initial", "x_best"}) {
+    EXPECT_EQ(file.count(name), 1u) << name;
+  }
+  for (const char* key :
+       {"status", "f_initial", "f_best", "x_best", "variables", "n_evaluations", "n_iterations",
+        "n_gradient_evaluations", "max_constraint_violation", "wall_time_s"}) {
+    EXPECT_EQ(json.count(key), 1u) << key;
+  }
+  EXPECT_EQ(SummaryFieldNamed("f_best").name, "f_best");
+  EXPECT_THROW(SummaryFieldNamed("constraint_violation_best"), std::logic_error);
+}
+
+// FullReport shows every field by its name, values with their names as pairs.
+TEST(Summary, FullReportShowsEveryFieldByItsName) {
+  Summary s;
+  s.status = Termination::kXTolerance;
+  s.variable_names = {"k", "c"};
+  s.x_best = {1.5, -2.0};
+  s.criterion_names = {"rms"};
+  s.criteria_best = {0.25};
+  const std::string full = s.FullReport();
+  for (const SummaryField& f : SummaryFields()) {
+    EXPECT_EQ(full.find(std::string(f.name) + ":") != std::string::npos, !LabelsAnotherField(f))
+        << f.name << "\n"
+        << full;
+  }
+  EXPECT_NE(full.find("status:                   x_tolerance\n"), std::string::npos) << full;
+  EXPECT_NE(full.find("x_best:                   k=1.5 c=-2\n"), std::string::npos) << full;
+  EXPECT_NE(full.find("criteria_best:            rms=0.25\n"), std::string::npos) << full;
 }
 
 TEST(Registry, UnknownNameIsAnOptionErrorNamingIt) {

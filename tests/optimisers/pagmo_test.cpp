@@ -116,12 +116,12 @@ TEST_P(PagmoTable, ReachesThePublishedOptimum) {
   const std::unique_ptr<Optimiser> optimiser = MakeOptimiser(k.optimiser);
   for (const auto& [key, value] : k.options) optimiser->SetOption(key, value);
   const Summary s = optimiser->Minimise(harness, /*seed=*/1);
-  ASSERT_NE(s.termination, Termination::kRefused) << s.message;
+  ASSERT_NE(s.status, Termination::kRefused) << s.message;
   ASSERT_FALSE(s.x_best.empty()) << s.BriefReport();
   const testing::PointScore score = ScoreAt(*problem, s.x_best);
   std::printf("[pagmo-table] %-26s %-6s f=%-14.10g relerr=%-9.2e viol=%-9.2e evals=%-6ld %s\n",
               k.optimiser.c_str(), k.problem.c_str(), score.f, score.relative_error,
-              score.violation, s.n_evaluations, std::string(ToString(s.termination)).c_str());
+              score.violation, s.n_evaluations, std::string(ToString(s.status)).c_str());
   if (!k.expected_failure.empty()) {
     ASSERT_FALSE(score.relative_error <= k.f_tolerance && score.violation <= k.violation_tolerance)
         << "expected failure now solved: remove it from the table";
@@ -162,8 +162,8 @@ TEST_P(EveryPagmoMethod, HarnessCountEqualsPagmosFevalsAndNoPointLeavesTheBounds
   options.cache = false;  // every fitness call pagmo makes is then one objective call
   Harness harness(recorder, options);
   const Summary s = optimiser->Minimise(harness, 11);
-  ASSERT_NE(s.termination, Termination::kRefused) << s.message;
-  ASSERT_NE(s.termination, Termination::kFailure) << s.message;
+  ASSERT_NE(s.status, Termination::kRefused) << s.message;
+  ASSERT_NE(s.status, Termination::kFailure) << s.message;
   ASSERT_GT(optimiser->pagmo_fevals(), 10);
   // Minimise evaluates the start point once before the method does.
   EXPECT_EQ(harness.n_evaluations(), optimiser->pagmo_fevals() + 1);
@@ -204,7 +204,7 @@ TEST_P(EveryPagmoMethod, StopsWithinOneGenerationOfTheBudgetWithTheOvershootReco
   constexpr long kBudget = 250;
   Harness harness(recorder, OptionsWithBudget(kBudget));
   const Summary s = optimiser->Minimise(harness, 3);
-  EXPECT_EQ(s.termination, Termination::kMaxEvaluations) << s.message;
+  EXPECT_EQ(s.status, Termination::kMaxEvaluations) << s.message;
   EXPECT_EQ(s.n_evaluations, recorder.calls());
   EXPECT_EQ(s.budget_overshoot, std::max(0L, s.n_evaluations - kBudget));
   if (IsWholeRun(GetParam())) {
@@ -233,20 +233,20 @@ TEST(Pagmo, RefusesUnboundedVariablesAndConstraintsWithTheReason) {
   const std::unique_ptr<Objective> hs001 = MakeProblem("hs001");  // x1 free
   Harness h1(*hs001, OptionsWithBudget(100));
   Summary s = MakeOptimiser("pagmo:de")->Minimise(h1, 1);
-  EXPECT_EQ(s.termination, Termination::kRefused);
+  EXPECT_EQ(s.status, Termination::kRefused);
   EXPECT_NE(s.message.find("finite bounds"), std::string::npos) << s.message;
   EXPECT_EQ(s.n_evaluations, 0);
 
   const std::unique_ptr<Objective> hs071 = MakeProblem("hs071");
   Harness h2(*hs071, OptionsWithBudget(100));
   s = MakeOptimiser("pagmo:cmaes")->Minimise(h2, 1);
-  EXPECT_EQ(s.termination, Termination::kRefused);
+  EXPECT_EQ(s.status, Termination::kRefused);
   EXPECT_NE(s.message.find("constraints"), std::string::npos) << s.message;
 
   const std::unique_ptr<Objective> hs038 = MakeProblem("hs038");
   Harness h3(*hs038, HarnessOptions{});  // no budget, no generations
   s = MakeOptimiser("pagmo:sga")->Minimise(h3, 1);
-  EXPECT_EQ(s.termination, Termination::kRefused);
+  EXPECT_EQ(s.status, Termination::kRefused);
   EXPECT_NE(s.message.find("budget"), std::string::npos) << s.message;
 }
 
@@ -291,8 +291,8 @@ TEST_P(PagmoConstrained, ReachesTheOptimumFeasibly) {
   const std::unique_ptr<Optimiser> optimiser = MakeOptimiser(k.optimiser);
   if (!k.constraints.empty()) optimiser->SetOption("constraints", k.constraints);
   const Summary s = optimiser->Minimise(harness, 1);
-  ASSERT_NE(s.termination, Termination::kRefused) << s.message;
-  ASSERT_NE(s.termination, Termination::kFailure) << s.message;
+  ASSERT_NE(s.status, Termination::kRefused) << s.message;
+  ASSERT_NE(s.status, Termination::kFailure) << s.message;
   ASSERT_FALSE(s.x_best.empty());
   const testing::PointScore score = ScoreAt(*problem, s.x_best);
   std::printf(

@@ -95,7 +95,7 @@ def test_optuna_tpe_is_seeded_and_holds_the_budget():
     assert a.status == "max_evaluations" and a.n_evaluations == 30
     assert a.f_best == b.f_best
     np.testing.assert_array_equal(a.history["x"], b.history["x"])
-    assert a.f_best < a.f_initial or a.constraint_violation_best < 1e-6
+    assert a.f_best < a.f_initial or a.max_constraint_violation < 1e-6
 
 
 def test_python_optimisers_in_a_suite(tmp_path):

@@ -23,8 +23,8 @@ RunRecord MakeRun(const std::string& optimiser, double f_best, long n_evaluation
   r.summary.f_best = f_best;
   r.summary.f_initial = 16.0;
   r.summary.n_evaluations = n_evaluations;
-  r.summary.constraint_violation_best = violation;
-  r.summary.termination = optimisers::Termination::kConverged;
+  r.summary.max_constraint_violation = violation;
+  r.summary.status = optimisers::Termination::kConverged;
   return r;
 }
 

@@ -33,7 +33,7 @@ RunRecord MakeRun(const std::string& study, const std::string& optimiser, std::u
   s.optimiser = optimiser;
   s.problem = study;
   s.seed = seed;
-  s.termination = Termination::kXTolerance;
+  s.status = Termination::kXTolerance;
   s.message = "x step below 1e-8";
   s.variable_names = {"damper_bump", "spring_scale"};
   s.lower = {0.1, 0.5};
@@ -42,7 +42,7 @@ RunRecord MakeRun(const std::string& study, const std::string& optimiser, std::u
   s.x_best = {0.7, 1.2};
   s.f_initial = 2.5;
   s.f_best = 1.25 + 0.001 * static_cast<double>(seed);
-  s.constraint_violation_best = 0.0;
+  s.max_constraint_violation = 0.0;
   s.criterion_names = {"wk_rms_driver_acceleration", "max_tyre_force"};
   s.criteria_best = {1.25, 9.0e4};
   s.n_evaluations = static_cast<long>(rows);
@@ -86,16 +86,7 @@ FileMetadata MakeMetadata(const std::string& commit = "deadbeef") {
   return m;
 }
 
-TEST(RunFileTest, NamesRoundTrip) {
-  for (int t = 0; t <= static_cast<int>(Termination::kFailure); ++t) {
-    const auto termination = static_cast<Termination>(t);
-    EXPECT_EQ(ParseTermination(TerminationName(termination)), termination);
-  }
-  for (int k = 0; k <= static_cast<int>(EvaluationKind::kSubproblem); ++k) {
-    const auto kind = static_cast<EvaluationKind>(k);
-    EXPECT_EQ(ParseEvaluationKind(EvaluationKindName(kind)), kind);
-  }
-  EXPECT_FALSE(ParseTermination("bogus"));
+TEST(RunFileTest, RunIdsAreStable) {
   EXPECT_EQ(MakeRunId("problem:hs071", "", "nlopt:LN_BOBYQA", 3),
             "problem:hs071__nlopt:LN_BOBYQA__s3");
   EXPECT_EQ(MakeRunId("a/b c", "x", "lfopc", 0), "a_b_c__x__lfopc__s0");
@@ -176,7 +167,7 @@ TEST(RunFileTest, RoundTripsEveryField) {
     EXPECT_EQ(t.optimiser, s.optimiser);
     EXPECT_EQ(t.problem, s.problem);
     EXPECT_EQ(t.seed, s.seed);
-    EXPECT_EQ(t.termination, s.termination);
+    EXPECT_EQ(t.status, s.status);
     EXPECT_EQ(t.message, s.message);
     EXPECT_EQ(t.variable_names, s.variable_names);
     EXPECT_EQ(t.lower, s.lower);
@@ -185,7 +176,7 @@ TEST(RunFileTest, RoundTripsEveryField) {
     EXPECT_EQ(t.x_best, s.x_best);
     EXPECT_EQ(t.f_initial, s.f_initial);
     EXPECT_EQ(t.f_best, s.f_best);
-    EXPECT_EQ(t.constraint_violation_best, s.constraint_violation_best);
+    EXPECT_EQ(t.max_constraint_violation, s.max_constraint_violation);
     EXPECT_EQ(t.criterion_names, s.criterion_names);
     EXPECT_EQ(t.criteria_best, s.criteria_best);
     EXPECT_EQ(t.n_evaluations, s.n_evaluations);
