@@ -116,22 +116,9 @@ void ReadField(const hdf5::Group& g, const optimisers::SummaryField& field, Summ
              field.member);
 }
 
-void WriteRun(hdf5::Group& runs, const RunRecord& run, const FileMetadata& provenance) {
-  const optimisers::Summary& s = run.summary;
+// One row per counted evaluation, column by column.
+void WriteHistory(hdf5::Group& g, const Summary& s) {
   const std::size_t n = s.variable_names.size();
-  hdf5::Group g = runs.CreateGroup(run.run_id);
-  g.SetString("study", run.study);
-  g.SetString("case", run.case_name);
-  g.SetString("optimiser", run.optimiser);
-  g.SetInt("seed", static_cast<std::int64_t>(run.seed));
-  g.SetString("vsopt_version", provenance.vsopt_version);
-  g.SetString("git_commit", provenance.git_commit);
-  g.SetString("created_utc", provenance.created_utc);
-  for (const optimisers::SummaryField& field : optimisers::SummaryFields()) WriteField(g, s, field);
-  hdf5::Group options = g.CreateGroup("options");
-  for (const auto& [key, value] : s.options) options.SetString(key, value);
-
-  // History, column by column.
   const auto& rows = s.history.rows;
   const std::size_t m = rows.size();
   const std::size_t n_criteria = s.criterion_names.size();
@@ -163,8 +150,9 @@ void WriteRun(hdf5::Group& runs, const RunRecord& run, const FileMetadata& prove
   h.WriteInts("ok", ok);
   h.WriteStrings("failure_reason", failure);
   h.WriteDoubles("time_s", time);
+}
 
-  const auto& its = s.iterations;
+void WriteIterations(hdf5::Group& g, const std::vector<optimisers::IterationRecord>& its) {
   std::vector<std::int64_t> it_index(its.size()), it_evaluations(its.size());
   std::vector<double> it_f(its.size()), it_violation(its.size()), it_step(its.size());
   std::vector<std::string> it_note(its.size());
@@ -185,6 +173,23 @@ void WriteRun(hdf5::Group& runs, const RunRecord& run, const FileMetadata& prove
   it.WriteStrings("note", it_note);
 }
 
+void WriteRun(hdf5::Group& runs, const RunRecord& run, const FileMetadata& provenance) {
+  const optimisers::Summary& s = run.summary;
+  hdf5::Group g = runs.CreateGroup(run.run_id);
+  g.SetString("study", run.study);
+  g.SetString("case", run.case_name);
+  g.SetString("optimiser", run.optimiser);
+  g.SetInt("seed", static_cast<std::int64_t>(run.seed));
+  g.SetString("vsopt_version", provenance.vsopt_version);
+  g.SetString("git_commit", provenance.git_commit);
+  g.SetString("created_utc", provenance.created_utc);
+  for (const optimisers::SummaryField& field : optimisers::SummaryFields()) WriteField(g, s, field);
+  hdf5::Group options = g.CreateGroup("options");
+  for (const auto& [key, value] : s.options) options.SetString(key, value);
+  WriteHistory(g, s);
+  WriteIterations(g, s.iterations);
+}
+
 // The rows of a history column, checked against the expected count.
 void CheckRows(const hdf5::Dataset& d, std::size_t rows) {
   const std::vector<std::size_t> shape = d.shape();
@@ -195,29 +200,7 @@ void CheckRows(const hdf5::Dataset& d, std::size_t rows) {
   }
 }
 
-RunRecord ReadRun(const hdf5::Group& runs, const std::string& id, bool with_history) {
-  const hdf5::Group g = runs.OpenGroup(id);
-  RunRecord run;
-  optimisers::Summary& s = run.summary;
-  run.run_id = id;
-  run.study = g.GetString("study");
-  run.case_name = g.GetString("case");
-  run.optimiser = g.GetString("optimiser");
-  const std::int64_t seed = g.GetInt("seed");
-  if (seed < 0) throw hdf5::Error(g.file_name(), g.path() + "@seed", "negative");
-  run.seed = static_cast<std::uint64_t>(seed);
-  s.optimiser = run.optimiser;
-  s.seed = run.seed;
-  run.vsopt_version = g.GetString("vsopt_version");
-  run.git_commit = g.GetString("git_commit");
-  run.created_utc = g.GetString("created_utc");
-  for (const optimisers::SummaryField& field : optimisers::SummaryFields()) ReadField(g, field, s);
-  const hdf5::Group options = g.OpenGroup("options");
-  for (const std::string& key : options.AttributeNames()) {
-    s.options.emplace_back(key, options.GetString(key));
-  }
-  if (!with_history) return run;
-
+void ReadHistory(const hdf5::Group& g, Summary& s) {
   const hdf5::Group h = g.OpenGroup("history");
   const std::size_t m = static_cast<std::size_t>(std::max<long>(s.n_evaluations, 0));
   const std::size_t n = s.variable_names.size();
@@ -259,7 +242,9 @@ RunRecord ReadRun(const hdf5::Group& runs, const std::string& id, bool with_hist
     r.failure_reason = failure[i];
     r.time_s = time[i];
   }
+}
 
+void ReadIterations(const hdf5::Group& g, Summary& s) {
   const hdf5::Group it = g.OpenGroup("iterations");
   const std::vector<std::int64_t> it_index = it.ReadInts("iteration");
   const std::vector<std::int64_t> it_evaluations = it.ReadInts("evaluations");
@@ -276,6 +261,32 @@ RunRecord ReadRun(const hdf5::Group& runs, const std::string& id, bool with_hist
     s.iterations.push_back(
         {it_index[i], it_evaluations[i], it_f[i], it_violation[i], it_step[i], it_note[i]});
   }
+}
+
+RunRecord ReadRun(const hdf5::Group& runs, const std::string& id, bool with_history) {
+  const hdf5::Group g = runs.OpenGroup(id);
+  RunRecord run;
+  optimisers::Summary& s = run.summary;
+  run.run_id = id;
+  run.study = g.GetString("study");
+  run.case_name = g.GetString("case");
+  run.optimiser = g.GetString("optimiser");
+  const std::int64_t seed = g.GetInt("seed");
+  if (seed < 0) throw hdf5::Error(g.file_name(), g.path() + "@seed", "negative");
+  run.seed = static_cast<std::uint64_t>(seed);
+  s.optimiser = run.optimiser;
+  s.seed = run.seed;
+  run.vsopt_version = g.GetString("vsopt_version");
+  run.git_commit = g.GetString("git_commit");
+  run.created_utc = g.GetString("created_utc");
+  for (const optimisers::SummaryField& field : optimisers::SummaryFields()) ReadField(g, field, s);
+  const hdf5::Group options = g.OpenGroup("options");
+  for (const std::string& key : options.AttributeNames()) {
+    s.options.emplace_back(key, options.GetString(key));
+  }
+  if (!with_history) return run;
+  ReadHistory(g, s);
+  ReadIterations(g, s);
   return run;
 }
 

@@ -1,23 +1,35 @@
 # One GoogleTest executable per folder (tests/<folder>/*_test.cpp), each test registered with CTest.
 include(GoogleTest)
 
+# vsopt_test_executable(folder libraries... [PROPERTIES key value...]): PROPERTIES on every test.
 function(vsopt_test_executable folder)
+  cmake_parse_arguments(PARSE_ARGV 1 arg "" "" "PROPERTIES")
   file(GLOB sources CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp")
   if(NOT sources)
     return()
   endif()
   set(target test_${folder})
   add_executable(${target} ${sources})
-  target_link_libraries(${target} PRIVATE ${ARGN} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_link_libraries(${target} PRIVATE ${arg_UNPARSED_ARGUMENTS} GTest::gtest GTest::gmock
+                        GTest::gtest_main)
   target_compile_options(${target} PRIVATE ${VSOPT_WARNINGS})
   target_compile_definitions(${target} PRIVATE VSOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              VSOPT_BINARY="$<TARGET_FILE:vsopt>")
+  set(properties)
+  if(arg_PROPERTIES)
+    set(properties PROPERTIES ${arg_PROPERTIES})
+  endif()
   gtest_discover_tests(${target} TEST_PREFIX "${folder}." DISCOVERY_TIMEOUT 60 NO_PRETTY_VALUES
-                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+                       WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR} ${properties})
 endfunction()
 
 vsopt_test_executable(model vsopt_model)
-vsopt_test_executable(optimisers vsopt_optimisers)
+# The problem table's cases (optimisers/ProblemTable) leave their rows in problem_table_rows/,
+# from which docs.optimiser_tables checks the tables of optimisers/README.md.
+set(VSOPT_TABLE_ROWS ${CMAKE_CURRENT_BINARY_DIR}/problem_table_rows)
+vsopt_test_executable(optimisers vsopt_optimisers PROPERTIES
+                      ENVIRONMENT "VSOPT_TABLE_ROWS=${VSOPT_TABLE_ROWS}"
+                      FIXTURES_SETUP optimiser_table_rows)
 vsopt_test_executable(results vsopt_results)
 vsopt_test_executable(studies vsopt_studies)
 vsopt_test_executable(cli vsopt_studies)
@@ -96,6 +108,14 @@ endif()
 # the design material outside the repository.
 add_test(NAME docs.citations
          COMMAND ${VSOPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py ${PROJECT_SOURCE_DIR})
+
+# The problem tables of optimisers/README.md are those tests/optimisers/problem_tables.py makes
+# from this build's problem-table rows (after the optimisers.* tests, which write them).
+add_test(NAME docs.optimiser_tables
+         COMMAND ${VSOPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/optimisers/problem_tables.py
+                 --rows ${VSOPT_TABLE_ROWS} --newer-than $<TARGET_FILE:test_optimisers>
+                 --check ${PROJECT_SOURCE_DIR}/optimisers/README.md)
+set_tests_properties(docs.optimiser_tables PROPERTIES FIXTURES_REQUIRED optimiser_table_rows)
 
 file(GLOB notebooks CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/notebooks/*.ipynb")
 foreach(notebook ${notebooks})

@@ -1,26 +1,17 @@
-// Dynamic-Q through the Harness on the analytic problem table (docs/test_problems.md).
+// Dynamic-Q through the Harness (its problem table: problem_table_test.cpp).
 #include <gtest/gtest.h>
 
-#include "tests/optimisers/snyman_problems.hpp"
+#include "tests/optimisers/problem_table.hpp"
 
 namespace vsopt::optimisers {
 namespace {
 
-class DynamicQProblems : public ::testing::TestWithParam<testing::TableCase> {};
-
-TEST_P(DynamicQProblems, ReachesThePublishedOptimum) {
-  // Known failures (README.md of the optimiser): none at present.
-  testing::CheckTableCase("dynamic-q", GetParam(), {});
-}
-
-INSTANTIATE_TEST_SUITE_P(Table, DynamicQProblems, ::testing::ValuesIn(testing::AllTableCases()),
-                         testing::TableCaseName);
-
 // The same run twice gives identical histories (no randomness, no dependence on threads).
 TEST(Determinism, SameRunTwiceGivesIdenticalHistories) {
   for (const char* name : {"lfopc", "dynamic-q"}) {
-    const testing::Score a = testing::Run(name, "hs071", false);
-    const testing::Score b = testing::Run(name, "hs071", false);
+    const testing::TableCase c{.optimiser = name, .problem = "hs071", .exact = false};
+    const testing::CaseResult a = testing::RunCase(c);
+    const testing::CaseResult b = testing::RunCase(c);
     ASSERT_EQ(a.summary.history.rows.size(), b.summary.history.rows.size()) << name;
     for (std::size_t r = 0; r < a.summary.history.rows.size(); ++r) {
       ASSERT_EQ(a.summary.history.rows[r].x, b.summary.history.rows[r].x) << name << " row " << r;
@@ -31,8 +22,7 @@ TEST(Determinism, SameRunTwiceGivesIdenticalHistories) {
 
 // The shared tolerances stop Dynamic-Q once an accepted step changes every x_i by at most
 // x_tol |x_i| and f by at most f_tol |f|: looser tolerances stop it sooner. (At their defaults
-// they leave the problem table as it was: the table above, whose counts are those of
-// optimisers/README.md.)
+// they leave the problem table as it was: problem_table_test.cpp, optimisers/README.md.)
 TEST(DynamicQ, SharedTolerancesStopItSooner) {
   const auto problem = problems::MakeProblem("hs035");
   HarnessOptions loose;

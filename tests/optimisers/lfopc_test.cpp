@@ -138,25 +138,14 @@ INSTANTIATE_TEST_SUITE_P(Both, BoundRule, ::testing::Values("lfopc", "dynamic-q"
 }  // namespace
 }  // namespace vsopt::optimisers
 
-#include <set>
-
-#include "tests/optimisers/snyman_problems.hpp"
+#include "optimisers/harness.hpp"
+#include "optimisers/problems/problems.hpp"
 
 namespace vsopt::optimisers {
 namespace {
 
-class LfopcProblems : public ::testing::TestWithParam<testing::TableCase> {};
-
-TEST_P(LfopcProblems, ReachesThePublishedOptimum) {
-  // hs002 (README.md of the optimiser): from the published start (−2, 1), projected onto
-  // x2 >= 1.5, the trajectory falls into the near valley and ends at the problem's other local
-  // solution (−1.2210, 1.5), f = 4.9412293 (multiplier 1.8), behind a ridge of f = 226 at x1 = 0
-  // on the bound, as SLSQP, MMA, CCSAQ, BOBYQA, Nelder-Mead and Subplex do from this start.
-  testing::CheckTableCase("lfopc", GetParam(), {"hs002"});
-}
-
 // The shared tolerances end LFOPC's phases: looser ones stop it sooner, on them. (At their
-// defaults the table above passes; optimisers/README.md has its counts.)
+// defaults the problem table passes: problem_table_test.cpp, optimisers/README.md.)
 TEST(Lfopc, SharedTolerancesEndThePhasesSooner) {
   const auto problem = problems::MakeProblem("hs035");
   HarnessOptions loose;
@@ -190,9 +179,6 @@ INSTANTIATE_TEST_SUITE_P(Both, StoppedByTheBudget, ::testing::Values("lfopc", "d
                            return p.param == "lfopc" ? std::string("lfopc")
                                                      : std::string("dynamic_q");
                          });
-
-INSTANTIATE_TEST_SUITE_P(Table, LfopcProblems, ::testing::ValuesIn(testing::AllTableCases()),
-                         testing::TableCaseName);
 
 }  // namespace
 }  // namespace vsopt::optimisers

@@ -1,15 +1,11 @@
-// Every library adapter (NLopt, Ipopt, Ceres) on the Hock-Schittkowski rows of
-// optimisers/problems/ (exact gradients and residual Jacobians) its capabilities allow, scored as
-// docs/test_problems.md says: f re-evaluated at Summary.x_best, relative error
-// |f - f*| / max(1, |f*|), largest constraint violation. Then, for every adapter: the harness's
-// count equals an independent counter in the objective, the budget holds (overshoot recorded for
-// the optimisers stopped at iteration boundaries), exceptions from the objective propagate with
-// their message, and constrained problems are refused where they must be.
+// Every library adapter (NLopt, Ipopt, Ceres): the harness's count equals an independent counter
+// in the objective, the budget holds (overshoot recorded for the optimisers stopped at iteration
+// boundaries), exceptions from the objective propagate with their message, and constrained
+// problems are refused where they must be. (The adapters on the analytic problems:
+// problem_table_test.cpp.)
 #include <gtest/gtest.h>
 
 #include <cctype>
-#include <cstdio>
-#include <ostream>
 
 #include "optimisers/library_adapters.hpp"
 #include "optimisers/library_versions.hpp"
@@ -22,125 +18,6 @@ namespace {
 using problems::MakeProblem;
 using testing::OptionsWithBudget;
 using testing::RecordingObjective;
-using testing::ScoreAt;
-
-struct Case {
-  std::string optimiser;
-  std::string problem;
-  long budget;
-  double f_tolerance;          // on the relative error of f
-  double violation_tolerance;  // on the largest constraint violation
-  // Empty: must solve. Otherwise an expected failure and its reason, checked to run and to fail
-  // (a listed case that starts to pass fails, so the list stays true).
-  std::string expected_failure = {};
-  std::vector<std::pair<std::string, std::string>> options = {};
-};
-
-// "nlopt:LN_BOBYQA" on hs038 -> "nlopt_LN_BOBYQA__hs038" (gtest names take [A-Za-z0-9_]).
-std::string CaseName(const ::testing::TestParamInfo<Case>& info) {
-  std::string s = info.param.optimiser + "__" + info.param.problem;
-  for (char& c : s) {
-    if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
-  }
-  return s;
-}
-
-// What gtest prints for GetParam() (in failures and --gtest_list_tests) instead of a byte dump.
-void PrintTo(const Case& k, std::ostream* os) {
-  *os << k.optimiser << " on " << k.problem << ", budget " << k.budget;
-}
-
-// Tolerances (relative error of f, violation) and why:
-// - gradient methods with exact gradients: 1e-6 / 1e-6 (they converge to tight tolerances);
-// - derivative-free local methods: 1e-4 / 1e-5 (model- or simplex-based, stopped by xtol_rel
-//   1e-8 of the shared stopping criteria, reach 4+ digits);
-// - global methods within a small budget: 1e-2 (ESCH, CRS2, ISRES are stochastic samplers; a
-//   budget of a few thousand evaluations buys 2-3 digits on these 2-4 variable problems).
-std::vector<Case> Cases() {
-  std::vector<Case> c;
-  const std::vector<std::string> bound_only = {"hs001", "hs004", "hs005", "hs038"};
-  // Rosenbrock-like valleys (hs001, hs038) defeat the linear models of COBYLA within the budget:
-  // it crawls along the valley (relative error 5.6e-4, 6.9e-4 after 5000 evaluations), a
-  // property of the method. MMA and CCSAQ crawl too but get there (1e-8 .. 3e-10 in 4750-5000).
-  const std::string crawl =
-      "crawls along the curved valley of Rosenbrock's function: not solved in 5000 evaluations";
-  for (const char* o : {"nlopt:LD_SLSQP", "nlopt:LD_LBFGS", "nlopt:LD_TNEWTON_PRECOND_RESTART",
-                        "ipopt", "ceres", "ceres:dogleg", "nlopt:LD_MMA", "nlopt:LD_CCSAQ"}) {
-    const std::string name = o;
-    for (const std::string& p : bound_only) {
-      Case k{o, p, 5000, 1e-6, 1e-6};
-      // hs005 has no residuals and f < 0: Ceres minimises r = sqrt(f - f_lower) with the a-priori
-      // bound f >= -1 - 1.5*4 - 2.5*3 + 1 = -13.5 over the box (sin >= -1, square >= 0).
-      if (name.starts_with("ceres") && p == "hs005") k.options = {{"f_lower", "-13.5"}};
-      c.push_back(k);
-    }
-  }
-  for (const char* o : {"nlopt:LN_BOBYQA", "nlopt:LN_COBYLA", "nlopt:LN_NELDERMEAD",
-                        "nlopt:LN_SBPLX", "nlopt:LN_PRAXIS"}) {
-    const std::string name = o;
-    for (const std::string& p : bound_only) {
-      Case k{o, p, 5000, 1e-4, 1e-5};
-      if (name == "nlopt:LN_COBYLA" && (p == "hs001" || p == "hs038")) {
-        k.expected_failure = crawl;
-      }
-      // NLopt gives PRAXIS bounds by returning +inf outside them; at hs004's corner optimum it
-      // stops with a relative error of 9.8e-5, just inside the tolerance.
-      if (name == "nlopt:LN_SBPLX" && p == "hs038") {
-        k.expected_failure = "Subplex stalls on Wood's function (f = 0.147 at the budget)";
-      }
-      c.push_back(k);
-    }
-  }
-  c.push_back({"nlopt:GN_DIRECT_L", "hs038", 3000, 1e-2, 1e-5});  // relative error 1.2e-4
-  for (const char* o :
-       {"nlopt:GN_DIRECT_L", "nlopt:GN_CRS2_LM", "nlopt:GN_ISRES", "nlopt:GN_ESCH"}) {
-    c.push_back({o, "hs005", 3000, 1e-2, 1e-5});
-  }
-  const std::vector<std::string> constrained = {"hs006", "hs035", "hs071", "hs076"};
-  for (const char* o : {"nlopt:LD_SLSQP", "ipopt"}) {
-    for (const std::string& p : constrained) c.push_back({o, p, 5000, 1e-6, 1e-6});
-  }
-  for (const std::string& p : constrained) c.push_back({"nlopt:LN_COBYLA", p, 5000, 1e-4, 1e-5});
-  for (const char* o : {"nlopt:AUGLAG:LN_BOBYQA", "nlopt:AUGLAG:LD_LBFGS"}) {
-    for (const std::string& p : constrained) c.push_back({o, p, 20000, 1e-4, 1e-5});
-  }
-  for (const char* o : {"nlopt:LD_MMA", "nlopt:LD_CCSAQ"}) {
-    for (const char* p : {"hs035", "hs076"}) c.push_back({o, p, 5000, 1e-6, 1e-6});
-  }
-  // ISRES on inequalities only (hs065); with hs071's equality its stochastic ranking does not
-  // reach the feasible manifold within the budget.
-  c.push_back({"nlopt:GN_ISRES", "hs065", 10000, 1e-2, 1e-4});
-  c.push_back({"nlopt:GN_ISRES", "hs071", 5000, 1e-2, 1e-4,
-               "stochastic ranking does not reach hs071's equality within 5000 evaluations"});
-  return c;
-}
-
-class TestProblemTable : public ::testing::TestWithParam<Case> {};
-
-TEST_P(TestProblemTable, SolvesWithinTolerance) {
-  const Case& k = GetParam();
-  const std::unique_ptr<Objective> problem = MakeProblem(k.problem);
-  Harness harness(*problem, OptionsWithBudget(k.budget));
-  const std::unique_ptr<Optimiser> optimiser = MakeOptimiser(k.optimiser);
-  for (const auto& [key, value] : k.options) optimiser->SetOption(key, value);
-  const Summary s = optimiser->Minimise(harness, /*seed=*/1);
-  ASSERT_NE(s.status, Termination::kRefused) << s.message;
-  ASSERT_FALSE(s.x_best.empty()) << s.BriefReport();
-  const testing::PointScore score = ScoreAt(*problem, s.x_best);
-  std::printf("[table] %-32s %-6s f=%-14.10g relerr=%-9.2e viol=%-9.2e evals=%-6ld %s\n",
-              k.optimiser.c_str(), k.problem.c_str(), score.f, score.relative_error,
-              score.violation, s.n_evaluations, std::string(ToString(s.status)).c_str());
-  if (!k.expected_failure.empty()) {
-    ASSERT_FALSE(score.relative_error <= k.f_tolerance && score.violation <= k.violation_tolerance)
-        << "expected failure now solved: remove it from the table";
-    GTEST_SKIP() << "expected failure: " << k.expected_failure;
-  }
-  EXPECT_LE(score.relative_error, k.f_tolerance) << s.BriefReport() << " " << s.message;
-  EXPECT_LE(score.violation, k.violation_tolerance) << s.BriefReport() << " " << s.message;
-  EXPECT_LE(s.n_evaluations, k.budget + s.budget_overshoot);
-}
-
-INSTANTIATE_TEST_SUITE_P(Adapters, TestProblemTable, ::testing::ValuesIn(Cases()), CaseName);
 
 // One problem per adapter that it takes: bound-only for the bound-only methods, hs071 otherwise.
 std::string ProblemFor(const Optimiser& optimiser) {

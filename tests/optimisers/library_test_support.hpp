@@ -2,7 +2,7 @@
 // Shared by the library-adapter tests, which run the analytic problems of
 // optimisers/problems/ (problems::MakeProblem): a recording wrapper around any objective (an
 // independent evaluation counter, every x it sees, an exception on the k-th call) and a scorer
-// that re-evaluates f at the returned x (docs/test_problems.md).
+// that re-evaluates f at the returned x (problem_table.hpp's ScoreAt, docs/test_problems.md).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -16,6 +16,7 @@
 #include "optimisers/objective.hpp"
 #include "optimisers/optimiser.hpp"
 #include "optimisers/problems/problems.hpp"
+#include "tests/optimisers/problem_table.hpp"
 
 namespace vsopt::optimisers::testing {
 
@@ -70,32 +71,6 @@ class RecordingObjective final : public Objective {
   mutable long gradient_calls_ = 0;
   mutable std::vector<std::vector<double>> points_;
 };
-
-// Not "Score": snyman_problems.hpp (same namespace, same test binary) has its own.
-struct PointScore {
-  double f = 0.0;               // re-evaluated at x_best
-  double relative_error = 0.0;  // |f - f*| / max(1, |f*|)
-  double violation = 0.0;       // largest constraint violation at x_best (bounds included)
-};
-
-inline PointScore ScoreAt(const Objective& objective, const std::vector<double>& x) {
-  const Evaluation e = objective.Evaluate(x);
-  PointScore s;
-  s.f = e.value;
-  const double f_star = objective.known_optimum()->f;
-  s.relative_error = std::abs(e.value - f_star) / std::max(1.0, std::abs(f_star));
-  for (std::size_t j = 0; j < e.constraints.size(); ++j) {
-    const double c = e.constraints[j];
-    s.violation = std::max(s.violation, objective.constraints()[j].kind == ConstraintKind::kEquality
-                                            ? std::abs(c)
-                                            : std::max(0.0, c));
-  }
-  for (std::size_t i = 0; i < x.size(); ++i) {
-    s.violation = std::max({s.violation, objective.variables()[i].lower - x[i],
-                            x[i] - objective.variables()[i].upper});
-  }
-  return s;
-}
 
 inline HarnessOptions OptionsWithBudget(long budget) {
   HarnessOptions o;
