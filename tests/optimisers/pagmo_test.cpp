@@ -12,6 +12,7 @@
 #include "optimisers/pagmo/pagmo_optimiser.hpp"
 #include "optimisers/registry.hpp"
 #include "tests/optimisers/library_test_support.hpp"
+#include "tests/optimisers/problem_table.hpp"
 
 namespace vsopt::optimisers {
 namespace {
@@ -118,7 +119,7 @@ TEST_P(PagmoTable, ReachesThePublishedOptimum) {
   const Summary s = optimiser->Minimise(harness, /*seed=*/1);
   ASSERT_NE(s.status, Termination::kRefused) << s.message;
   ASSERT_FALSE(s.x_best.empty()) << s.BriefReport();
-  const testing::PointScore score = ScoreAt(*problem, s.x_best);
+  const testing::Score score = ScoreAt(*problem, s.x_best);
   std::printf("[pagmo-table] %-26s %-6s f=%-14.10g relerr=%-9.2e viol=%-9.2e evals=%-6ld %s\n",
               k.optimiser.c_str(), k.problem.c_str(), score.f, score.relative_error,
               score.violation, s.n_evaluations, std::string(ToString(s.status)).c_str());
@@ -294,7 +295,7 @@ TEST_P(PagmoConstrained, ReachesTheOptimumFeasibly) {
   ASSERT_NE(s.status, Termination::kRefused) << s.message;
   ASSERT_NE(s.status, Termination::kFailure) << s.message;
   ASSERT_FALSE(s.x_best.empty());
-  const testing::PointScore score = ScoreAt(*problem, s.x_best);
+  const testing::Score score = ScoreAt(*problem, s.x_best);
   std::printf(
       "[pagmo-constrained] %-22s %-14s %-6s f=%-14.10g relerr=%-9.2e viol=%-9.2e evals=%ld\n",
       k.optimiser.c_str(), k.constraints.c_str(), k.problem.c_str(), score.f, score.relative_error,
