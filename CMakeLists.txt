@@ -18,6 +18,10 @@ option(VSOPT_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(VSOPT_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(VSOPT_SANITIZED_MODEL_TESTS "Also build the model tests under ASan and UBSan" ON)
 option(VSOPT_SANITIZED_OPTIMISER_TESTS "Also build the optimiser tests under ASan and UBSan" ON)
+# `vsopt optimise --mpi`: one optimisation over MPI ranks (optimisers/mpi/, Debian's Open MPI).
+# AUTO builds it where MPI is found; ON requires it; OFF leaves it out.
+set(VSOPT_MPI AUTO CACHE STRING "Build vsopt optimise --mpi: AUTO, ON or OFF")
+set_property(CACHE VSOPT_MPI PROPERTY STRINGS AUTO ON OFF)
 
 set(VSOPT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
 

@@ -22,6 +22,7 @@ packages=(
   python3-nbclient python3-nbformat python3-ipykernel jupyter-nbconvert python3-pytest
   python3-dev pybind11-dev python3-pybind11 python3-optuna  # the module vsopt._core, contrib
   slurm-wlm munge
+  libopenmpi-dev openmpi-bin  # vsopt optimise --mpi (tests/cli/mpi_optimise_test.sh, slurm_mpi_test.sh)
   chromium  # headless: the HTML report's browser test (tests/python/test_report_browser.py)
 )
 

@@ -40,6 +40,17 @@ find_package(Threads REQUIRED)
 find_package(hwy QUIET)
 vsopt_require(hwy_FOUND libhwy-dev "Highway")
 
+# Open MPI (libopenmpi-dev) for `vsopt optimise --mpi`; optional (VSOPT_MPI in CMakeLists.txt).
+set(VSOPT_HAVE_MPI OFF)
+if(NOT VSOPT_MPI STREQUAL "OFF")
+  find_package(MPI QUIET COMPONENTS C)
+  if(VSOPT_MPI STREQUAL "ON")
+    vsopt_require(MPI_C_FOUND "libopenmpi-dev openmpi-bin" "MPI (-DVSOPT_MPI=ON)")
+  endif()
+  set(VSOPT_HAVE_MPI ${MPI_C_FOUND})
+endif()
+message(STATUS "vsopt: vsopt optimise --mpi: ${VSOPT_HAVE_MPI} (VSOPT_MPI=${VSOPT_MPI})")
+
 if(VSOPT_BUILD_TESTS)
   find_package(GTest QUIET)
   vsopt_require(GTest_FOUND "libgtest-dev libgmock-dev" "GoogleTest")

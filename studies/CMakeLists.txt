@@ -20,8 +20,18 @@ target_compile_definitions(vsopt_studies PRIVATE VSOPT_VERSION="${PROJECT_VERSIO
                            VSOPT_PYTHON_BUILD_DIR="${PROJECT_BINARY_DIR}/python"
                            VSOPT_PYTHON_SOURCE_DIR="${PROJECT_SOURCE_DIR}/python")
 target_compile_options(vsopt_studies PRIVATE ${VSOPT_WARNINGS})
+if(VSOPT_HAVE_MPI)
+  target_link_libraries(vsopt_studies PRIVATE vsopt_mpi)
+  target_compile_definitions(vsopt_studies PRIVATE VSOPT_HAVE_MPI=1)
+endif()
 
 add_executable(vsopt cli/main.cpp)
+if(VSOPT_HAVE_MPI)
+  # Ipopt's sequential MUMPS (libdmumps_seq, linked directly) defines dummy MPI_Init,
+  # MPI_Comm_rank and MPI_Finalize of its own: Open MPI must come first in the load order, or
+  # vsopt optimise --mpi calls the dummies.
+  target_link_libraries(vsopt PRIVATE MPI::MPI_C)
+endif()
 target_link_libraries(vsopt PRIVATE vsopt_studies)
 # `vsopt report --html` and `python:` optimisers run the Python package from <build>/python.
 add_dependencies(vsopt vsopt_python vsopt_core)

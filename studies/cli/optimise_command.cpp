@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <exception>
 #include <iostream>
 #include <memory>
 #include <mutex>
@@ -29,6 +31,9 @@
 #include "studies/cli/settings.hpp"
 #include "studies/study.hpp"
 #include "studies/study_objective.hpp"
+#ifdef VSOPT_HAVE_MPI
+#include "optimisers/mpi/mpi_evaluator.hpp"
+#endif
 
 namespace vsopt::cli {
 namespace {
@@ -49,6 +54,7 @@ struct OptimiseArgs {
   bool json = false;
   bool quiet = false;
   bool record_refusal = false;  // a refused run is a result (suites): write it, exit 0
+  bool mpi = false;             // one optimisation over the MPI ranks mpirun or srun started
 };
 
 // Forwards every evaluation and prints a progress line on stderr at most every two seconds, so
@@ -79,6 +85,15 @@ class ProgressObjective final : public Objective {
     optimisers::Evaluation e = inner_.Evaluate(x);
     if (enabled_) Report(e);
     return e;
+  }
+  // A batch goes on as one batch (under --mpi the inner objective spreads it over the ranks).
+  std::vector<optimisers::Evaluation> DoEvaluateBatch(
+      std::span<const std::vector<double>> xs) const override {
+    std::vector<optimisers::Evaluation> values = inner_.EvaluateBatch(xs);
+    if (enabled_) {
+      for (const optimisers::Evaluation& e : values) Report(e);
+    }
+    return values;
   }
   optimisers::Gradient DoEvaluateGradient(std::span<const double> x) const override {
     return inner_.EvaluateGradient(x);
@@ -215,42 +230,111 @@ int RunPythonOptimiser(const OptimiseArgs& args) {
   return RunPythonModule("optimise", "vsopt.optimise_command", a);
 }
 
-int RunOptimise(const OptimiseArgs& args) {
-  if (args.study.empty() == args.problem.empty()) {
-    throw std::invalid_argument("optimise: give exactly one of --study and --problem");
-  }
-  if (Family(args.optimiser) == "python") return RunPythonOptimiser(args);
-  if (!args.write_vehicle.empty() && args.study.empty()) {
-    throw std::invalid_argument(
-        "optimise: --write-vehicle needs a --study (a problem has no vehicle)");
-  }
-  // Everything is read and checked before the first evaluation.
-  auto optimiser = optimisers::MakeOptimiser(args.optimiser);
+// What a run needs, read and checked before the first evaluation.
+struct Prepared {
+  std::unique_ptr<optimisers::Optimiser> optimiser;
   std::unique_ptr<Objective> objective;
   const studies::StudyObjective* study_objective = nullptr;  // the same object, for a study
   optimisers::HarnessOptions harness_options;
   std::string source;
+  long budget = 0;
+};
+
+Prepared Prepare(const OptimiseArgs& args) {
+  if (!args.write_vehicle.empty() && args.study.empty()) {
+    throw std::invalid_argument(
+        "optimise: --write-vehicle needs a --study (a problem has no vehicle)");
+  }
+  Prepared p;
+  p.optimiser = optimisers::MakeOptimiser(args.optimiser);
   if (!args.study.empty()) {
     studies::Study study = studies::LoadStudy(args.study);
-    harness_options = studies::HarnessOptionsFor(study);
-    source = study.name;
+    p.harness_options = studies::HarnessOptionsFor(study);
+    p.source = study.name;
     auto owned = std::make_unique<studies::StudyObjective>(std::move(study));
-    study_objective = owned.get();
-    objective = std::move(owned);
+    p.study_objective = owned.get();
+    p.objective = std::move(owned);
   } else {
-    objective = optimisers::problems::MakeProblem(args.problem);
-    source = args.problem;
+    p.objective = optimisers::problems::MakeProblem(args.problem);
+    p.source = args.problem;
   }
-  const long budget = args.budget > 0
-                          ? args.budget
-                          : (args.study.empty() ? kDefaultProblemBudget : kDefaultStudyBudget);
-  harness_options.stopping.max_evaluations = budget;
+  p.budget = args.budget > 0 ? args.budget
+                             : (args.study.empty() ? kDefaultProblemBudget : kDefaultStudyBudget);
+  p.harness_options.stopping.max_evaluations = p.budget;
   for (const auto& setting : args.settings) {
-    ApplySetting(setting, Family(args.optimiser), *optimiser, harness_options);
+    ApplySetting(setting, Family(args.optimiser), *p.optimiser, p.harness_options);
   }
+  return p;
+}
+
+// The ranks of this process's job as Open MPI's mpirun tells them (0: not under mpirun).
+int MpirunRanks() {
+  const char* size = std::getenv("OMPI_COMM_WORLD_SIZE");
+  return size ? std::atoi(size) : 0;
+}
+
+int RunOptimise(const OptimiseArgs& args) {
+  if (args.study.empty() == args.problem.empty()) {
+    throw std::invalid_argument("optimise: give exactly one of --study and --problem");
+  }
+  if (Family(args.optimiser) == "python") {
+    if (args.mpi) {
+      throw std::invalid_argument("optimise: --mpi runs the built-in optimisers; " +
+                                  args.optimiser + " runs in its own Python process");
+    }
+    return RunPythonOptimiser(args);
+  }
+  // Under MPI (docs/command_line.md): every rank reads the same input; rank 0 runs the optimiser
+  // and writes the file, the others evaluate the batches it sends them.
+#ifdef VSOPT_HAVE_MPI
+  std::optional<optimisers::mpi::Session> session;
+  if (args.mpi) session.emplace();
+#else
+  if (args.mpi) {
+    throw std::invalid_argument(
+        "optimise: --mpi: this vsopt was built without MPI (apt-get install libopenmpi-dev "
+        "openmpi-bin, then configure again; -DVSOPT_MPI=ON requires it)");
+  }
+#endif
+  if (!args.mpi && MpirunRanks() > 1) {
+    throw std::invalid_argument(
+        "optimise: started as one of " + std::to_string(MpirunRanks()) +
+        " MPI ranks without --mpi: each would run the whole optimisation; add --mpi to spread "
+        "one optimisation over them");
+  }
+  std::optional<Prepared> prepared;
+  std::exception_ptr input_error;
+  try {
+    prepared.emplace(Prepare(args));
+  } catch (...) {
+    input_error = std::current_exception();
+  }
+#ifdef VSOPT_HAVE_MPI
+  // Together or not at all: rank 0 must not wait for a rank that could not read its input.
+  if (session && !session->AllOk(!input_error) && !input_error) {
+    throw std::invalid_argument(
+        "optimise --mpi: another rank could not read its input (its "
+        "message is above); rank " +
+        std::to_string(session->rank()) + " stops too");
+  }
+#endif
+  if (input_error) std::rethrow_exception(input_error);
+  auto& [optimiser, objective, study_objective, harness_options, source, budget] = *prepared;
+#ifdef VSOPT_HAVE_MPI
+  if (session && session->rank() > 0) {
+    optimisers::mpi::Serve(*session, *objective);
+    return 0;
+  }
+  std::optional<optimisers::mpi::DistributedObjective> distributed;
+  if (session) distributed.emplace(*session, *objective);
+  const Objective& evaluated =
+      distributed ? static_cast<const Objective&>(*distributed) : *objective;
+#else
+  const Objective& evaluated = *objective;
+#endif
 
   const bool progress = !args.quiet && !args.json && !args.study.empty();
-  const ProgressObjective observed(*objective, budget, progress);
+  const ProgressObjective observed(evaluated, budget, progress);
   optimisers::Harness harness(observed, harness_options);
   if (const auto refusal = optimiser->Refusal(harness); refusal && !args.record_refusal) {
     std::cerr << "vsopt: " << args.optimiser << " refuses " << source << ": " << *refusal << '\n';
@@ -258,7 +342,7 @@ int RunOptimise(const OptimiseArgs& args) {
   }
   if (progress) {
     std::cerr << "optimising " << source << " with " << args.optimiser << " (budget " << budget
-              << " evaluations)\n";
+              << " evaluations" << (args.mpi ? ", batches over the MPI ranks" : "") << ")\n";
   }
   const optimisers::Summary summary = optimiser->Minimise(harness, args.seed);
 
@@ -360,6 +444,10 @@ void AddOptimise(CLI::App& app, int& status) {
                   "write the vehicle at the best design as a vehicle file (TOML; studies only)");
   sub->add_flag("--json", args->json, "print one JSON object with the summary");
   sub->add_flag("--quiet", args->quiet, "no progress lines on stderr");
+  sub->add_flag("--mpi", args->mpi,
+                "one optimisation over the ranks of `mpirun -n K` (or srun --mpi=pmix): rank 0 "
+                "runs the optimiser and writes the file, every rank evaluates its share of each "
+                "batch (finite-difference probes, populations); the history is the serial run's");
   sub->add_flag("--record-refusal", args->record_refusal,
                 "when the optimiser refuses the problem, write the refused run (status refused, "
                 "the reason as its message) and exit 0 instead of 2 (used by `vsopt suite`)");
