@@ -95,6 +95,21 @@ add_test(NAME cli.slurm_cluster
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(cli.slurm_cluster PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 900)
 
+# One optimisation over MPI ranks (vsopt optimise --mpi): mpirun with 2 and 3 ranks against the
+# serial run, a rank killed midway, mpirun without --mpi; skipped (exit 77, with the reason)
+# where vsopt was built without MPI.
+add_test(NAME cli.mpi_optimise
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/mpi_optimise_test.sh $<TARGET_FILE:vsopt>
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/mpi_optimise ${VSOPT_HAVE_MPI}
+                 ${VSOPT_PYTHON})
+set_tests_properties(cli.mpi_optimise PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+# The same over the tasks of one Slurm job (bench/cluster/optimise_mpi.sbatch, srun --mpi=pmix)
+# under the real single-node Slurm of cli.slurm_cluster; skipped (exit 77) where it cannot start.
+add_test(NAME cli.slurm_mpi
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/slurm_mpi_test.sh $<TARGET_FILE:vsopt>
+                 ${PROJECT_SOURCE_DIR} ${VSOPT_HAVE_MPI} ${VSOPT_PYTHON})
+set_tests_properties(cli.slurm_mpi PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+
 # The notebooks (notebooks/*.ipynb), executed headless in quick mode with this build's vsopt, each
 # from an empty work folder; a failing cell (a failed command or one of their checks of the
 # thesis's findings) fails the test. Debian's Python (VSOPT_PYTHON, python/CMakeLists.txt), where
