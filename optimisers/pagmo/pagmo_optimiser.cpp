@@ -45,14 +45,19 @@ class HarnessProblem {
     const Eigen::Map<const Eigen::VectorXd> xv(x.data(), static_cast<Eigen::Index>(x.size()));
     return ToFitness(harness_->Evaluate(xv, EvaluationKind::kValue));
   }
-  // A population at once (pagmo's member_bfe calls it); `dvs` holds the points one after another.
+  // A population at once (pagmo's member_bfe and our first population call it): `dvs` holds the
+  // points one after another, evaluated as one Harness::EvaluateBatch (the harness's threads,
+  // the objective's own batches; docs/interface.md §9). The history is the one-by-one history.
   pagmo::vector_double batch_fitness(const pagmo::vector_double& dvs) const {
-    const std::size_t n = static_cast<std::size_t>(harness_->dimension());
-    pagmo::vector_double out;
+    const auto n = static_cast<std::size_t>(harness_->dimension());
+    std::vector<Eigen::VectorXd> xs;
+    xs.reserve(n > 0 ? dvs.size() / n : 0);
     for (std::size_t k = 0; k + n <= dvs.size(); k += n) {
-      const pagmo::vector_double x(dvs.begin() + static_cast<std::ptrdiff_t>(k),
-                                   dvs.begin() + static_cast<std::ptrdiff_t>(k + n));
-      const pagmo::vector_double f = fitness(x);
+      xs.push_back(Eigen::Map<const Eigen::VectorXd>(dvs.data() + k, static_cast<Eigen::Index>(n)));
+    }
+    pagmo::vector_double out;
+    for (const PointValues& v : harness_->EvaluateBatch(xs, EvaluationKind::kValue)) {
+      const pagmo::vector_double f = ToFitness(v);
       out.insert(out.end(), f.begin(), f.end());
     }
     return out;

@@ -21,7 +21,8 @@
 namespace vsopt::optimisers::testing {
 
 // Wraps an objective: counts every call (independently of the harness), records every x, and
-// throws std::runtime_error on the throw_at-th call (1-based; 0: never).
+// throws std::runtime_error on the throw_at-th call (1-based; 0: never); also the size of every
+// batch the harness passes it (Objective::EvaluateBatch; a single Evaluate is a batch of 1).
 class RecordingObjective final : public Objective {
  public:
   // hide_gradient: the harness must use finite differences (as for a simulation).
@@ -36,6 +37,7 @@ class RecordingObjective final : public Objective {
 
   long calls() const { return calls_; }
   long gradient_calls() const { return gradient_calls_; }
+  const std::vector<std::size_t>& batch_sizes() const { return batch_sizes_; }
   const std::vector<std::vector<double>>& points() const { return points_; }
   // Largest distance outside [lower, upper] of any point seen (0: none outside).
   double MaxBoundViolation() const {
@@ -57,6 +59,10 @@ class RecordingObjective final : public Objective {
     }
     return inner_.Evaluate(x);
   }
+  std::vector<Evaluation> DoEvaluateBatch(std::span<const std::vector<double>> xs) const override {
+    batch_sizes_.push_back(xs.size());
+    return Objective::DoEvaluateBatch(xs);
+  }
   Gradient DoEvaluateGradient(std::span<const double> x) const override {
     ++gradient_calls_;
     points_.emplace_back(x.begin(), x.end());
@@ -70,6 +76,7 @@ class RecordingObjective final : public Objective {
   mutable long calls_ = 0;
   mutable long gradient_calls_ = 0;
   mutable std::vector<std::vector<double>> points_;
+  mutable std::vector<std::size_t> batch_sizes_;
 };
 
 inline HarnessOptions OptionsWithBudget(long budget) {

@@ -230,6 +230,60 @@ std::string MethodName(const ::testing::TestParamInfo<std::string>& p) {
 }
 INSTANTIATE_TEST_SUITE_P(Pagmo, EveryPagmoMethod, ::testing::ValuesIn(AllPagmo()), MethodName);
 
+// pso_gen and gaco evaluate each generation through pagmo's batch fitness evaluator (member_bfe),
+// and every method its first population: each of those is one Harness::EvaluateBatch, so one
+// Objective::EvaluateBatch of the whole population (one thread), counted as pagmo counts it.
+TEST(Pagmo, PopulationsAreEvaluatedAsOneBatchEach) {
+  for (const std::string name : {"pagmo:pso_gen", "pagmo:gaco", "pagmo:de"}) {
+    SCOPED_TRACE(name);
+    const std::unique_ptr<Objective> problem = MakeProblem("hs038");
+    RecordingObjective recorder(*problem);
+    HarnessOptions options = OptionsWithBudget(100000);
+    options.cache = false;
+    Harness harness(recorder, options);
+    const std::unique_ptr<Optimiser> o = MakeOptimiser(name);
+    o->SetOption("population", "10");
+    o->SetOption("generations", "4");
+    const Summary s = o->Minimise(harness, 2);
+    ASSERT_NE(s.status, Termination::kFailure) << s.message;
+    const std::vector<std::size_t>& sizes = recorder.batch_sizes();
+    ASSERT_GE(sizes.size(), 2u);
+    EXPECT_EQ(sizes[0], 1u);   // Minimise's start point
+    EXPECT_EQ(sizes[1], 10u);  // the first population, the start point again (no cache)
+    if (name == "pagmo:de") {
+      // pagmo's de evaluates each trial alone (no bfe in pagmo 2.18): 10 per generation.
+      EXPECT_EQ(sizes.size(), 2u + 4u * 10u);
+    } else {
+      std::vector<std::size_t> expected(2u + 4u, 10u);  // then one batch per generation
+      expected[0] = 1u;
+      EXPECT_EQ(sizes, expected) << "one batch of the population per generation";
+    }
+    const auto& p = dynamic_cast<const PagmoOptimiser&>(*o);
+    EXPECT_EQ(harness.n_evaluations(), p.pagmo_fevals() + 1);
+  }
+}
+
+// A batch is split over the harness's threads (a kConcurrent objective); the history is the
+// same whatever the number of threads.
+TEST(Pagmo, BatchedHistoryDoesNotDependOnTheThreads) {
+  const std::unique_ptr<Objective> problem = MakeProblem("hs038");
+  ASSERT_EQ(problem->thread_safety(), ThreadSafety::kConcurrent);
+  for (const std::string name : {"pagmo:pso_gen", "pagmo:gaco"}) {
+    auto run = [&](int threads) {
+      HarnessOptions options = OptionsWithBudget(600);
+      options.threads = threads;
+      Harness harness(*problem, options);
+      return MakeOptimiser(name)->Minimise(harness, 9);
+    };
+    const Summary a = run(1), b = run(3);
+    ASSERT_EQ(a.history.rows.size(), b.history.rows.size()) << name;
+    for (std::size_t i = 0; i < a.history.rows.size(); ++i) {
+      ASSERT_EQ(a.history.rows[i].x, b.history.rows[i].x) << name << " row " << i;
+      ASSERT_EQ(a.history.rows[i].f, b.history.rows[i].f) << name << " row " << i;
+    }
+  }
+}
+
 TEST(Pagmo, RefusesUnboundedVariablesAndConstraintsWithTheReason) {
   const std::unique_ptr<Objective> hs001 = MakeProblem("hs001");  // x1 free
   Harness h1(*hs001, OptionsWithBudget(100));
