@@ -89,12 +89,21 @@ void RequireSamples(const TableReader& keys, const std::string& key, double exte
 constexpr auto kPositive = NumberRange::Positive();
 constexpr auto kNonNegative = NumberRange::NonNegative();
 
-std::uint64_t ReadSeed(const TableReader& keys, std::uint64_t fallback) {
-  return static_cast<std::uint64_t>(
+// How a road is read: relative table paths start at base_dir; a random road's `seed` is replaced
+// by `seed` when it is set (a study case's seeds, a suite's instances: docs/interface.md §10).
+struct ReadContext {
+  std::filesystem::path base_dir;
+  std::optional<std::uint64_t> seed;
+};
+
+std::uint64_t ReadSeed(const TableReader& keys, const ReadContext& context,
+                       std::uint64_t fallback) {
+  const auto own = static_cast<std::uint64_t>(
       keys.Integer("seed", static_cast<std::int64_t>(fallback), IntegerRange::AtLeast(0)));
+  return context.seed.value_or(own);
 }
 
-RoadProfile ReadIso8608(TableReader& keys, const std::filesystem::path&) {
+RoadProfile ReadIso8608(TableReader& keys, const ReadContext& context) {
   keys.Allow({"type", "class", "gd_n0", "waviness", "length", "seed", "n_min", "n_max", "lead_in",
               "spacing"});
   Iso8608Spec spec;
@@ -109,7 +118,7 @@ RoadProfile ReadIso8608(TableReader& keys, const std::filesystem::path&) {
   }
   spec.waviness = keys.Number("waviness", spec.waviness, kPositive);
   spec.length_m = keys.Number("length", spec.length_m, kPositive);
-  spec.seed = ReadSeed(keys, spec.seed);
+  spec.seed = ReadSeed(keys, context, spec.seed);
   spec.n_min = keys.Number("n_min", spec.n_min, kPositive);
   spec.n_max = keys.Number("n_max", spec.n_max, kPositive);
   if (spec.n_min >= spec.n_max) keys.Fail("n_min", "must be below n_max");
@@ -125,11 +134,11 @@ RoadProfile ReadIso8608(TableReader& keys, const std::filesystem::path&) {
   return MakeIso8608(spec);
 }
 
-RoadProfile ReadDirtRoad(TableReader& keys, const std::filesystem::path&) {
+RoadProfile ReadDirtRoad(TableReader& keys, const ReadContext& context) {
   keys.Allow({"type", "length", "seed", "lead_in", "spacing"});
   DirtRoadSpec spec;
   spec.length_m = keys.Number("length", spec.length_m, kPositive);
-  spec.seed = ReadSeed(keys, spec.seed);
+  spec.seed = ReadSeed(keys, context, spec.seed);
   spec.lead_in_m = keys.Number("lead_in", spec.lead_in_m, kNonNegative);
   spec.spacing_m = keys.Number("spacing", 0.0, kPositive);
   if (spec.spacing_m > 0.0 && !(2.0 * 10.0 * spec.spacing_m < 1.0)) {
@@ -139,12 +148,12 @@ RoadProfile ReadDirtRoad(TableReader& keys, const std::filesystem::path&) {
   return MakeDirtRoad(spec);
 }
 
-RoadProfile ReadBelgianPaving(TableReader& keys, const std::filesystem::path&) {
+RoadProfile ReadBelgianPaving(TableReader& keys, const ReadContext& context) {
   keys.Allow({"type", "length", "seed", "lead_in", "spacing", "pitch", "pitch_jitter",
               "height_sigma", "joint_width", "joint_depth"});
   BelgianPavingSpec spec;
   spec.length_m = keys.Number("length", spec.length_m, kPositive);
-  spec.seed = ReadSeed(keys, spec.seed);
+  spec.seed = ReadSeed(keys, context, spec.seed);
   spec.lead_in_m = keys.Number("lead_in", spec.lead_in_m, kNonNegative);
   spec.spacing_m = keys.Number("spacing", spec.spacing_m, kPositive);
   spec.sett_pitch_m = keys.Number("pitch", spec.sett_pitch_m, kPositive);
@@ -162,7 +171,7 @@ RoadProfile ReadBelgianPaving(TableReader& keys, const std::filesystem::path&) {
   return MakeBelgianPaving(spec);
 }
 
-RoadProfile ReadDitch(TableReader& keys, const std::filesystem::path&) {
+RoadProfile ReadDitch(TableReader& keys, const ReadContext&) {
   keys.Allow({"type", "depth", "length", "lead_in", "run_out", "spacing"});
   DitchSpec spec;
   spec.depth_m = keys.Number("depth", kPositive);
@@ -174,7 +183,7 @@ RoadProfile ReadDitch(TableReader& keys, const std::filesystem::path&) {
   return MakeDitch(spec);
 }
 
-RoadProfile ReadHalfRound(TableReader& keys, const std::filesystem::path&) {
+RoadProfile ReadHalfRound(TableReader& keys, const ReadContext&) {
   keys.Allow({"type", "height", "lead_in", "run_out", "spacing"});
   HalfRoundSpec spec;
   spec.height_m = keys.Number("height", kPositive);
@@ -186,13 +195,13 @@ RoadProfile ReadHalfRound(TableReader& keys, const std::filesystem::path&) {
   return MakeHalfRound(spec);
 }
 
-RoadProfile ReadTableRoad(TableReader& keys, const std::filesystem::path& base_dir) {
+RoadProfile ReadTableRoad(TableReader& keys, const ReadContext& context) {
   keys.Allow({"type", "file", "lead_in", "run_out", "spacing"});
   const std::string name = keys.String("file");
   const double lead_in = keys.Number("lead_in", 0.0, kNonNegative);
   const double run_out = keys.Number("run_out", 0.0, kNonNegative);
   const double spacing = keys.Number("spacing", 0.0, kPositive);
-  const std::filesystem::path csv = base_dir / name;
+  const std::filesystem::path csv = context.base_dir / name;
   std::vector<double> distance;
   std::vector<double> height;
   ReadTable(keys, csv, distance, height);
@@ -204,38 +213,57 @@ RoadProfile ReadTableRoad(TableReader& keys, const std::filesystem::path& base_d
   return MakeTable(distance, height, lead_in, run_out, spacing, description.str());
 }
 
-// Every road type: a new one is a row here and its reader above.
+// Every road type: a new one is a row here and its reader above. A random type reads `seed`.
 struct RoadType {
   std::string_view name;
-  RoadProfile (*read)(TableReader& keys, const std::filesystem::path& base_dir);
+  RoadProfile (*read)(TableReader& keys, const ReadContext& context);
+  bool random;
 };
 constexpr RoadType kRoadTypes[] = {
-    {"iso8608", ReadIso8608}, {"dirt_road", ReadDirtRoad},   {"belgian_paving", ReadBelgianPaving},
-    {"ditch", ReadDitch},     {"half_round", ReadHalfRound}, {"table", ReadTableRoad},
+    {"iso8608", ReadIso8608, true},
+    {"dirt_road", ReadDirtRoad, true},
+    {"belgian_paving", ReadBelgianPaving, true},
+    {"ditch", ReadDitch, false},
+    {"half_round", ReadHalfRound, false},
+    {"table", ReadTableRoad, false},
 };
+
+const RoadType& TypeOf(const TableReader& keys) {
+  std::vector<std::string_view> names;
+  for (const RoadType& type : kRoadTypes) names.push_back(type.name);
+  const std::string type = keys.Choice("type", names);
+  for (const RoadType& t : kRoadTypes) {
+    if (t.name == type) return t;
+  }
+  throw std::logic_error("road_file: no reader for the road type " + type);
+}
 
 }  // namespace
 
 RoadProfile ParseRoad(std::string_view toml_text, const std::string& file,
-                      const std::filesystem::path& base_dir) {
+                      const std::filesystem::path& base_dir, std::optional<std::uint64_t> seed) {
   const toml::table table = ParseToml(toml_text, file);
   TableReader keys(table, file, "");  // the keys are those of the type (RoadType::read)
-  std::vector<std::string_view> names;
-  for (const RoadType& type : kRoadTypes) names.push_back(type.name);
-  const std::string type = keys.Choice("type", names);
+  const RoadType& type = TypeOf(keys);
   try {
-    for (const RoadType& t : kRoadTypes) {
-      if (t.name == type) return t.read(keys, base_dir);
-    }
+    return type.read(keys, {base_dir, seed});
   } catch (const std::invalid_argument& e) {
     // A generator's own refusal of a combination the checks above do not foresee.
     throw InputError(file, "type", e.what());
   }
-  throw std::logic_error("ParseRoad: no reader for the road type " + type);
 }
 
-RoadProfile LoadRoad(const std::filesystem::path& file) {
-  return ParseRoad(ReadInputFile(file, "road"), file.string(), file.parent_path());
+RoadProfile LoadRoad(const std::filesystem::path& file, std::optional<std::uint64_t> seed) {
+  return ParseRoad(ReadInputFile(file, "road"), file.string(), file.parent_path(), seed);
+}
+
+std::optional<std::uint64_t> RoadSeed(const std::filesystem::path& file) {
+  const std::string text = ReadInputFile(file, "road");
+  const toml::table table = ParseToml(text, file.string());
+  const TableReader keys(table, file.string(), "");
+  if (!TypeOf(keys).random) return std::nullopt;
+  // Every random type's default seed is 1 (model/road_generators.hpp).
+  return static_cast<std::uint64_t>(keys.Integer("seed", 1, IntegerRange::AtLeast(0)));
 }
 
 }  // namespace vsopt::model

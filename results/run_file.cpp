@@ -40,6 +40,10 @@ void CheckRun(const RunRecord& run) {
     throw std::invalid_argument(RunWhere(run) + "seed " + std::to_string(run.seed) +
                                 " does not fit int64");
   }
+  if (run.instance < 1) {
+    throw std::invalid_argument(RunWhere(run) + "instance " + std::to_string(run.instance) +
+                                " < 1");
+  }
   const optimisers::Summary& s = run.summary;
   const std::size_t rows = s.history.rows.size();
   if (s.n_evaluations != static_cast<long>(rows)) {
@@ -180,6 +184,7 @@ void WriteRun(hdf5::Group& runs, const RunRecord& run, const FileMetadata& prove
   g.SetString("case", run.case_name);
   g.SetString("optimiser", run.optimiser);
   g.SetInt("seed", static_cast<std::int64_t>(run.seed));
+  g.SetInt("instance", run.instance);
   g.SetString("vsopt_version", provenance.vsopt_version);
   g.SetString("git_commit", provenance.git_commit);
   g.SetString("created_utc", provenance.created_utc);
@@ -274,6 +279,14 @@ RunRecord ReadRun(const hdf5::Group& runs, const std::string& id, bool with_hist
   const std::int64_t seed = g.GetInt("seed");
   if (seed < 0) throw hdf5::Error(g.file_name(), g.path() + "@seed", "negative");
   run.seed = static_cast<std::uint64_t>(seed);
+  // Files written before instances (docs/interface.md §10) have none: instance 1.
+  if (g.HasAttribute("instance")) {
+    const std::int64_t instance = g.GetInt("instance");
+    if (instance < 1 || instance > std::numeric_limits<int>::max()) {
+      throw hdf5::Error(g.file_name(), g.path() + "@instance", "not an integer >= 1");
+    }
+    run.instance = static_cast<int>(instance);
+  }
   s.optimiser = run.optimiser;
   s.seed = run.seed;
   run.vsopt_version = g.GetString("vsopt_version");
@@ -293,7 +306,7 @@ RunRecord ReadRun(const hdf5::Group& runs, const std::string& id, bool with_hist
 }  // namespace
 
 std::string MakeRunId(std::string_view study, std::string_view case_name,
-                      std::string_view optimiser, std::uint64_t seed) {
+                      std::string_view optimiser, std::uint64_t seed, int instance) {
   std::string id(study);
   if (!case_name.empty()) {
     id += "__";
@@ -302,6 +315,7 @@ std::string MakeRunId(std::string_view study, std::string_view case_name,
   id += "__";
   id += optimiser;
   id += "__s" + std::to_string(seed);
+  if (instance != 1) id += "__i" + std::to_string(instance);
   for (char& c : id) {
     if (c == '/' || c == ' ' || c == '\t' || c == '\n' || c == '\r') c = '_';
   }

@@ -40,15 +40,17 @@ struct RunRecord {
   std::string case_name;   // the road case ("" when the study sums its cases or has none)
   std::string optimiser;   // as given on the command line ("nlopt:LN_BOBYQA")
   std::uint64_t seed = 0;  // < 2^63 (stored as int64)
+  int instance = 1;        // the suite instance (docs/interface.md §10): >= 1; 1 when not stored
   optimisers::Summary summary;
   // Read back only: where the run was written (the root attributes of its original file).
   std::string vsopt_version, git_commit, created_utc;
 };
 
-// A stable run id: study, case (when not empty), optimiser and seed joined by "__", with '/' and
-// white space replaced by '_' ("damper-dirt__dirt-40__nlopt:LN_BOBYQA__s1").
+// A stable run id: study, case (when not empty), optimiser, seed and instance (when not 1) joined
+// by "__", with '/' and white space replaced by '_' ("damper-dirt__dirt-40__nlopt:LN_BOBYQA__s1",
+// "damper-dirt__lfopc__s1__i3").
 std::string MakeRunId(std::string_view study, std::string_view case_name,
-                      std::string_view optimiser, std::uint64_t seed);
+                      std::string_view optimiser, std::uint64_t seed, int instance = 1);
 
 // Writes the runs into one new file, atomically. Everything is checked before the file exists:
 // std::invalid_argument for a bad or duplicate run id or a seed >= 2^63, std::logic_error when

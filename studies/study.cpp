@@ -6,6 +6,7 @@
 #include <set>
 
 #include "model/format.hpp"
+#include "model/random.hpp"
 #include "model/road_file.hpp"
 #include "model/toml_reader.hpp"
 #include "model/vehicle_file.hpp"
@@ -57,14 +58,37 @@ model::CriteriaWindow ReadCriteria(const TableReader& top) {
   return criteria ? ReadWindow(*criteria, {}) : model::CriteriaWindow{};
 }
 
+// seeds, statistic and k of a case (docs/interface.md §10); whether its road is random is checked
+// when the roads are read (ReadRoads).
+void ReadSeeds(const TableReader& r, StudyCase& c) {
+  if (r.Has("seeds")) {
+    for (const std::int64_t seed :
+         r.Integers("seeds", model::ArrayRule::Unique(1), IntegerRange::AtLeast(0))) {
+      c.seeds.push_back(static_cast<std::uint64_t>(seed));
+    }
+  } else {
+    for (const std::string_view key : {"statistic", "k"}) {
+      if (r.Has(key)) r.Fail(key, "needs seeds (the road realisations it is taken over)");
+    }
+    return;
+  }
+  if (r.OptionalChoice("statistic", {"mean", "mean_plus_std"}) == "mean_plus_std") {
+    c.statistic = CaseStatistic::kMeanPlusStd;
+    if (c.seeds.size() < 2) r.Fail("statistic", "mean_plus_std needs at least two seeds");
+    c.k = r.Number("k", c.k, NumberRange::NonNegative());
+  } else if (r.Has("k")) {
+    r.Fail("k", "is for statistic = \"mean_plus_std\"");
+  }
+}
+
 std::vector<StudyCase> ReadCases(const TableReader& top, const std::filesystem::path& base_dir,
                                  const model::CriteriaWindow& window) {
   std::vector<StudyCase> cases;
   std::set<std::string> names;
-  for (const TableReader& r : top.Tables(
-           "cases",
-           {"name", "road", "speed_kmh", "weight", "window_start_s", "window_end_s", "duration_s"},
-           1)) {
+  for (const TableReader& r : top.Tables("cases",
+                                         {"name", "road", "speed_kmh", "weight", "window_start_s",
+                                          "window_end_s", "duration_s", "seeds", "statistic", "k"},
+                                         1)) {
     StudyCase c;
     c.name = r.String("name");
     if (c.name.find('/') != std::string::npos) r.Fail("name", "must not contain '/'");
@@ -74,6 +98,7 @@ std::vector<StudyCase> ReadCases(const TableReader& top, const std::filesystem::
     c.weight = r.Number("weight", c.weight, NumberRange::NonNegative());
     c.window = ReadWindow(r, window);
     c.duration_s = r.OptionalNumber("duration_s", NumberRange::Positive());
+    ReadSeeds(r, c);
     cases.push_back(std::move(c));
   }
   double weight_sum = 0.0;
@@ -240,18 +265,39 @@ void CheckDesigns(const Study& study) {
 }
 
 // Every road, read (and generated) now so that its errors come before any simulation; a road
-// file named by several cases is read once.
-void ReadRoads(Study& study) {
-  std::vector<std::filesystem::path> road_files;
-  for (auto& c : study.cases) {
+// file named by several cases with one seed is read once. A case's seeds replace its road's, and
+// an instance other than 1 re-seeds every random road (docs/interface.md §10).
+void ReadRoads(const TableReader& top, Study& study) {
+  struct Read {
+    std::filesystem::path file;
+    std::optional<std::uint64_t> seed;  // nullopt: not random
+  };
+  std::vector<Read> read;
+  for (std::size_t i = 0; i < study.cases.size(); ++i) {
+    StudyCase& c = study.cases[i];
     const auto normal = c.road_file.lexically_normal();
-    std::size_t k = 0;
-    while (k < road_files.size() && road_files[k] != normal) ++k;
-    if (k == road_files.size()) {
-      road_files.push_back(normal);
-      study.roads.push_back(model::LoadRoad(c.road_file));
+    std::vector<std::optional<std::uint64_t>> seeds;
+    const std::optional<std::uint64_t> own = model::RoadSeed(c.road_file);
+    if (!c.seeds.empty() && !own) {
+      top.Fail(model::IndexedKey("cases", i) + ".seeds",
+               "the road '" + c.road_file.string() + "' is not random (it takes no seed)");
     }
-    c.road_index = k;
+    if (c.seeds.empty()) {
+      seeds.push_back(own);
+    } else {
+      seeds.assign(c.seeds.begin(), c.seeds.end());
+    }
+    c.road_indices.clear();
+    for (auto seed : seeds) {
+      if (seed) seed = InstanceSeed(study.instance, *seed);
+      std::size_t k = 0;
+      while (k < read.size() && !(read[k].file == normal && read[k].seed == seed)) ++k;
+      if (k == read.size()) {
+        read.push_back({normal, seed});
+        study.roads.push_back(model::LoadRoad(c.road_file, seed));
+      }
+      c.road_indices.push_back(k);
+    }
   }
 }
 
@@ -264,18 +310,28 @@ std::vector<double> Study::initial() const {
   return x;
 }
 
-Study LoadStudy(const std::filesystem::path& file) {
-  return ParseStudy(model::ReadInputFile(file, "study"), file, file.parent_path());
+std::uint64_t InstanceSeed(int instance, std::uint64_t seed) {
+  if (instance == 1) return seed;
+  const auto k = static_cast<std::uint64_t>(instance);
+  return model::MixSeed(model::MixSeed(k) ^ seed) >> 1;  // below 2^63
+}
+
+Study LoadStudy(const std::filesystem::path& file, int instance) {
+  return ParseStudy(model::ReadInputFile(file, "study"), file, file.parent_path(), instance);
 }
 
 Study ParseStudy(std::string_view toml_text, const std::filesystem::path& file,
-                 const std::filesystem::path& base_dir) {
+                 const std::filesystem::path& base_dir, int instance) {
+  if (instance < 1) {
+    throw std::invalid_argument("ParseStudy: instance " + std::to_string(instance) + " < 1");
+  }
   const toml::table root = model::ParseToml(toml_text, file.string());
   const TableReader top(root, file.string(), "",
                         {"name", "description", "vehicle", "dt", "output_every", "criteria",
                          "cases", "gradient", "stop", "variables", "objective", "constraints"});
   Study study;
   study.file = file;
+  study.instance = instance;
   ReadHeader(top, study);
   // The vehicle first: targets and criteria depend on its axles.
   study.vehicle_file = base_dir / top.String("vehicle");
@@ -292,7 +348,7 @@ Study ParseStudy(std::string_view toml_text, const std::filesystem::path& file,
   study.objective = ReadObjective(top, names);
   study.constraints = ReadConstraints(top, names);
   CheckDesigns(study);
-  ReadRoads(study);
+  ReadRoads(top, study);
   return study;
 }
 

@@ -9,7 +9,9 @@
 //   [criteria]  window_start_s, window_end_s: the default criteria window of every case (s of
 //               simulated time; default the whole run), e.g. to exclude a lead-in
 //   [[cases]]   window_start_s, window_end_s (override [criteria]), duration_s (simulated time;
-//               default: until the front axle reaches the end of the road), weight (default 1)
+//               default: until the front axle reaches the end of the road), weight (default 1);
+//               seeds, statistic, k (docs/interface.md §10: the case runs once per seed of its
+//               random road and its criteria are the mean, or the mean + k std, over them)
 //   [[variables]] fd_step (absolute finite-difference step, > 0)
 //   [[objective]] case (a case name; default every case, summed by case weight),
 //               normalise (bool, default false: divide by the value at the initial design),
@@ -22,6 +24,7 @@
 //               optimisers::StoppingTable() (`vsopt optimise --help` lists them: max_iterations,
 //               max_time_s, f_target, f_tolerance_rel, x_tolerance_rel, gradient_tolerance;
 //               a quick first design: x_tolerance_rel = 1e-3, f_tolerance_rel = 1e-5)
+#include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -38,10 +41,19 @@
 
 namespace vsopt::studies {
 
+// How a case with several road realisations (seeds) combines their criteria, criterion by
+// criterion: the mean, or the mean plus k sample standard deviations (n - 1 in the denominator).
+enum class CaseStatistic { kMean, kMeanPlusStd };
+
 struct StudyCase {
   std::string name;
   std::filesystem::path road_file;  // resolved against the study file's folder
-  std::size_t road_index = 0;       // into Study::roads (cases on one road file share it)
+  // Into Study::roads, one per realisation (cases on one road file and seed share it); one entry
+  // for a case without seeds.
+  std::vector<std::size_t> road_indices;
+  std::vector<std::uint64_t> seeds;  // as written (empty: the road file's own seed)
+  CaseStatistic statistic = CaseStatistic::kMean;
+  double k = 1.0;  // of mean_plus_std
   double speed_kmh = 0.0;
   double weight = 1.0;
   model::CriteriaWindow window;
@@ -78,7 +90,8 @@ struct Study {
   std::string description;
   std::filesystem::path vehicle_file;
   model::Vehicle vehicle;                 // the base design, as read
-  std::vector<model::RoadProfile> roads;  // one per distinct road file, as read
+  std::vector<model::RoadProfile> roads;  // one per distinct (road file, seed), as read
+  int instance = 1;  // docs/interface.md §10: every random road re-seeded by InstanceSeed
   double dt_s = 1e-3;
   int output_every = 1;
   std::vector<StudyCase> cases;
@@ -98,10 +111,18 @@ struct Study {
 // the vehicle cannot take, an unknown criterion (model::CriteriaCatalogue), lower >= upper, an
 // initial value outside its bounds, a non-positive speed, dt or weight sum, no cases, variables
 // or objective terms, duplicate names, a bad criteria window, a case name that does not exist.
-Study LoadStudy(const std::filesystem::path& file);
+// `instance` (>= 1) re-seeds every random road (docs/interface.md §10); 1 reads the files' seeds.
+// A case's seeds on a road that is not random, statistic or k without seeds, k without
+// mean_plus_std and mean_plus_std with fewer than two seeds are refused.
+Study LoadStudy(const std::filesystem::path& file, int instance = 1);
 // The same from TOML text; `file` is used in messages and relative paths start at base_dir.
 Study ParseStudy(std::string_view toml_text, const std::filesystem::path& file,
-                 const std::filesystem::path& base_dir);
+                 const std::filesystem::path& base_dir, int instance = 1);
+
+// The seed of a random road in instance k (docs/interface.md §10): the road's own seed for k = 1,
+// else a well-mixed value of (k, seed) (SplitMix64, model::MixSeed) below 2^63 (the seeds of
+// road files are TOML integers >= 0).
+std::uint64_t InstanceSeed(int instance, std::uint64_t seed);
 
 // Harness options carrying the study's finite-difference scheme and [stop] (the CLI adds the rest).
 optimisers::HarnessOptions HarnessOptionsFor(const Study& study,

@@ -21,6 +21,29 @@ bool Applies(const ObjectiveTerm& term, const StudyCase& c) {
 
 }  // namespace
 
+model::Criteria CombineRealisations(std::span<const model::Criteria> realisations,
+                                    CaseStatistic statistic, double k) {
+  if (realisations.empty()) throw std::invalid_argument("CombineRealisations: no realisation");
+  if (realisations.size() == 1) return realisations.front();
+  model::Criteria out = realisations.front();
+  const auto n = static_cast<double>(realisations.size());
+  for (std::size_t j = 0; j < out.values.size(); ++j) {
+    double sum = 0.0;
+    for (const model::Criteria& c : realisations) sum += c.values.at(j);
+    const double mean = sum / n;
+    double value = mean;
+    if (statistic == CaseStatistic::kMeanPlusStd) {
+      double squares = 0.0;
+      for (const model::Criteria& c : realisations) {
+        squares += (c.values[j] - mean) * (c.values[j] - mean);
+      }
+      value += k * std::sqrt(squares / (n - 1.0));
+    }
+    out.values[j] = value;
+  }
+  return out;
+}
+
 struct StudyObjective::Outcome {
   bool ok = false;
   std::string failure_reason;
@@ -51,8 +74,12 @@ StudyObjective::StudyObjective(Study study) : study_(std::move(study)) {
     options_.push_back(options);
     durations_.push_back(
         model::SimulatedDuration(prepared_road(i), model::KmhToMps(c.speed_kmh), options));
-    plans_.push_back(model::PlanCriteria(n_axles, prepared_road(i), model::KmhToMps(c.speed_kmh),
-                                         options, {c.window, {}}));
+    std::vector<model::CriteriaPlan> plans;
+    for (std::size_t r = 0; r < c.road_indices.size(); ++r) {
+      plans.push_back(model::PlanCriteria(n_axles, prepared_road(i, r),
+                                          model::KmhToMps(c.speed_kmh), options, {c.window, {}}));
+    }
+    plans_.push_back(std::move(plans));
   }
   const auto catalogue = model::CriteriaCatalogue(n_axles);
   for (const auto& c : study_.cases) {
@@ -123,8 +150,9 @@ StudyObjective::StudyObjective(Study study) : study_(std::move(study)) {
   }
 }
 
-const model::PreparedRoad& StudyObjective::prepared_road(std::size_t case_index) const {
-  return *prepared_.at(study_.cases.at(case_index).road_index);
+const model::PreparedRoad& StudyObjective::prepared_road(std::size_t case_index,
+                                                         std::size_t realisation) const {
+  return *prepared_.at(study_.cases.at(case_index).road_indices.at(realisation));
 }
 
 double StudyObjective::normaliser(std::size_t case_index, std::size_t term_index) const {
@@ -144,6 +172,13 @@ std::optional<std::string> StudyObjective::DesignAt(std::span<const double> x,
   }
   if (auto why = DesignProblem(vehicle)) return "invalid design: " + *why;
   return std::nullopt;
+}
+
+std::string StudyObjective::CaseName(std::size_t case_index, std::size_t realisation) const {
+  const StudyCase& c = study_.cases[case_index];
+  std::string what = "case \"" + c.name + "\"";
+  if (!c.seeds.empty()) what += ", seed " + std::to_string(c.seeds[realisation]);
+  return what;
 }
 
 std::optional<std::string> StudyObjective::NonFinite(std::size_t case_index,
@@ -168,25 +203,30 @@ StudyObjective::Outcome StudyObjective::Run(std::span<const double> x,
   out.criteria.reserve(study_.cases.size());
   for (std::size_t i = 0; i < study_.cases.size(); ++i) {
     const StudyCase& c = study_.cases[i];
-    // The criteria stream as the case runs: no time history unless `keep` wants it.
-    std::optional<model::Response> history;
-    if (keep) history.emplace();
-    try {
-      out.criteria.push_back(model::SimulateCriteria(vehicle, prepared_road(i),
-                                                     model::KmhToMps(c.speed_kmh), options_[i],
-                                                     plans_[i], history ? &*history : nullptr));
-    } catch (const model::SimulationDiverged& e) {
-      out.simulated_time_s += e.time_s();
-      out.failure_reason = "case \"" + c.name + "\": simulation diverged: " + e.what();
-      return out;
-    } catch (const std::invalid_argument& e) {
-      // The study's settings and the criteria's were checked at construction (plans_), so what
-      // is left is the design: a vehicle without a static equilibrium.
-      out.failure_reason = "case \"" + c.name + "\": " + e.what();
-      return out;
+    std::vector<model::Criteria> realisations;
+    for (std::size_t r = 0; r < c.road_indices.size(); ++r) {
+      // The criteria stream as the case runs: no time history unless `keep` wants it (the first
+      // realisation's).
+      std::optional<model::Response> history;
+      if (keep && r == 0) history.emplace();
+      try {
+        realisations.push_back(
+            model::SimulateCriteria(vehicle, prepared_road(i, r), model::KmhToMps(c.speed_kmh),
+                                    options_[i], plans_[i][r], history ? &*history : nullptr));
+      } catch (const model::SimulationDiverged& e) {
+        out.simulated_time_s += e.time_s();
+        out.failure_reason = CaseName(i, r) + ": simulation diverged: " + e.what();
+        return out;
+      } catch (const std::invalid_argument& e) {
+        // The study's settings and the criteria's were checked at construction (plans_), so
+        // what is left is the design: a vehicle without a static equilibrium.
+        out.failure_reason = CaseName(i, r) + ": " + e.what();
+        return out;
+      }
+      out.simulated_time_s += durations_[i];
+      if (history) keep(i, *history);
     }
-    out.simulated_time_s += durations_[i];
-    if (keep) keep(i, *history);
+    out.criteria.push_back(CombineRealisations(realisations, c.statistic, c.k));
     if (auto why = NonFinite(i, out.criteria.back())) {
       out.failure_reason = std::move(*why);
       return out;
@@ -216,36 +256,49 @@ std::vector<StudyObjective::Outcome> StudyObjective::RunBatch(
     out[k].criteria.reserve(study_.cases.size());
     running.push_back(k);
   }
-  // Case by case, as Run: a design that fails a case runs no later one.
+  // Case by case (and realisation by realisation), as Run: a design that fails a case runs no
+  // later one.
+  std::vector<std::vector<model::Criteria>> realisations(xs.size());
   for (std::size_t i = 0; i < study_.cases.size() && !running.empty(); ++i) {
     const StudyCase& c = study_.cases[i];
-    std::vector<const model::Vehicle*> batch;
-    batch.reserve(running.size());
-    for (std::size_t k : running) batch.push_back(&vehicles[k]);
-    const std::vector<model::LockstepResult> results = model::SimulateLockstep(
-        batch, prepared_road(i), model::KmhToMps(c.speed_kmh), options_[i], plans_[i]);
+    for (std::size_t k : running) realisations[k].clear();
+    for (std::size_t rz = 0; rz < c.road_indices.size() && !running.empty(); ++rz) {
+      std::vector<const model::Vehicle*> batch;
+      batch.reserve(running.size());
+      for (std::size_t k : running) batch.push_back(&vehicles[k]);
+      const std::vector<model::LockstepResult> results = model::SimulateLockstep(
+          batch, prepared_road(i, rz), model::KmhToMps(c.speed_kmh), options_[i], plans_[i][rz]);
+      std::vector<std::size_t> still;
+      still.reserve(running.size());
+      for (std::size_t j = 0; j < running.size(); ++j) {
+        Outcome& o = out[running[j]];
+        const model::LockstepResult& r = results[j];
+        switch (r.status) {
+          case model::LockstepResult::Status::kOk:
+            o.simulated_time_s += durations_[i];
+            realisations[running[j]].push_back(r.criteria);
+            still.push_back(running[j]);
+            break;
+          case model::LockstepResult::Status::kDiverged:
+            o.simulated_time_s += r.diverged_at_s;
+            o.failure_reason = CaseName(i, rz) + ": simulation diverged: " + r.message;
+            break;
+          case model::LockstepResult::Status::kInvalid:
+            o.failure_reason = CaseName(i, rz) + ": " + r.message;
+            break;
+        }
+      }
+      running = std::move(still);
+    }
     std::vector<std::size_t> still;
     still.reserve(running.size());
-    for (std::size_t j = 0; j < running.size(); ++j) {
-      Outcome& o = out[running[j]];
-      const model::LockstepResult& r = results[j];
-      switch (r.status) {
-        case model::LockstepResult::Status::kOk:
-          o.simulated_time_s += durations_[i];
-          if (auto why = NonFinite(i, r.criteria)) {
-            o.failure_reason = std::move(*why);
-          } else {
-            o.criteria.push_back(r.criteria);
-            still.push_back(running[j]);
-          }
-          break;
-        case model::LockstepResult::Status::kDiverged:
-          o.simulated_time_s += r.diverged_at_s;
-          o.failure_reason = "case \"" + c.name + "\": simulation diverged: " + r.message;
-          break;
-        case model::LockstepResult::Status::kInvalid:
-          o.failure_reason = "case \"" + c.name + "\": " + r.message;
-          break;
+    for (std::size_t k : running) {
+      Outcome& o = out[k];
+      o.criteria.push_back(CombineRealisations(realisations[k], c.statistic, c.k));
+      if (auto why = NonFinite(i, o.criteria.back())) {
+        o.failure_reason = std::move(*why);
+      } else {
+        still.push_back(k);
       }
     }
     running = std::move(still);

@@ -3,7 +3,7 @@
 //
 // evaluate(x): apply the targets to a copy of the base vehicle; for each case simulate on the
 // case's road (prepared once, at construction) and compute every criterion over the case's
-// window; then
+// window (with seeds: on each road realisation, combined by the case's statistic); then
 //   objective   = sum over cases c of w_c * sum over terms t (that apply to c) of w_t * C_ct / N_ct
 //   constraints = per (constraint, case), in the harness convention (feasible <= 0) and
 //                 dimensionless: (C - upper) / |upper| and (lower - C) / |lower| (without the
@@ -67,17 +67,19 @@ class StudyObjective final : public optimisers::Objective {
   const Study& study() const { return study_; }
   const std::vector<StudyCase>& cases() const { return study_.cases; }
   std::vector<double> initial() const { return study_.initial(); }
-  // The road of case i as the simulations see it (shared by cases on the same road file).
-  const model::PreparedRoad& prepared_road(std::size_t case_index) const;
+  // The road of case i (its realisation r when it has seeds) as the simulations see it (shared by
+  // cases on the same road file and seed).
+  const model::PreparedRoad& prepared_road(std::size_t case_index,
+                                           std::size_t realisation = 0) const;
   std::size_t n_prepared_roads() const { return prepared_.size(); }
   // N_ct of term t for case c (1 when the term is not normalised; NaN when t does not apply to c).
   double normaliser(std::size_t case_index, std::size_t term_index) const;
 
   // The modified vehicle at x (throws InvalidDesign when a characteristic cannot be built).
   model::Vehicle VehicleAt(std::span<const double> x) const;
-  // Called with each case's index and its whole simulation (time histories) as the evaluation
-  // simulates it (the buffer is reused afterwards: copy what you keep); `vsopt evaluate --out`
-  // writes them.
+  // Called with each case's index and its whole simulation (time histories; with seeds, of the
+  // first realisation) as the evaluation simulates it (the buffer is reused afterwards: copy what
+  // you keep); `vsopt evaluate --out` writes them.
   using CaseResponse = std::function<void(std::size_t case_index, const model::Response&)>;
   // The full account of one design; never throws for a failed design.
   StudyEvaluation EvaluateStudy(std::span<const double> x, const CaseResponse& keep = {}) const;
@@ -99,6 +101,8 @@ class StudyObjective final : public optimisers::Objective {
   std::vector<Outcome> RunBatch(std::span<const std::vector<double>> xs) const;
   // The design of `x` or why it is invalid (Run's first check).
   std::optional<std::string> DesignAt(std::span<const double> x, model::Vehicle& vehicle) const;
+  // "case \"<name>\"" and, for a case with seeds, ", seed <s>" of realisation r (messages).
+  std::string CaseName(std::size_t case_index, std::size_t realisation) const;
   // The criteria of case i, or why the design failed there (not finite).
   std::optional<std::string> NonFinite(std::size_t case_index,
                                        const model::Criteria& criteria) const;
@@ -119,11 +123,16 @@ class StudyObjective final : public optimisers::Objective {
   std::vector<std::string> criterion_names_;
   std::vector<std::unique_ptr<model::PreparedRoad>> prepared_;  // by study_.roads index
   std::vector<model::SimulationOptions> options_;               // per case
-  std::vector<model::CriteriaPlan> plans_;                      // per case
-  std::vector<double> durations_;                               // s simulated per case
-  std::vector<std::vector<double>> normalisers_;                // [case][term]
+  std::vector<std::vector<model::CriteriaPlan>> plans_;         // per case, per realisation
+  std::vector<double> durations_;                 // s simulated per case and realisation
+  std::vector<std::vector<double>> normalisers_;  // [case][term]
   std::size_t n_residuals_ = 0;
 };
+
+// A case's criteria over its road realisations (docs/interface.md §10), criterion by criterion:
+// the mean, or the mean + k sample standard deviations (n - 1); one realisation is itself.
+model::Criteria CombineRealisations(std::span<const model::Criteria> realisations,
+                                    CaseStatistic statistic, double k);
 
 // One evaluation of a study at x (default: its initial design) for the command line.
 StudyEvaluation EvaluateStudy(const Study& study, std::span<const double> x);

@@ -44,6 +44,15 @@ void ReadKeys(const TableReader& top, Suite& suite) {
   } else {
     suite.seeds = {1};
   }
+  // Instances re-seed the random roads (docs/interface.md §10); int in the run files.
+  if (top.Has("instances")) {
+    for (const std::int64_t k : top.Integers("instances", model::ArrayRule::Unique(1),
+                                             model::IntegerRange::Between(1, 1 << 30))) {
+      suite.instances.push_back(static_cast<int>(k));
+    }
+  } else {
+    suite.instances = {1};
+  }
   suite.studies = top.Strings("studies", model::ArrayRule::Unique(1));
   suite.optimisers = top.Strings("optimisers", model::ArrayRule::Unique(1));
   if (top.Has("settings")) suite.settings = top.Strings("settings", model::ArrayRule::Unique(1));
@@ -131,13 +140,17 @@ std::vector<Source> ReadSources(const TableReader& top, const Suite& suite,
       if (!std::filesystem::is_regular_file(path)) {
         top.Fail(model::IndexedKey("studies", i), "no study file '" + path.string() + "'");
       }
-      sources.push_back({LoadStudy(path).name, path.lexically_normal(), ""});
+      // Every instance: each re-seeds the roads, and its roads are read (and checked) now.
+      std::string name;
+      for (const int k : suite.instances) name = LoadStudy(path, k).name;
+      sources.push_back({name, path.lexically_normal(), ""});
     }
   }
   return sources;
 }
 
-// Study x optimiser x seed, sorted by run id; two entries of one run id are refused.
+// Study x optimiser x seed x instance, sorted by run id; two entries of one run id are refused. A
+// built-in problem has no road: instance 1 only.
 std::vector<SuiteTask> PlanTasks(const TableReader& top, const Suite& suite,
                                  const std::vector<Source>& sources,
                                  const std::map<std::string, bool>& stochastic) {
@@ -159,16 +172,22 @@ std::vector<SuiteTask> PlanTasks(const TableReader& top, const Suite& suite,
       }
       // Deterministic optimisers give the same run for every seed: run once.
       const std::size_t n_seeds = stochastic.at(o) ? suite.seeds.size() : 1;
-      for (std::size_t k = 0; k < n_seeds; ++k) {
-        task.seed = suite.seeds[k];
-        task.run_id = results::MakeRunId(task.study, "", task.optimiser, task.seed);
-        const auto [it, inserted] = owner.emplace(task.run_id, suite.studies[i]);
-        if (!inserted) {
-          top.Fail(model::IndexedKey("studies", i),
-                   "'" + suite.studies[i] + "' gives the run id '" + task.run_id + "' of '" +
-                       it->second + "' as well (two studies of one name?)");
+      const std::vector<int> instances =
+          task.problem.empty() ? suite.instances : std::vector<int>{1};
+      for (const int instance : instances) {
+        for (std::size_t k = 0; k < n_seeds; ++k) {
+          task.seed = suite.seeds[k];
+          task.instance = instance;
+          task.run_id =
+              results::MakeRunId(task.study, "", task.optimiser, task.seed, task.instance);
+          const auto [it, inserted] = owner.emplace(task.run_id, suite.studies[i]);
+          if (!inserted) {
+            top.Fail(model::IndexedKey("studies", i),
+                     "'" + suite.studies[i] + "' gives the run id '" + task.run_id + "' of '" +
+                         it->second + "' as well (two studies of one name?)");
+          }
+          tasks.push_back(task);
         }
-        tasks.push_back(task);
       }
     }
   }
@@ -188,6 +207,7 @@ std::vector<std::string> SuiteTask::OptimiseArguments(const std::filesystem::pat
   }
   args.insert(args.end(), {"--optimiser", optimiser, "--budget", std::to_string(budget), "--seed",
                            std::to_string(seed)});
+  if (instance != 1) args.insert(args.end(), {"--instance", std::to_string(instance)});
   for (const std::string& s : settings) args.insert(args.end(), {"--set", s});
   args.insert(args.end(), {"--out", out.string(), "--quiet", "--json", "--record-refusal"});
   return args;
@@ -214,7 +234,7 @@ Suite ParseSuite(std::string_view toml_text, const std::filesystem::path& file,
   const toml::table root = model::ParseToml(toml_text, file.string());
   const TableReader top(
       root, file.string(), "",
-      {"name", "description", "budget", "seeds", "studies", "optimisers", "settings"});
+      {"name", "description", "budget", "seeds", "instances", "studies", "optimisers", "settings"});
   Suite suite;
   suite.file = file;
   ReadKeys(top, suite);

@@ -1,5 +1,6 @@
 #pragma once
-// A benchmark suite file (docs/interface.md §7) and its task list: study x optimiser x seed, one
+// A benchmark suite file (docs/interface.md §7) and its task list: study x optimiser x seed x
+// instance, one
 // `vsopt optimise` process per task (docs/development.md: Ipopt's MUMPS is not thread-safe and a
 // crash stays in its task), each writing <out>/<run_id>.h5.
 //
@@ -7,6 +8,9 @@
 //   budget = 200                  # evaluations per run (integer >= 1)
 //   seeds = [1, 2, 3]             # optional, default [1]; stochastic optimisers run once per
 //                                 # seed, deterministic ones once with the first seed
+//   instances = [1, 2, 3]         # optional, default [1]: docs/interface.md §10, every study run
+//                                 # once per instance with its random roads re-seeded
+//                                 # (studies::InstanceSeed); built-in problems once (instance 1)
 //   studies = ["../../studies/thesis/damper_ditch_bump.toml", "problem:hs071"]
 //                                 # study files relative to the suite file, or built-in problems
 //   optimisers = ["lfopc", "nlopt:LN_BOBYQA", "ipopt"]
@@ -25,12 +29,13 @@
 namespace vsopt::studies {
 
 struct SuiteTask {
-  std::string run_id;                // results::MakeRunId(study, "", optimiser, seed)
+  std::string run_id;                // results::MakeRunId(study, "", optimiser, seed, instance)
   std::string study;                 // the study's name, or "problem:<name>"
   std::filesystem::path study_file;  // absolute; empty for a built-in problem
   std::string problem;               // the built-in problem; empty for a study
   std::string optimiser;
   std::uint64_t seed = 1;
+  int instance = 1;
   long budget = 0;
   std::vector<std::string> settings;  // the suite's settings that apply to this optimiser
 
@@ -53,6 +58,7 @@ struct Suite {
   std::string name;
   long budget = 0;
   std::vector<std::uint64_t> seeds;
+  std::vector<int> instances;        // default {1}
   std::vector<std::string> studies;  // as written
   std::vector<std::string> optimisers;
   std::vector<std::string> settings;

@@ -48,6 +48,7 @@ struct OptimiseArgs {
   std::string optimiser = "dynamic-q";
   long budget = 0;  // 0: the default for studies or problems
   std::uint64_t seed = 1;
+  int instance = 1;  // docs/interface.md §10: re-seeds the study's random roads
   std::vector<std::string> settings;
   std::string out;
   std::string write_vehicle;  // the best design's vehicle file (studies)
@@ -245,10 +246,13 @@ Prepared Prepare(const OptimiseArgs& args) {
     throw std::invalid_argument(
         "optimise: --write-vehicle needs a --study (a problem has no vehicle)");
   }
+  if (args.instance != 1 && args.study.empty()) {
+    throw std::invalid_argument("optimise: --instance needs a --study (a problem has no roads)");
+  }
   Prepared p;
   p.optimiser = optimisers::MakeOptimiser(args.optimiser);
   if (!args.study.empty()) {
-    studies::Study study = studies::LoadStudy(args.study);
+    studies::Study study = studies::LoadStudy(args.study, args.instance);
     p.harness_options = studies::HarnessOptionsFor(study);
     p.source = study.name;
     auto owned = std::make_unique<studies::StudyObjective>(std::move(study));
@@ -351,7 +355,9 @@ int RunOptimise(const OptimiseArgs& args) {
     record.study = args.study.empty() ? "problem:" + args.problem : source;
     record.optimiser = args.optimiser;
     record.seed = args.seed;
-    record.run_id = results::MakeRunId(record.study, "", record.optimiser, record.seed);
+    record.instance = args.instance;
+    record.run_id =
+        results::MakeRunId(record.study, "", record.optimiser, record.seed, record.instance);
     record.summary = summary;
     results::FileMetadata metadata = RunMetadata();
     metadata.libraries = optimisers::LibraryVersions();
@@ -438,6 +444,11 @@ void AddOptimise(CLI::App& app, int& status) {
                       std::to_string(kDefaultProblemBudget) + " for problems)")
       ->check(CLI::PositiveNumber);
   sub->add_option("--seed", args->seed, "seed of stochastic optimisers")->capture_default_str();
+  sub->add_option("--instance", args->instance,
+                  "re-seed every random road of the study (docs/interface.md §10); 1: the "
+                  "road files' own seeds")
+      ->check(CLI::Range(1, 1 << 30))
+      ->capture_default_str();
   sub->add_option("--set", args->settings, "PREFIX.KEY=VALUE, repeatable (e.g. lfopc.delta=0.5)");
   sub->add_option("--out", args->out, "write the run (summary and full history) to this HDF5 file");
   sub->add_option("--write-vehicle", args->write_vehicle,

@@ -111,6 +111,32 @@ settings = ["nlopt.xtol_rel=1e-3", "lfopc.delta=0.5", "stop.max_time_s=60"]
   }
 }
 
+// Instances (docs/interface.md §10): every study task once per instance, run ids with __i<k> for
+// k != 1, --instance passed to the task; a built-in problem has no road and runs once.
+TEST(Suite, InstancesMultiplyTheStudyTasksAndNameThemInTheRunId) {
+  const auto suite = vsopt::studies::ParseSuite(R"(
+name = "inst"
+budget = 30
+seeds = [4]
+instances = [1, 3]
+studies = ["problem:hs071", "damper_dirt_road.toml"]
+optimisers = ["lfopc"]
+)",
+                                                fs::path("inst.toml"),
+                                                fs::path(VSOPT_SOURCE_DIR) / "studies/thesis");
+  std::vector<std::string> ids;
+  for (const auto& t : suite.tasks) ids.push_back(t.run_id);
+  EXPECT_EQ(ids, (std::vector<std::string>{"damper-dirt-road__lfopc__s4",
+                                           "damper-dirt-road__lfopc__s4__i3",
+                                           "problem:hs071__lfopc__s4"}));
+  const auto args = suite.tasks[1].OptimiseArguments("x.h5");
+  const auto at = std::find(args.begin(), args.end(), "--instance");
+  ASSERT_NE(at, args.end());
+  EXPECT_EQ(*(at + 1), "3");
+  const auto first = suite.tasks[0].OptimiseArguments("x.h5");
+  EXPECT_EQ(std::find(first.begin(), first.end(), "--instance"), first.end());
+}
+
 TEST(Suite, ShardsCoverEveryTaskExactlyOnce) {
   std::vector<vsopt::studies::SuiteTask> tasks(11);
   for (std::size_t i = 0; i < tasks.size(); ++i) tasks[i].run_id = "t" + std::to_string(i);
@@ -288,7 +314,8 @@ TEST(Suite, BadSuiteFilesAreRefusedBeforeAnyTaskNamingFileAndKey) {
       {"name = \"bad\"\nbudget = 0\nstudies = [\"problem:hs035\"]\noptimisers = [\"lfopc\"]\n",
        "budget", "must be >= 1, got 0"},
       {good_head + "studies = [\"problem:hs035\"]\noptimisers = [\"lfopc\"]\nseed = [1]\n", "seed",
-       "unknown key (known: name, description, budget, seeds, studies, optimisers, settings)"},
+       "unknown key (known: name, description, budget, seeds, instances, studies, optimisers, "
+       "settings)"},
       {good_head + "studies = [\"problem:hs035\"]\noptimisers = [\"lfopc\"]\n"
                    "settings = [\"ipopt.tol=1e-6\"]\n",
        "settings[1]", "'ipopt.tol=1e-6': prefix 'ipopt' is neither harness, stop nor the family"},
@@ -409,7 +436,10 @@ TEST(Suite, EveryKindOfRefusalNamesTheKeyPath) {
            {head + "optimisers = [\"lfopc\", \"\"]\nbudget = 10\n", "optimisers[2]",
             "must not be empty"},
            {head + "optimisers = [\"lfopc\"]\nbudget = 10\nsetting = []\n", "setting",
-            "unknown key (known: name, description, budget, seeds, studies, optimisers, settings)"},
+            "unknown key (known: name, description, budget, seeds, instances, studies, optimisers, "
+            "settings)"},
+           {head + "optimisers = [\"lfopc\"]\nbudget = 10\ninstances = [0]\n", "instances[1]",
+            "must be"},
            {head + "optimisers = [\"lfopc\"\nbudget = 10\n", "line 4, column 1",
             "TOML syntax error: "},
        }) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -32,6 +33,35 @@ TEST(RoadFileTest, ShippedObstacles) {
   EXPECT_NEAR(bump.Height(20.2), 0.2, 1e-12);
   EXPECT_EQ(bump.Height(19.99), 0.0);
   EXPECT_NEAR(bump.end_m(), 50.4, 1e-9);
+}
+
+// A seed given to LoadRoad replaces a random road's own (docs/interface.md §10: case seeds and
+// instances): the generator with that seed; roads that are not random ignore it.
+TEST(RoadFileTest, AGivenSeedReplacesTheFilesAndRoadSeedReadsIt) {
+  EXPECT_EQ(RoadSeed(kRoads / "dirt_road.toml"), std::optional<std::uint64_t>(1));
+  EXPECT_EQ(RoadSeed(kRoads / "belgian_paving.toml"), std::optional<std::uint64_t>(1));
+  EXPECT_EQ(RoadSeed(kRoads / "ditch_bump.toml"), std::nullopt);
+  EXPECT_EQ(RoadSeed(kRoads / "example_table.toml"), std::nullopt);
+  DirtRoadSpec dirt;
+  dirt.seed = 7;
+  EXPECT_EQ(LoadRoad(kRoads / "dirt_road.toml", 7).heights_m(), MakeDirtRoad(dirt).heights_m());
+  EXPECT_EQ(LoadRoad(kRoads / "dirt_road.toml", 1).heights_m(),
+            LoadRoad(kRoads / "dirt_road.toml").heights_m());
+  BelgianPavingSpec paving;
+  paving.seed = 3;
+  EXPECT_EQ(LoadRoad(kRoads / "belgian_paving.toml", 3).heights_m(),
+            MakeBelgianPaving(paving).heights_m());
+  EXPECT_EQ(LoadRoad(kRoads / "ditch_bump.toml", 5).heights_m(),
+            LoadRoad(kRoads / "ditch_bump.toml").heights_m());
+  // An ISO 8608 road file with its own seed 4: the file's seed, or the given one.
+  const std::string iso = "type = \"iso8608\"\nclass = \"C\"\nlength = 100.0\nseed = 4\n";
+  Iso8608Spec spec;
+  spec.gd_n0_m3 = Iso8608ClassGdN0('C');
+  spec.length_m = 100.0;
+  spec.seed = 4;
+  EXPECT_EQ(ParseRoad(iso, "iso.toml", kRoads).heights_m(), MakeIso8608(spec).heights_m());
+  spec.seed = 9;
+  EXPECT_EQ(ParseRoad(iso, "iso.toml", kRoads, 9).heights_m(), MakeIso8608(spec).heights_m());
 }
 
 TEST(RoadFileTest, ShippedBelgianPaving) {

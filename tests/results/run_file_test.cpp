@@ -90,6 +90,9 @@ TEST(RunFileTest, RunIdsAreStable) {
   EXPECT_EQ(MakeRunId("problem:hs071", "", "nlopt:LN_BOBYQA", 3),
             "problem:hs071__nlopt:LN_BOBYQA__s3");
   EXPECT_EQ(MakeRunId("a/b c", "x", "lfopc", 0), "a_b_c__x__lfopc__s0");
+  // Instance 1 (docs/interface.md §10) is the id without an instance, as in files before them.
+  EXPECT_EQ(MakeRunId("hard", "", "lfopc", 2, 1), "hard__lfopc__s2");
+  EXPECT_EQ(MakeRunId("hard", "", "lfopc", 2, 3), "hard__lfopc__s2__i3");
 }
 
 TEST(RunFileTest, LayoutOfInterfaceSection6) {
@@ -273,6 +276,42 @@ TEST(RunFileTest, ReaderChecksTheHistoryLength) {
   }
   EXPECT_THROW(ReadRuns(path), hdf5::Error);
   EXPECT_EQ(ReadRuns(path, false).at(0).summary.n_evaluations, 9);
+}
+
+TEST(RunFileTest, InstanceIsAnAttributeAndOneWhenAbsent) {
+  const auto path = FreshDir() / "i.h5";
+  RunRecord second = MakeRun("s", "lfopc", 1, 2);
+  second.instance = 2;
+  second.run_id = MakeRunId(second.study, second.case_name, second.optimiser, second.seed, 2);
+  const RunRecord first = MakeRun("s", "lfopc", 1, 2);
+  WriteRuns(path, MakeMetadata(), std::vector<RunRecord>{first, second});
+  {
+    RawFile raw(path);
+    ASSERT_TRUE(raw.ok());
+    EXPECT_EQ(raw.AttributeInt("/runs/" + second.run_id, "instance"), 2);
+    EXPECT_EQ(raw.AttributeInt("/runs/" + first.run_id, "instance"), 1);
+  }
+  auto runs = ReadRuns(path);
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_EQ(runs[0].run_id, first.run_id);
+  EXPECT_EQ(runs[1].run_id, first.run_id + "__i2");
+  EXPECT_EQ(runs[0].instance, 1);
+  EXPECT_EQ(runs[1].instance, 2);
+  // A file written before instances has no attribute: its runs are instance 1.
+  {
+    hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(file, 0);
+    hid_t group = H5Oopen(file, ("/runs/" + second.run_id).c_str(), H5P_DEFAULT);
+    ASSERT_GE(H5Adelete(group, "instance"), 0);
+    H5Oclose(group);
+    H5Fclose(file);
+  }
+  runs = ReadRuns(path);
+  EXPECT_EQ(runs[1].instance, 1);
+  // An instance below 1 is refused before the file exists.
+  second.instance = 0;
+  EXPECT_THROW(WriteRuns(FreshDir() / "bad.h5", MakeMetadata(), std::vector<RunRecord>{second}),
+               std::invalid_argument);
 }
 
 TEST(RunFileTest, MergeJoinsTaskFiles) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <set>
 #include <string>
 
 #include "model/road_file.hpp"
@@ -432,6 +433,118 @@ TEST(StudyObjective, EvaluateStudyFreeFunctionAtTheInitialDesign) {
   ASSERT_TRUE(s.ok) << s.failure_reason;
   const double wk20 = Direct(1.0, 1.0, 20.0, 5.0).Get("wk_rms_driver_acceleration");
   EXPECT_NEAR(s.cases[0].criteria.Get("wk_rms_driver_acceleration"), wk20, 1e-12 * wk20);
+}
+
+
+// --- Seeds, statistics and instances (docs/interface.md §10) -------------------------------------
+
+// One case on the dirt road (random: seed 1 in its file), 3 s of it at 40 km/h, with `seeds`.
+std::string DirtStudy(const std::string& case_extra) {
+  return R"(
+name = "robust"
+vehicle = "../../model/vehicles/apc6x6.toml"
+dt = 0.001
+[[cases]]
+name = "dirt-40"
+road = "../../model/roads/dirt_road.toml"
+speed_kmh = 40.0
+duration_s = 3.0
+)" + case_extra +
+         R"(
+[[variables]]
+name = "damper_bump"
+target = "axles[*].damper.bump_scale"
+lower = 0.1
+upper = 3.0
+initial = 1.0
+[[objective]]
+criterion = "wk_rms_driver_acceleration"
+[[constraints]]
+criterion = "max_suspension_travel"
+upper = 0.2
+)";
+}
+
+// The criteria of the one case at x.
+model::Criteria CaseCriteria(const std::string& case_extra, double x, int instance = 1) {
+  const StudyObjective objective(ParseStudy(DirtStudy(case_extra), "t.toml", kThesis, instance));
+  const StudyEvaluation e = objective.EvaluateStudy(std::vector<double>{x});
+  EXPECT_TRUE(e.ok) << e.failure_reason;
+  return e.ok ? e.cases.at(0).criteria : model::Criteria{};
+}
+
+TEST(StudyObjective, SeedsGiveTheMeanAndTheMeanPlusKStdOfEachSeedEvaluatedAlone) {
+  const double x = 1.3;
+  std::vector<model::Criteria> alone;
+  for (const int seed : {4, 7, 11}) {
+    alone.push_back(CaseCriteria("seeds = [" + std::to_string(seed) + "]", x));
+  }
+  const model::Criteria mean = CaseCriteria("seeds = [4, 7, 11]", x);
+  const model::Criteria robust =
+      CaseCriteria("seeds = [4, 7, 11]\nstatistic = \"mean_plus_std\"\nk = 1.5", x);
+  ASSERT_EQ(mean.names, alone[0].names);
+  ASSERT_EQ(robust.names, alone[0].names);
+  for (std::size_t j = 0; j < mean.values.size(); ++j) {
+    const double a = alone[0].values[j], b = alone[1].values[j], c = alone[2].values[j];
+    const double m = (a + b + c) / 3.0;
+    const double sd = std::sqrt(((a - m) * (a - m) + (b - m) * (b - m) + (c - m) * (c - m)) / 2.0);
+    const double tol = 1e-12 * (std::abs(m) + sd) + 1e-300;
+    EXPECT_NEAR(mean.values[j], m, tol) << mean.names[j];
+    EXPECT_NEAR(robust.values[j], m + 1.5 * sd, tol) << robust.names[j];
+  }
+  // The seeds are different roads: the Wk r.m.s. differs between them.
+  EXPECT_GT(std::abs(alone[0].Get("wk_rms_driver_acceleration") -
+                     alone[1].Get("wk_rms_driver_acceleration")),
+            1e-3 * alone[0].Get("wk_rms_driver_acceleration"));
+  // The objective and the constraints are taken from the combined criteria.
+  const StudyObjective objective(ParseStudy(
+      DirtStudy("seeds = [4, 7, 11]\nstatistic = \"mean_plus_std\"\nk = 1.5"), "t.toml", kThesis));
+  EXPECT_EQ(objective.n_prepared_roads(), 3u);
+  const optimisers::Evaluation e = objective.Evaluate(std::vector<double>{x});
+  ASSERT_TRUE(e.ok) << e.failure_reason;
+  EXPECT_NEAR(e.value, robust.Get("wk_rms_driver_acceleration"), 1e-12 * e.value);
+  const double travel = robust.Get("max_suspension_travel");
+  EXPECT_NEAR(e.constraints.at(0), (travel - 0.2) / 0.2, 1e-12);
+}
+
+TEST(StudyObjective, TheFilesOwnSeedIsSeedsOneAndInstanceOne) {
+  const double x = 0.8;
+  const model::Criteria plain = CaseCriteria("", x);
+  const model::Criteria one = CaseCriteria("seeds = [1]", x);  // dirt_road.toml has seed = 1
+  EXPECT_EQ(plain.values, one.values);
+  EXPECT_EQ(CaseCriteria("", x, 1).values, plain.values);
+  // Instance 2 re-seeds the road: the same as naming its derived seed, and another road.
+  const model::Criteria second = CaseCriteria("", x, 2);
+  EXPECT_EQ(second.values,
+            CaseCriteria("seeds = [" + std::to_string(InstanceSeed(2, 1)) + "]", x).values);
+  EXPECT_NE(second.Get("wk_rms_driver_acceleration"), plain.Get("wk_rms_driver_acceleration"));
+  // With seeds, an instance re-seeds each of them.
+  const model::Criteria both = CaseCriteria("seeds = [1, 5]", x, 3);
+  const model::Criteria derived = CaseCriteria("seeds = [" + std::to_string(InstanceSeed(3, 1)) +
+                                                   ", " + std::to_string(InstanceSeed(3, 5)) + "]",
+                                               x);
+  EXPECT_EQ(both.values, derived.values);
+}
+
+TEST(StudyObjective, InstancesLeaveRoadsThatAreNotRandomAlone) {
+  // The ditch takes no seed: instance 5 runs the same road.
+  const Study shipped = Parse(StudyText(kWk));
+  const Study fifth = ParseStudy(StudyText(kWk), "t.toml", kThesis, 5);
+  EXPECT_EQ(fifth.instance, 5);
+  ASSERT_EQ(fifth.roads.size(), 1u);
+  EXPECT_EQ(fifth.roads[0].heights_m(), shipped.roads[0].heights_m());
+}
+
+TEST(InstanceSeed, IsTheSeedForInstanceOneAndDistinctBelow2To63Otherwise) {
+  EXPECT_EQ(InstanceSeed(1, 7), 7u);
+  std::set<std::uint64_t> seen;
+  for (int k = 2; k <= 50; ++k) {
+    for (const std::uint64_t seed : {0ULL, 1ULL, 2ULL, 12345ULL}) {
+      const std::uint64_t s = InstanceSeed(k, seed);
+      EXPECT_LT(s, 1ULL << 63);
+      EXPECT_TRUE(seen.insert(s).second) << "k " << k << " seed " << seed;
+    }
+  }
 }
 
 }  // namespace

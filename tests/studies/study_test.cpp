@@ -114,8 +114,8 @@ case = "ditch-20"
   EXPECT_EQ(s.cases[1].duration_s, 5.0);
   // One road file, read once, shared by both cases.
   EXPECT_EQ(s.roads.size(), 1u);
-  EXPECT_EQ(s.cases[0].road_index, 0u);
-  EXPECT_EQ(s.cases[1].road_index, 0u);
+  EXPECT_EQ(s.cases[0].road_indices, std::vector<std::size_t>{0});
+  EXPECT_EQ(s.cases[1].road_indices, std::vector<std::size_t>{0});
   ASSERT_EQ(s.variables.size(), 2u);
   EXPECT_EQ(s.variables[0].target.pattern(), "axles[*].damper.bump_scale");
   EXPECT_DOUBLE_EQ(s.variables[0].variable.fd_step, 0.02);  // [gradient] step
@@ -365,6 +365,45 @@ TEST(StudyFileError, BadChoices) {
               HasSubstr("no case named \"dirt-40\""));
 }
 
+TEST(StudyFileError, BadSeeds) {
+  const std::string dirt = R"(
+[[cases]]
+name = "dirt-40"
+road = "../../model/roads/dirt_road.toml"
+speed_kmh = 40.0
+)";
+  const std::string rest = kVariable + kObjective;
+  EXPECT_THAT(ErrorOf(kHeader + kCase + "seeds = [1, 2]\n" + rest, "cases[1].seeds"),
+              HasSubstr("is not random"));
+  EXPECT_THAT(ErrorOf(kHeader + dirt + "seeds = [1, 1]\n" + rest, "cases[1].seeds[2]"),
+              HasSubstr("listed twice"));
+  EXPECT_THAT(ErrorOf(kHeader + dirt + "seeds = []\n" + rest, "cases[1].seeds"),
+              HasSubstr("must not be empty"));
+  EXPECT_THAT(ErrorOf(kHeader + dirt + "seeds = [-1]\n" + rest, "cases[1].seeds[1]"),
+              HasSubstr(">= 0"));
+  EXPECT_THAT(ErrorOf(kHeader + dirt + "statistic = \"mean\"\n" + rest, "cases[1].statistic"),
+              HasSubstr("needs seeds"));
+  EXPECT_THAT(ErrorOf(kHeader + dirt + "seeds = [1, 2]\nk = 2.0\n" + rest, "cases[1].k"),
+              HasSubstr("mean_plus_std"));
+  EXPECT_THAT(ErrorOf(kHeader + dirt + "seeds = [1]\nstatistic = \"mean_plus_std\"\n" + rest,
+                      "cases[1].statistic"),
+              HasSubstr("at least two seeds"));
+  EXPECT_THAT(ErrorOf(kHeader + dirt + "seeds = [1, 2]\nstatistic = \"median\"\n" + rest,
+                      "cases[1].statistic"),
+              HasSubstr("must be one of mean, mean_plus_std"));
+  EXPECT_THAT(
+      ErrorOf(kHeader + dirt + "seeds = [1, 2]\nstatistic = \"mean_plus_std\"\nk = -1.0\n" + rest,
+              "cases[1].k"),
+      HasSubstr(">= 0"));
+  // Accepted: the seeds as written, one road per seed (the default k is 1).
+  const Study s = Parse(kHeader + dirt + "seeds = [3, 1]\nstatistic = \"mean_plus_std\"\n" + rest);
+  EXPECT_EQ(s.cases[0].seeds, (std::vector<std::uint64_t>{3, 1}));
+  EXPECT_EQ(s.cases[0].statistic, CaseStatistic::kMeanPlusStd);
+  EXPECT_DOUBLE_EQ(s.cases[0].k, 1.0);
+  EXPECT_EQ(s.roads.size(), 2u);
+  EXPECT_EQ(s.cases[0].road_indices, (std::vector<std::size_t>{0, 1}));
+}
+
 TEST(StudyFileError, TomlSyntax) {
   // The form of every input file: the line and column as the key (model/toml_reader.hpp).
   EXPECT_THAT(ErrorOf(kHeader + "[[cases]\n", "line 5, column 9"),
@@ -383,7 +422,7 @@ TEST(StudyFileError, EveryKindOfRefusalNamesTheKeyPath) {
   EXPECT_EQ(ErrorOf(kHeader + kCase + second(c2, "road = ", "raod = ") + kVariable + kObjective,
                     "cases[2].raod"),
             "unknown key (known: name, road, speed_kmh, weight, window_start_s, window_end_s, "
-            "duration_s)");
+            "duration_s, seeds, statistic, k)");
   EXPECT_EQ(ErrorOf(kHeader + kCase + second(c2, "weight = 1.0", "weight = -0.5") + kVariable +
                         kObjective,
                     "cases[2].weight"),
