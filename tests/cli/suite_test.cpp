@@ -137,6 +137,29 @@ optimisers = ["lfopc"]
   EXPECT_EQ(std::find(first.begin(), first.end(), "--instance"), first.end());
 }
 
+// The CI subset of the hard suite (bench/suites/hard_ci.toml) end to end: every task's file, its
+// instance recorded, and instance 2 on another realisation of the dirt road (another f at the same
+// initial design).
+TEST(Suite, HardSuiteCiSubsetRunsEveryInstanceOnItsOwnRoad) {
+  const fs::path dir = TempDir();
+  const fs::path suite_file = fs::path(VSOPT_SOURCE_DIR) / "bench/suites/hard_ci.toml";
+  const Result r =
+      Vsopt("suite --suite " + Quoted(suite_file) + " --out " + Quoted(dir / "out") + " --jobs 2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto suite = vsopt::studies::LoadSuite(suite_file);
+  std::map<int, double> f_initial;  // of the chapter-4 study, per instance
+  for (const auto& t : suite.tasks) {
+    const auto runs = vsopt::results::ReadRuns(dir / "out" / (t.run_id + ".h5"));
+    ASSERT_EQ(runs.size(), 1u) << t.run_id;
+    EXPECT_EQ(runs[0].instance, t.instance) << t.run_id;
+    EXPECT_GT(runs[0].summary.n_evaluations, 0) << t.run_id;
+    if (t.study == "thesis-ch4-damper") f_initial[t.instance] = runs[0].summary.f_initial;
+  }
+  ASSERT_EQ(f_initial.size(), 2u);
+  EXPECT_GT(std::abs(f_initial[1] - f_initial[2]), 1e-3 * f_initial[1]);
+  fs::remove_all(dir);
+}
+
 TEST(Suite, ShardsCoverEveryTaskExactlyOnce) {
   std::vector<vsopt::studies::SuiteTask> tasks(11);
   for (std::size_t i = 0; i < tasks.size(); ++i) tasks[i].run_id = "t" + std::to_string(i);
@@ -530,7 +553,8 @@ TEST(Suite, SigtermStopsTheRunningTaskStartsNoMoreAndLeavesNothingBehind) {
 }
 
 TEST(Suite, ShippedSuitesAreValid) {
-  for (const char* name : {"ci", "thesis", "problems", "python"}) {
+  for (const char* name :
+       {"ci", "thesis", "problems", "constrained", "pagmo", "python", "hard", "hard_ci"}) {
     const auto suite = vsopt::studies::LoadSuite(fs::path(VSOPT_SOURCE_DIR) / "bench/suites" /
                                                  (name + std::string(".toml")));
     EXPECT_EQ(suite.name, name);
