@@ -435,7 +435,6 @@ TEST(StudyObjective, EvaluateStudyFreeFunctionAtTheInitialDesign) {
   EXPECT_NEAR(s.cases[0].criteria.Get("wk_rms_driver_acceleration"), wk20, 1e-12 * wk20);
 }
 
-
 // --- Seeds, statistics and instances (docs/interface.md §10) -------------------------------------
 
 // One case on the dirt road (random: seed 1 in its file), 3 s of it at 40 km/h, with `seeds`.
@@ -505,6 +504,18 @@ TEST(StudyObjective, SeedsGiveTheMeanAndTheMeanPlusKStdOfEachSeedEvaluatedAlone)
   EXPECT_NEAR(e.value, robust.Get("wk_rms_driver_acceleration"), 1e-12 * e.value);
   const double travel = robust.Get("max_suspension_travel");
   EXPECT_NEAR(e.constraints.at(0), (travel - 0.2) / 0.2, 1e-12);
+  // Several designs in lockstep batches: each the same as alone, bit for bit.
+  const std::vector<std::vector<double>> xs = {{x}, {0.6}, {2.2}};
+  const std::vector<StudyEvaluation> batch = objective.EvaluateStudies(xs, 2);
+  ASSERT_EQ(batch.size(), xs.size());
+  for (std::size_t k = 0; k < xs.size(); ++k) {
+    const StudyEvaluation one = objective.EvaluateStudy(xs[k]);
+    ASSERT_TRUE(batch[k].ok && one.ok) << batch[k].failure_reason << one.failure_reason;
+    EXPECT_EQ(batch[k].objective, one.objective) << k;
+    EXPECT_EQ(batch[k].cases.at(0).criteria.values, one.cases.at(0).criteria.values) << k;
+    EXPECT_EQ(batch[k].simulated_time_s, one.simulated_time_s) << k;
+  }
+  EXPECT_DOUBLE_EQ(batch[0].simulated_time_s, 9.0);  // three realisations of 3 s
 }
 
 TEST(StudyObjective, TheFilesOwnSeedIsSeedsOneAndInstanceOne) {
