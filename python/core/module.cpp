@@ -49,9 +49,14 @@ using Vector = py::array_t<double, py::array::c_style | py::array::forcecast>;
 
 class Problem {
  public:
-  static std::shared_ptr<Problem> FromStudy(const std::string& file) {
+  // `instance` (>= 1) re-seeds every random road of the study (docs/interface.md §10).
+  static std::shared_ptr<Problem> FromStudy(const std::string& file, int instance) {
+    if (instance < 1) {
+      throw std::invalid_argument(file + ": instance " + std::to_string(instance) + " < 1");
+    }
     auto p = std::shared_ptr<Problem>(new Problem);
-    studies::Study study = studies::LoadStudy(file);
+    studies::Study study = studies::LoadStudy(file, instance);
+    p->instance_ = instance;
     p->harness_options_ = studies::HarnessOptionsFor(study);
     p->record_name_ = study.name;
     p->file_ = file;
@@ -72,6 +77,7 @@ class Problem {
   // The `study` of a result file (docs/interface.md §6): the study's name or "problem:<name>".
   const std::string& record_name() const { return record_name_; }
   const std::string& file() const { return file_; }
+  int instance() const { return instance_; }
   const optimisers::HarnessOptions& harness_options() const { return harness_options_; }
   long default_budget() const {
     return is_study() ? cli::kDefaultStudyBudget : cli::kDefaultProblemBudget;
@@ -107,6 +113,7 @@ class Problem {
   const studies::StudyObjective* study_ = nullptr;
   optimisers::HarnessOptions harness_options_;
   std::string record_name_, file_;
+  int instance_ = 1;
 };
 
 // A numpy array that owns the vector's storage (no copy).
@@ -313,7 +320,9 @@ void WriteRun(const std::string& out, const Problem& problem, const std::string&
   record.study = problem.record_name();
   record.optimiser = optimiser;
   record.seed = seed;
-  record.run_id = results::MakeRunId(record.study, "", record.optimiser, record.seed);
+  record.instance = problem.instance();
+  record.run_id =
+      results::MakeRunId(record.study, "", record.optimiser, record.seed, record.instance);
   record.summary = summary;
   results::WriteRuns(out, MetadataWith(libraries), std::span(&record, 1));
 }
@@ -692,10 +701,9 @@ PYBIND11_MODULE(_core, m) {
       .def_readonly("optimiser", &optimisers::Summary::optimiser)
       .def_readonly("problem", &optimisers::Summary::problem)
       .def_readonly("seed", &optimisers::Summary::seed)
-      .def_property_readonly("status",
-                             [](const optimisers::Summary& s) {
-                               return std::string(optimisers::ToString(s.status));
-                             })
+      .def_property_readonly(
+          "status",
+          [](const optimisers::Summary& s) { return std::string(optimisers::ToString(s.status)); })
       .def_readonly("message", &optimisers::Summary::message)
       .def_property_readonly("succeeded", &optimisers::Summary::succeeded)
       .def_readonly("variable_names", &optimisers::Summary::variable_names)
@@ -794,7 +802,7 @@ PYBIND11_MODULE(_core, m) {
            py::arg("options"), py::return_value_policy::copy)
       .def_property_readonly("summary", &RunCore::summary, py::return_value_policy::copy);
 
-  m.def("load_study", &Problem::FromStudy, py::arg("file"));
+  m.def("load_study", &Problem::FromStudy, py::arg("file"), py::arg("instance") = 1);
   m.def("problem", &Problem::FromName, py::arg("name"));
   m.def("problem_names", [] {
     std::vector<std::string> names;

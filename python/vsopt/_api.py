@@ -36,9 +36,12 @@ __version__ = _core.version
 RunValues = namedtuple("RunValues", "f constraints ok constraint_violation")
 
 
-def load_study(file) -> Problem:
-    """A study file (docs/file_formats.md) as a problem; InputError names the file and key."""
-    return _core.load_study(os.fspath(file))
+def load_study(file, instance: int = 1) -> Problem:
+    """A study file (docs/file_formats.md) as a problem; InputError names the file and key.
+
+    instance (>= 1) re-seeds every random road of the study (docs/interface.md §10); 1 keeps the
+    road files' own seeds."""
+    return _core.load_study(os.fspath(file), instance)
 
 
 def problem(name: str) -> Problem:

@@ -18,6 +18,7 @@ def main(argv=None) -> int:
     parser.add_argument("--optimiser", required=True)
     parser.add_argument("--budget", type=int, default=0)
     parser.add_argument("--seed", type=int, default=1)
+    parser.add_argument("--instance", type=int, default=1)
     parser.add_argument("--set", dest="settings", action="append", default=[])
     parser.add_argument("--out")
     parser.add_argument("--json", action="store_true")
@@ -29,7 +30,7 @@ def main(argv=None) -> int:
     from vsopt import _api, _core
 
     try:
-        problem = (vsopt.load_study(args.study) if args.study else vsopt.problem(args.problem))
+        problem = (vsopt.load_study(args.study, args.instance) if args.study else vsopt.problem(args.problem))
         function = _api.resolve_python_optimiser(args.optimiser)
         refusal = _core.refusal(args.optimiser, dict(getattr(function, "capabilities", {})),
                                 problem)

@@ -222,6 +222,7 @@ int RunPythonOptimiser(const OptimiseArgs& args) {
     a.insert(a.end(), {"--problem", args.problem});
   }
   a.insert(a.end(), {"--optimiser", args.optimiser, "--seed", std::to_string(args.seed)});
+  if (args.instance != 1) a.insert(a.end(), {"--instance", std::to_string(args.instance)});
   if (args.budget > 0) a.insert(a.end(), {"--budget", std::to_string(args.budget)});
   for (const std::string& s : args.settings) a.insert(a.end(), {"--set", s});
   if (!args.out.empty()) a.insert(a.end(), {"--out", args.out});
@@ -245,9 +246,6 @@ Prepared Prepare(const OptimiseArgs& args) {
   if (!args.write_vehicle.empty() && args.study.empty()) {
     throw std::invalid_argument(
         "optimise: --write-vehicle needs a --study (a problem has no vehicle)");
-  }
-  if (args.instance != 1 && args.study.empty()) {
-    throw std::invalid_argument("optimise: --instance needs a --study (a problem has no roads)");
   }
   Prepared p;
   p.optimiser = optimisers::MakeOptimiser(args.optimiser);
@@ -280,6 +278,9 @@ int MpirunRanks() {
 int RunOptimise(const OptimiseArgs& args) {
   if (args.study.empty() == args.problem.empty()) {
     throw std::invalid_argument("optimise: give exactly one of --study and --problem");
+  }
+  if (args.instance != 1 && args.study.empty()) {
+    throw std::invalid_argument("optimise: --instance needs a --study (a problem has no roads)");
   }
   if (Family(args.optimiser) == "python") {
     if (args.mpi) {

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 import vsopt
-from conftest import VSOPT_BIN
+from conftest import SOURCE_DIR, VSOPT_BIN
 
 HS071_F = 17.0140173  # Hock and Schittkowski (1981), problem 71
 
@@ -118,3 +118,32 @@ def test_python_optimisers_in_a_suite(tmp_path):
     assert slsqp["status"] == "converged"
     assert slsqp["f_best"] == pytest.approx(HS071_F, rel=1e-6)
     assert runs.loc["python:vsopt.contrib.scipy:Nelder-Mead", "status"] == "refused"
+
+
+def test_an_instance_reseeds_the_study_for_a_python_optimiser(tmp_path):
+    # docs/interface.md §10: --instance reaches the Python process; the run is recorded with it and
+    # starts from the value a built-in optimiser sees on the same instance.
+    dirt = SOURCE_DIR / "studies" / "thesis" / "damper_dirt_road.toml"
+    (tmp_path / "once.py").write_text(textwrap.dedent("""
+        def once(run):
+            run.f(run.x0)
+            return "max_iterations", "one evaluation"
+        """))
+    env = {**os.environ, "PYTHONPATH": f"{tmp_path}:{os.environ.get('PYTHONPATH', '')}"}
+    out = tmp_path / "r.h5"
+    done = optimise("--study", str(dirt), "--optimiser", "python:once:once", "--instance", "2",
+                    "--out", str(out), "--json", env=env)
+    assert done.returncode == 0, done.stderr
+    f_python = json.loads(done.stdout)["f_initial"]
+    cpp = optimise("--study", str(dirt), "--optimiser", "nlopt:LN_NELDERMEAD", "--instance", "2",
+                   "--budget", "1", "--json")
+    assert cpp.returncode == 0, cpp.stderr
+    assert f_python == json.loads(cpp.stdout)["f_initial"]
+    p = vsopt.load_study(dirt, instance=2)
+    assert p.evaluate(p.x0).f == f_python
+    assert vsopt.load_study(dirt).evaluate(p.x0).f != f_python  # another realisation of the road
+    with h5py.File(out) as f:
+        ((run_id, run),) = f["runs"].items()
+        assert run.attrs["instance"] == 2 and run_id.endswith("__i2")
+    with pytest.raises(ValueError):
+        vsopt.load_study(dirt, instance=0)

@@ -518,6 +518,47 @@ TEST(StudyObjective, SeedsGiveTheMeanAndTheMeanPlusKStdOfEachSeedEvaluatedAlone)
   EXPECT_DOUBLE_EQ(batch[0].simulated_time_s, 9.0);  // three realisations of 3 s
 }
 
+// The harness's batches (docs/interface.md §9) on a study with seeds and a re-seeded instance: a
+// design gets the same f, criteria and constraints, bit for bit, alone, in the scalar loop of a
+// batch of two and in lockstep batches of three and five (in another lane each time), on 1 and 2
+// threads.
+TEST(StudyObjective, ASeededDesignsValueDoesNotDependOnTheBatchItRanIn) {
+  const StudyObjective objective(ParseStudy(
+      DirtStudy("seeds = [4, 7]\nstatistic = \"mean_plus_std\"\nk = 2"), "t.toml", kThesis, 3));
+  const std::vector<double> x = {1.3};
+  const optimisers::Evaluation alone = objective.Evaluate(x);
+  ASSERT_TRUE(alone.ok) << alone.failure_reason;
+  auto point = [](double v) { return Eigen::VectorXd::Constant(1, v); };
+  const std::vector<std::vector<Eigen::VectorXd>> batches = {
+      {point(1.3), point(0.5)},
+      {point(0.5), point(2.0), point(1.3)},
+      {point(2.9), point(1.3), point(0.2), point(0.9), point(1.7)},
+  };
+  for (int threads : {1, 2}) {
+    for (const auto& batch : batches) {
+      optimisers::HarnessOptions options;
+      options.threads = threads;
+      options.cache = false;
+      optimisers::Harness harness(objective, options);
+      const std::vector<optimisers::PointValues> values = harness.EvaluateBatch(batch);
+      ASSERT_EQ(values.size(), batch.size());
+      for (std::size_t k = 0; k < batch.size(); ++k) {
+        ASSERT_TRUE(values[k].ok) << k;
+        if (batch[k][0] != x[0]) continue;
+        EXPECT_EQ(std::memcmp(&values[k].f, &alone.value, sizeof(double)), 0)
+            << batch.size() << " designs, " << threads << " threads";
+        EXPECT_EQ(harness.history().rows[k].criteria, alone.criteria);
+        ASSERT_EQ(values[k].g.size(), 1);
+        EXPECT_EQ(values[k].g(0), alone.constraints.at(0));
+      }
+    }
+  }
+  // Instance 3 is not instance 1: the batch ran the re-seeded roads.
+  const StudyObjective first(ParseStudy(
+      DirtStudy("seeds = [4, 7]\nstatistic = \"mean_plus_std\"\nk = 2"), "t.toml", kThesis));
+  EXPECT_NE(first.Evaluate(x).value, alone.value);
+}
+
 TEST(StudyObjective, TheFilesOwnSeedIsSeedsOneAndInstanceOne) {
   const double x = 0.8;
   const model::Criteria plain = CaseCriteria("", x);
