@@ -223,6 +223,7 @@ void Harness::Sanitise(Evaluation& e) const {
                            " residuals, expected " + std::to_string(m));
   }
   bool finite = std::isfinite(e.value);
+  for (double o : e.objectives) finite = finite && std::isfinite(o);
   for (double c : e.constraints) finite = finite && std::isfinite(c);
   for (double r : e.residuals) finite = finite && std::isfinite(r);
   if (!finite) {
@@ -281,6 +282,8 @@ PointValues Harness::ToPointValues(const Evaluation& e) const {
   const double penalty = options_.failure_penalty;
   if (e.ok) {
     pv.f = e.value;
+    pv.objectives = Eigen::Map<const Eigen::VectorXd>(
+        e.objectives.data(), static_cast<Eigen::Index>(e.objectives.size()));
     for (int k = 0; k < n_inequality(); ++k) {
       pv.g(k) = e.constraints[static_cast<std::size_t>(inequality_index_[k])];
     }
@@ -293,6 +296,10 @@ PointValues Harness::ToPointValues(const Evaluation& e) const {
     // The penalty policy: a failed point looks very bad and very infeasible; the residuals
     // are chosen so that their squares still sum to f.
     pv.f = penalty;
+    if (objective_.multi_objective()) {
+      pv.objectives = Eigen::VectorXd::Constant(
+          static_cast<Eigen::Index>(objective_.objective_names().size()), penalty);
+    }
     pv.g.setConstant(penalty);
     pv.h.setConstant(penalty);
     const auto m = static_cast<Eigen::Index>(objective_.n_residuals());
@@ -313,6 +320,7 @@ PointValues Harness::Record(const Eigen::VectorXd& x, std::string key, Evaluatio
   row.index = n_evaluations_;
   row.x.assign(x.data(), x.data() + x.size());
   row.f = pv.f;
+  row.objectives.assign(pv.objectives.data(), pv.objectives.data() + pv.objectives.size());
   // The bounds count in the row's violation (and so in the best point), not in pv.
   double violation = pv.constraint_violation;
   for (Eigen::Index i = 0; i < x.size(); ++i) {

@@ -78,6 +78,8 @@ struct HistoryRow {
   long index = -1;  // 0-based, in the order evaluations were counted
   std::vector<double> x;
   double f = 0.0;  // as returned to the optimiser (the penalty when failed)
+  // Every objective of a multi-objective problem (the penalty each when failed); empty otherwise.
+  std::vector<double> objectives;
   // max(0, max g, max |h|, max_i (lower_i - x_i), max_i (x_i - upper_i)): the bounds count, so
   // that a point outside the box (the thesis bound rule lets LFOPC and Dynamic-Q go 2 fd-steps
   // past a bound, docs/algorithms.md) is never a feasible best point.
@@ -96,9 +98,10 @@ struct History {
 // Values at a point as the optimiser sees them.
 struct PointValues {
   double f = 0.0;
-  Eigen::VectorXd g;          // inequalities, feasible <= 0
-  Eigen::VectorXd h;          // equalities, feasible == 0
-  Eigen::VectorXd residuals;  // the objective's least-squares residuals (empty when none)
+  Eigen::VectorXd objectives;  // of a multi-objective problem (empty otherwise), as HistoryRow's
+  Eigen::VectorXd g;           // inequalities, feasible <= 0
+  Eigen::VectorXd h;           // equalities, feasible == 0
+  Eigen::VectorXd residuals;   // the objective's least-squares residuals (empty when none)
   bool ok = true;
   // max(0, max g, max |h|): the constraints only; the bounds are the optimiser's business (each
   // treats them its own way), so they are left out here but not in HistoryRow.

@@ -6,6 +6,7 @@ namespace vsopt::optimisers {
 
 const std::vector<ConstraintInfo> Objective::kNoConstraints{};
 const std::vector<std::string> Objective::kNoCriteria{};
+const std::vector<std::string> Objective::kNoObjectives{};
 
 void Objective::CheckSizeOfX(std::size_t size, const char* caller) const {
   if (size != dimension()) {
@@ -15,6 +16,11 @@ void Objective::CheckSizeOfX(std::size_t size, const char* caller) const {
 }
 
 void Objective::CheckSizesOf(const Evaluation& e, const char* callee) const {
+  if (e.ok && e.objectives.size() != (multi_objective() ? objective_names().size() : 0)) {
+    throw std::logic_error(name() + ": " + callee + " returned " +
+                           std::to_string(e.objectives.size()) + " objective values, expected " +
+                           std::to_string(multi_objective() ? objective_names().size() : 0));
+  }
   if (e.ok && (e.constraints.size() != constraints().size() ||
                (!criterion_names().empty() && e.criteria.size() != criterion_names().size()))) {
     throw std::logic_error(

@@ -37,7 +37,12 @@ enum class ThreadSafety { kSerial, kConcurrent };
 struct Evaluation {
   bool ok = true;              // false: the evaluation failed (a diverged simulation, ...)
   std::string failure_reason;  // set when !ok
+  // What a single-objective method minimises; of a multi-objective problem, its first objective
+  // (or the weighted sum, scalarisation.hpp).
   double value = std::numeric_limits<double>::quiet_NaN();
+  // Every objective of a multi-objective problem (docs/interface.md §11), in the order of
+  // Objective::objective_names(); empty for a single-objective one.
+  std::vector<double> objectives;
   std::vector<double> constraints;  // in the order of Objective::constraints()
   std::vector<double> criteria;     // in the order of Objective::criterion_names()
   // Optional least-squares form (Ceres): residuals whose squares sum to value; empty when the
@@ -69,6 +74,14 @@ struct LocalSolution {
   std::string note;  // how it is known: closed form, multiplier
 };
 
+// The Pareto front of a multi-objective problem, known analytically (docs/test_problems.md).
+struct KnownFront {
+  std::vector<std::vector<double>> points;  // [point][objective], non-dominated, dense
+  std::vector<double> reference_point;      // the hypervolume's (dominated by every point)
+  double hypervolume = std::numeric_limits<double>::quiet_NaN();  // of the front, exact
+  std::string source;
+};
+
 struct KnownOptimum {
   double f = std::numeric_limits<double>::quiet_NaN();
   std::vector<double> x;  // may be empty when only f is published
@@ -89,8 +102,19 @@ class Objective {
   virtual std::optional<KnownOptimum> known_optimum() const { return std::nullopt; }
   // Number of least-squares residuals every successful evaluation returns (0: none).
   virtual std::size_t n_residuals() const { return 0; }
+  // A multi-objective problem names its objectives, two or more, each minimised (docs/interface.md
+  // §11); a single-objective one names none.
+  virtual const std::vector<std::string>& objective_names() const { return kNoObjectives; }
+  // Where the front's hypervolume is measured from, one value per objective; empty: not stated
+  // (the objectives at the initial design are then the reference, front.hpp).
+  virtual std::vector<double> reference_point() const { return {}; }
+  virtual std::optional<KnownFront> known_front() const { return std::nullopt; }
+  // Non-empty: `value` is the weighted sum of the objectives with these weights
+  // (scalarisation = "weighted_sum", §11), which single-objective methods may minimise.
+  virtual std::vector<double> scalarisation_weights() const { return {}; }
 
   std::size_t dimension() const { return variables().size(); }
+  bool multi_objective() const { return objective_names().size() >= 2; }
 
   // Checks the size of x and of the result (a wrong size is a programming error and throws
   // std::logic_error), then calls DoEvaluate. Never counts: the Harness does.
@@ -114,6 +138,7 @@ class Objective {
   void CheckSizesOf(const Evaluation& e, const char* callee) const;
   static const std::vector<ConstraintInfo> kNoConstraints;
   static const std::vector<std::string> kNoCriteria;
+  static const std::vector<std::string> kNoObjectives;
 };
 
 }  // namespace vsopt::optimisers

@@ -64,6 +64,7 @@ Summary NewSummary(const Harness& problem, std::string optimiser, std::uint64_t 
   s.upper.assign(problem.upper().data(), problem.upper().data() + problem.dimension());
   s.x_initial.assign(problem.initial().data(), problem.initial().data() + problem.dimension());
   s.criterion_names = objective.criterion_names();
+  if (objective.multi_objective()) s.objective_names = objective.objective_names();
   return s;
 }
 

@@ -41,6 +41,9 @@ struct Summary {
   double max_constraint_violation = std::numeric_limits<double>::quiet_NaN();
   std::vector<std::string> criterion_names;
   std::vector<double> criteria_best;
+  // A multi-objective run (docs/interface.md §11): the objectives' names, two or more (empty for
+  // a single objective); f_initial and f_best are then the first objective's (HistoryRow::f).
+  std::vector<std::string> objective_names;
 
   long n_evaluations = -1;           // every objective evaluation, probes included
   long n_gradient_evaluations = -1;  // gradients asked for (exact or finite-difference)

@@ -61,9 +61,20 @@ void CheckRun(const RunRecord& run) {
                            std::to_string(s.criteria_best.size()) + " values for " +
                            std::to_string(s.criterion_names.size()) + " criteria");
   }
+  const std::size_t n_objectives = s.objective_names.size();
+  if (n_objectives == 1) {
+    throw std::logic_error(RunWhere(run) +
+                           "one objective name: a multi-objective run has two or "
+                           "more, a single-objective run none");
+  }
   for (const optimisers::HistoryRow& row : s.history.rows) {
     const std::string where = "history row " + std::to_string(&row - s.history.rows.data());
     CheckSize(run, where + " x", row.x.size(), n);
+    if (row.objectives.size() != n_objectives) {
+      throw std::logic_error(RunWhere(run) + where + " has " +
+                             std::to_string(row.objectives.size()) + " objective values for " +
+                             std::to_string(n_objectives) + " names");
+    }
     // A failed evaluation may have no criteria (written as NaN); any other row has them all.
     if (row.criteria.size() != s.criterion_names.size() && (row.ok || !row.criteria.empty())) {
       throw std::logic_error(RunWhere(run) + where + " has " + std::to_string(row.criteria.size()) +
@@ -126,12 +137,19 @@ void WriteHistory(hdf5::Group& g, const Summary& s) {
   const auto& rows = s.history.rows;
   const std::size_t m = rows.size();
   const std::size_t n_criteria = s.criterion_names.size();
-  std::vector<double> f(m), violation(m), time(m), x(m * n), criteria(m * n_criteria, kNaN);
+  // One column per objective in a multi-objective run (docs/interface.md §11), else one value.
+  const std::size_t n_f = std::max<std::size_t>(1, s.objective_names.size());
+  std::vector<double> f(m * n_f), violation(m), time(m), x(m * n), criteria(m * n_criteria, kNaN);
   std::vector<std::int64_t> iteration(m), ok(m);
   std::vector<std::string> kind(m), failure(m);
   for (std::size_t i = 0; i < m; ++i) {
     const optimisers::HistoryRow& r = rows[i];
-    f[i] = r.f;
+    if (s.objective_names.empty()) {
+      f[i] = r.f;
+    } else {
+      std::copy(r.objectives.begin(), r.objectives.end(),
+                f.begin() + static_cast<std::ptrdiff_t>(i * n_f));
+    }
     violation[i] = r.constraint_violation;
     time[i] = r.time_s;
     std::copy(r.x.begin(), r.x.end(), x.begin() + static_cast<std::ptrdiff_t>(i * n));
@@ -145,7 +163,11 @@ void WriteHistory(hdf5::Group& g, const Summary& s) {
     failure[i] = r.failure_reason;
   }
   hdf5::Group h = g.CreateGroup("history");
-  h.WriteDoubles("f", f);
+  if (s.objective_names.empty()) {
+    h.WriteDoubles("f", f);
+  } else {
+    h.WriteMatrix("f", m, n_f, f).SetStrings("names", s.objective_names);
+  }
   h.WriteMatrix("x", m, n, x);
   h.WriteInts("iteration", iteration);
   h.WriteStrings("kind", kind);
@@ -205,6 +227,19 @@ void CheckRows(const hdf5::Dataset& d, std::size_t rows) {
   }
 }
 
+// A multi-objective run's objective names: the `names` of its rows x objectives history/f.
+void ReadObjectiveNames(const hdf5::Group& g, Summary& s) {
+  if (!g.Has("history/f")) return;
+  const hdf5::Dataset f = g.OpenDataset("history/f");
+  if (f.shape().size() != 2) return;
+  s.objective_names = f.GetStrings("names");
+  if (s.objective_names.size() != f.shape()[1] || s.objective_names.size() < 2) {
+    throw hdf5::Error(g.file_name(), g.path() + "/history/f@names",
+                      std::to_string(s.objective_names.size()) + " names for " +
+                          std::to_string(f.shape()[1]) + " objective columns (two or more)");
+  }
+}
+
 void ReadHistory(const hdf5::Group& g, Summary& s) {
   const hdf5::Group h = g.OpenGroup("history");
   const std::size_t m = static_cast<std::size_t>(std::max<long>(s.n_evaluations, 0));
@@ -213,7 +248,14 @@ void ReadHistory(const hdf5::Group& g, Summary& s) {
                              "ok", "failure_reason", "time_s"}) {
     CheckRows(h.OpenDataset(column), m);
   }
+  // Multi-objective (ReadObjectiveNames): rows x objectives, HistoryRow::f the first.
+  const std::size_t n_f = std::max<std::size_t>(1, s.objective_names.size());
   const std::vector<double> f = h.ReadDoubles("f");
+  if (f.size() != m * n_f) {
+    throw hdf5::Error(g.file_name(), g.path() + "/history/f",
+                      std::to_string(f.size()) + " values for " + std::to_string(m) + " rows of " +
+                          std::to_string(n_f) + " objectives");
+  }
   const hdf5::Matrix x = h.ReadMatrix("x");
   const hdf5::Matrix criteria = h.ReadMatrix("criteria");
   if (x.cols != n) {
@@ -230,7 +272,11 @@ void ReadHistory(const hdf5::Group& g, Summary& s) {
   for (std::size_t i = 0; i < m; ++i) {
     optimisers::HistoryRow& r = s.history.rows[i];
     r.index = static_cast<long>(i);
-    r.f = f[i];
+    r.f = f[i * n_f];
+    if (!s.objective_names.empty()) {
+      r.objectives.assign(f.begin() + static_cast<std::ptrdiff_t>(i * n_f),
+                          f.begin() + static_cast<std::ptrdiff_t>((i + 1) * n_f));
+    }
     r.x.assign(x.data.begin() + static_cast<std::ptrdiff_t>(i * n),
                x.data.begin() + static_cast<std::ptrdiff_t>((i + 1) * n));
     r.criteria.assign(criteria.data.begin() + static_cast<std::ptrdiff_t>(i * criteria.cols),
@@ -297,6 +343,7 @@ RunRecord ReadRun(const hdf5::Group& runs, const std::string& id, bool with_hist
   for (const std::string& key : options.AttributeNames()) {
     s.options.emplace_back(key, options.GetString(key));
   }
+  ReadObjectiveNames(g, s);
   if (!with_history) return run;
   ReadHistory(g, s);
   ReadIterations(g, s);

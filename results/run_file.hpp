@@ -11,7 +11,8 @@
 //   best point)
 //   options/             one string attribute per option, key -> value as used
 //   history/             one row per counted evaluation, in order; n_evaluations == rows
-//     f, constraint_violation, time_s (float64), x (rows x variables), iteration (int64),
+//     f (float64; a multi-objective run's rows x objectives with attribute `names`, §11),
+//     constraint_violation, time_s (float64), x (rows x variables), iteration (int64),
 //     kind (strings: optimisers::ToString(EvaluationKind): value, gradient_probe, ...),
 //     ok (int64, 1 or 0), failure_reason (strings, "" when ok),
 //     criteria (rows x criteria, float64, NaN where a failed evaluation has none; its attribute

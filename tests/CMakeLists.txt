@@ -30,6 +30,8 @@ set(VSOPT_TABLE_ROWS ${CMAKE_CURRENT_BINARY_DIR}/problem_table_rows)
 vsopt_test_executable(optimisers vsopt_optimisers PROPERTIES
                       ENVIRONMENT "VSOPT_TABLE_ROWS=${VSOPT_TABLE_ROWS}"
                       FIXTURES_SETUP optimiser_table_rows)
+# pagmo2 directly: its zdt and hypervolume are the independent references of zdt_test.cpp.
+target_link_libraries(test_optimisers PRIVATE Pagmo::pagmo)
 vsopt_test_executable(results vsopt_results)
 vsopt_test_executable(studies vsopt_studies)
 vsopt_test_executable(cli vsopt_studies)

@@ -122,5 +122,10 @@ ProblemEntry WoodEntry(ProblemSpec spec);
 std::vector<ProblemEntry> ClassicProblems();
 // cec2006_g01 .. cec2006_g24 (pagmo2's implementation; no exact gradients).
 std::vector<ProblemEntry> Cec2006Problems();
+// zdt1, zdt2, zdt3 (30 variables, 2 objectives, known fronts; Zitzler, Deb and Thiele 2000).
+std::vector<ProblemEntry> ZdtProblems();
+// The hypervolume of ZDTk's front against its reference point by the midpoint rule on `pieces`
+// pieces (zdt3's known_front uses it; the tests check it on the closed forms of zdt1 and zdt2).
+double ZdtEnvelopeHypervolume(int k, long pieces);
 
 }  // namespace vsopt::optimisers::problems

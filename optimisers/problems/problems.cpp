@@ -40,6 +40,7 @@ const std::vector<ProblemEntry>& All() {
     std::vector<ProblemEntry> out = HockSchittkowskiProblems();
     for (ProblemEntry& e : ClassicProblems()) out.push_back(std::move(e));
     for (ProblemEntry& e : Cec2006Problems()) out.push_back(std::move(e));
+    for (ProblemEntry& e : ZdtProblems()) out.push_back(std::move(e));
     return out;
   }();
   return all;

@@ -2,7 +2,7 @@
 // The analytic test problems with known optima (docs/test_problems.md): Hock and Schittkowski
 // (1981) and the unconstrained classics, each an Objective with exact first derivatives, and the
 // CEC 2006 constrained set (pagmo2's implementation, no exact derivatives), run by every optimiser
-// (NLopt testfuncs, Drake optimization_examples).
+// (NLopt testfuncs, Drake optimization_examples), and the multi-objective ZDT1-3 with known fronts.
 #include <memory>
 #include <string>
 #include <string_view>

@@ -75,7 +75,10 @@ int ListProblems() {
     const auto problem = optimisers::problems::MakeProblem(info.name);
     const auto known = problem->known_optimum();
     table.Add({info.name, std::to_string(problem->dimension()),
-               std::to_string(problem->constraints().size()), known ? FormatNumber(known->f) : "-",
+               std::to_string(problem->constraints().size()),
+               known                    ? FormatNumber(known->f)
+               : problem->known_front() ? "front"  // zdt1-3: a known Pareto front
+                                        : "-",
                info.description});
   }
   table.Print(std::cout);

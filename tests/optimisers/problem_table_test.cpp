@@ -53,6 +53,7 @@ std::vector<TableCase> SnymanCases(const std::string& optimiser) {
     // The table of docs/test_problems.md (Hock-Schittkowski, classics); the CEC 2006 set has no
     // exact gradients and is not solved to these tolerances by local methods from its box centre.
     if (p.name.starts_with("cec2006_")) continue;
+    if (problems::MakeProblem(p.name)->multi_objective()) continue;  // zdt1-3: fronts, not optima
     for (const bool exact : {true, false}) {
       cases.push_back({.optimiser = optimiser,
                        .problem = p.name,

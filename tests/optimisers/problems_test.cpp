@@ -106,6 +106,7 @@ TEST(Problems, ListMatchesTheTableAndNamesAreUnique) {
   for (const Row& r : Table()) expected.insert(r.name);
   for (int k = 1; k <= 24; ++k)
     expected.insert(std::string(k < 10 ? "cec2006_g0" : "cec2006_g") + std::to_string(k));
+  for (const char* zdt : {"zdt1", "zdt2", "zdt3"}) expected.insert(zdt);
   EXPECT_EQ(names, expected);
 }
 

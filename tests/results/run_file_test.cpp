@@ -226,6 +226,50 @@ TEST(RunFileTest, RoundTripsEveryField) {
   EXPECT_EQ(brief[0].summary.n_evaluations, 7);
 }
 
+// docs/interface.md §11: a multi-objective run's history/f is rows x objectives with the
+// objectives' `names`; read back, each row has every objective and f the first.
+TEST(RunFileTest, MultiObjectiveHistoryHasOneColumnPerObjective) {
+  const auto dir = FreshDir();
+  const auto path = dir / "mo.h5";
+  RunRecord run = MakeRun("problem:zdt1", "pagmo:nsga2", 1, 7);
+  optimisers::Summary& s = run.summary;
+  s.objective_names = {"f1", "f2"};
+  for (HistoryRow& r : s.history.rows) r.objectives = {r.f, r.ok ? 3.0 - r.f : r.f};
+  WriteRuns(path, MakeMetadata(), std::vector<RunRecord>{run});
+
+  {  // closed before ReadRuns opens the file
+    RawFile raw(path);
+    const std::string h = "/runs/" + run.run_id + "/history/";
+    EXPECT_THAT(raw.Shape(h + "f"), ElementsAre(7, 2));
+    EXPECT_EQ(raw.AttributeClass(h + "f", "names"), H5T_STRING);
+    const std::vector<double> f = raw.Doubles(h + "f");
+    EXPECT_EQ(f[2 * 3], s.history.rows[3].f);
+    EXPECT_EQ(f[2 * 3 + 1], 3.0 - s.history.rows[3].f);
+  }
+  for (const bool with_history : {true, false}) {
+    const std::vector<RunRecord> back = ReadRuns(path, with_history);
+    ASSERT_EQ(back.size(), 1u);
+    EXPECT_EQ(back[0].summary.objective_names, s.objective_names);
+    if (!with_history) continue;
+    ASSERT_EQ(back[0].summary.history.rows.size(), 7u);
+    for (std::size_t i = 0; i < 7; ++i) {
+      EXPECT_EQ(back[0].summary.history.rows[i].objectives, s.history.rows[i].objectives) << i;
+      EXPECT_EQ(back[0].summary.history.rows[i].f, s.history.rows[i].objectives[0]) << i;
+    }
+  }
+  // A single-objective run has neither: history/f one value per row.
+  const auto one = dir / "so.h5";
+  WriteRuns(one, MakeMetadata(), std::vector<RunRecord>{MakeRun("a", "lfopc", 1, 3)});
+  { EXPECT_THAT(RawFile(one).Shape("/runs/a__dirt-40__lfopc__s1/history/f"), ElementsAre(3)); }
+  EXPECT_TRUE(ReadRuns(one)[0].summary.objective_names.empty());
+  EXPECT_TRUE(ReadRuns(one)[0].summary.history.rows[0].objectives.empty());
+
+  // Rows without every objective are refused before the file exists.
+  s.history.rows[4].objectives.pop_back();
+  EXPECT_THROW(WriteRuns(dir / "bad.h5", MakeMetadata(), std::vector<RunRecord>{run}),
+               std::logic_error);
+}
+
 TEST(RunFileTest, HistoryRowsMustEqualNEvaluations) {
   const auto dir = FreshDir();
   RunRecord run = MakeRun("s", "lfopc", 1, 5);
