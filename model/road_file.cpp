@@ -1,14 +1,17 @@
 #include "model/road_file.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
-#include <fstream>
+#include <initializer_list>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "model/format.hpp"
+#include "model/input_file.hpp"
 #include "model/road_generators.hpp"
 #include "model/toml_reader.hpp"
 
@@ -25,19 +28,18 @@
 namespace vsopt::model {
 namespace {
 
-// The path in quotes (built by appending: "'" + std::string trips GCC 12's -Wrestrict).
-std::string Quoted(const std::filesystem::path& path) {
-  std::string quoted(1, '\'');
-  quoted += path.string();
-  quoted += '\'';
-  return quoted;
-}
-
 // Reads `distance_m,height_m` rows; refusals name the road file, key "file", the CSV and the line.
+// The CSV is read whole as a regular file (model/input_file.hpp: a FIFO or a folder is refused,
+// a UTF-8 byte-order mark dropped); lines may end in CRLF.
 void ReadTable(const TableReader& keys, const std::filesystem::path& csv,
                std::vector<double>& distance, std::vector<double>& height) {
-  std::ifstream in(csv);
-  if (!in) keys.Fail("file", "cannot open " + Quoted(csv));
+  std::string text;
+  try {
+    text = ReadInputText(csv, "road table");
+  } catch (const InputError& e) {
+    keys.Fail("file", QuotedPath(csv) + ": " + e.reason());
+  }
+  std::istringstream in(text);
   auto trim = [](std::string s) {
     const auto first = s.find_first_not_of(" \t\r");
     const auto last = s.find_last_not_of(" \t\r");
@@ -45,7 +47,7 @@ void ReadTable(const TableReader& keys, const std::filesystem::path& csv,
   };
   std::string line;
   if (!std::getline(in, line) || trim(line) != "distance_m,height_m") {
-    keys.Fail("file", Quoted(csv) + " line 1: the header must be 'distance_m,height_m'");
+    keys.Fail("file", QuotedPath(csv) + " line 1: the header must be 'distance_m,height_m'");
   }
   auto parse = [](std::string field, double& out) {
     const auto first = field.find_first_not_of(" \t");
@@ -59,7 +61,7 @@ void ReadTable(const TableReader& keys, const std::filesystem::path& csv,
   for (int number = 2; std::getline(in, line); ++number) {
     line = trim(line);
     if (line.empty()) continue;
-    const std::string where = Quoted(csv) + " line " + std::to_string(number) + ": ";
+    const std::string where = QuotedPath(csv) + " line " + std::to_string(number) + ": ";
     const auto comma = line.find(',');
     double d = 0.0;
     double h = 0.0;
@@ -74,15 +76,38 @@ void ReadTable(const TableReader& keys, const std::filesystem::path& csv,
     distance.push_back(d);
     height.push_back(h);
   }
-  if (distance.size() < 2) keys.Fail("file", Quoted(csv) + " needs at least two points");
+  if (distance.size() < 2) keys.Fail("file", QuotedPath(csv) + " needs at least two points");
 }
 
-// Refuses a grid with too many samples before any memory is spent on it.
-void RequireSamples(const TableReader& keys, const std::string& key, double extent,
-                    double spacing) {
-  if (extent / spacing > kMaxRoadSamples) {
-    keys.Fail(key, "the road needs " + FormatShortest(extent / spacing) + " samples, more than " +
-                       FormatShortest(kMaxRoadSamples));
+// One part of a road's length on its sample grid: the key that sets it and its extent in m.
+struct Extent {
+  std::string_view key;
+  double m;
+};
+
+// Refuses a grid with too many samples before any memory is spent on it, naming every part and the
+// key to change: `spacing` when it was given finer than the type's default (`default_spacing`),
+// else the longest part (a lead_in of 1e9 m names lead_in, not length).
+void RequireSamples(const TableReader& keys, std::initializer_list<Extent> parts, double spacing,
+                    double default_spacing) {
+  double total = 0.0;
+  const Extent* longest = parts.begin();
+  std::string sum;
+  for (const Extent& part : parts) {
+    total += part.m;
+    if (part.m > longest->m) longest = &part;
+    if (!sum.empty()) sum += " + ";
+    sum.append(part.key);
+    sum += ' ';
+    sum += FormatShortest(part.m);
+    sum += " m";
+  }
+  if (total / spacing > kMaxRoadSamples) {
+    const bool finer = keys.Has("spacing") && spacing < default_spacing;
+    keys.Fail(finer ? std::string_view("spacing") : longest->key,
+              "the road needs " + FormatShortest(std::ceil(total / spacing)) + " samples (" + sum +
+                  " at a spacing of " + FormatShortest(spacing) + " m), more than " +
+                  FormatShortest(kMaxRoadSamples));
   }
 }
 
@@ -129,7 +154,8 @@ RoadProfile ReadIso8608(TableReader& keys, const ReadContext& context) {
   if (spec.spacing_m > 0.0 && !(2.0 * spec.n_max * spec.spacing_m < 1.0)) {
     keys.Fail("spacing", "must be below 1 / (2 n_max) (aliasing)");
   }
-  RequireSamples(keys, "length", spec.length_m, spacing);
+  RequireSamples(keys, {{"lead_in", spec.lead_in_m}, {"length", spec.length_m}}, spacing,
+                 std::min(0.01, 1.0 / (10.0 * spec.n_max)));
   if (spec.n_max * spec.length_m < 1.0) keys.Fail("length", "too short for n_max: no component");
   return MakeIso8608(spec);
 }
@@ -144,7 +170,8 @@ RoadProfile ReadDirtRoad(TableReader& keys, const ReadContext& context) {
   if (spec.spacing_m > 0.0 && !(2.0 * 10.0 * spec.spacing_m < 1.0)) {
     keys.Fail("spacing", "must be below 1 / (2 n_max) = 0.05 m (aliasing)");
   }
-  RequireSamples(keys, "length", spec.length_m, spec.spacing_m > 0.0 ? spec.spacing_m : 0.01);
+  RequireSamples(keys, {{"lead_in", spec.lead_in_m}, {"length", spec.length_m}},
+                 spec.spacing_m > 0.0 ? spec.spacing_m : 0.01, 0.01);
   return MakeDirtRoad(spec);
 }
 
@@ -167,7 +194,8 @@ RoadProfile ReadBelgianPaving(TableReader& keys, const ReadContext& context) {
   if (!(2.0 * spec.undulation_n_max * spec.spacing_m < 1.0)) {
     keys.Fail("spacing", "must be below 0.5 m (the undulation's Nyquist limit)");
   }
-  RequireSamples(keys, "length", spec.lead_in_m + spec.length_m, spec.spacing_m);
+  RequireSamples(keys, {{"lead_in", spec.lead_in_m}, {"length", spec.length_m}}, spec.spacing_m,
+                 BelgianPavingSpec{}.spacing_m);
   return MakeBelgianPaving(spec);
 }
 
@@ -179,7 +207,9 @@ RoadProfile ReadDitch(TableReader& keys, const ReadContext&) {
   spec.lead_in_m = keys.Number("lead_in", spec.lead_in_m, kNonNegative);
   spec.run_out_m = keys.Number("run_out", spec.run_out_m, kNonNegative);
   spec.spacing_m = keys.Number("spacing", spec.spacing_m, kPositive);
-  RequireSamples(keys, "length", spec.lead_in_m + spec.length_m + spec.run_out_m, spec.spacing_m);
+  RequireSamples(
+      keys, {{"lead_in", spec.lead_in_m}, {"length", spec.length_m}, {"run_out", spec.run_out_m}},
+      spec.spacing_m, DitchSpec{}.spacing_m);
   return MakeDitch(spec);
 }
 
@@ -190,8 +220,10 @@ RoadProfile ReadHalfRound(TableReader& keys, const ReadContext&) {
   spec.lead_in_m = keys.Number("lead_in", spec.lead_in_m, kNonNegative);
   spec.run_out_m = keys.Number("run_out", spec.run_out_m, kNonNegative);
   spec.spacing_m = keys.Number("spacing", spec.spacing_m, kPositive);
-  RequireSamples(keys, "height", spec.lead_in_m + 2.0 * spec.height_m + spec.run_out_m,
-                 spec.spacing_m);
+  RequireSamples(
+      keys,
+      {{"lead_in", spec.lead_in_m}, {"height", 2.0 * spec.height_m}, {"run_out", spec.run_out_m}},
+      spec.spacing_m, HalfRoundSpec{}.spacing_m);
   return MakeHalfRound(spec);
 }
 
@@ -206,7 +238,15 @@ RoadProfile ReadTableRoad(TableReader& keys, const ReadContext& context) {
   std::vector<double> height;
   ReadTable(keys, csv, distance, height);
   const double span = distance.back() - distance.front();
-  if (spacing > 0.0) RequireSamples(keys, "spacing", lead_in + span + run_out, spacing);
+  // The grid MakeTable uses: the given spacing, else the table's smallest point spacing (no
+  // finer than span / kMaxTableSamples).
+  double automatic = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 1; i < distance.size(); ++i) {
+    automatic = std::min(automatic, distance[i] - distance[i - 1]);
+  }
+  automatic = std::max(automatic, span / kMaxTableSamples);
+  RequireSamples(keys, {{"lead_in", lead_in}, {"file", span}, {"run_out", run_out}},
+                 spacing > 0.0 ? spacing : automatic, automatic);
   std::ostringstream description;
   description << "table " << name << ": " << distance.size() << " points over " << span
               << " m, after " << lead_in << " m level";

@@ -2,11 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 
 #include "model/format.hpp"
+#include "model/input_file.hpp"
 
 namespace vsopt::model {
 namespace {
@@ -57,15 +56,14 @@ std::string IndexedKey(std::string_view key, std::size_t index) {
 }
 
 std::string ReadInputFile(const std::filesystem::path& file, std::string_view kind) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in)
-    throw InputError(file.string(), "(file)", "cannot open the " + std::string(kind) + " file");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  return ReadInputText(file, kind);
 }
 
 toml::table ParseToml(std::string_view text, const std::string& file) {
+  // Editors' "Unicode" is UTF-16; say so rather than report an invalid UTF-8 sequence.
+  if (text.starts_with("\xFF\xFE") || text.starts_with("\xFE\xFF")) {
+    throw InputError(file, "(file)", "the file is UTF-16 text: save it as UTF-8");
+  }
   try {
     return toml::parse(text, file);
   } catch (const toml::parse_error& e) {
@@ -184,6 +182,9 @@ std::string StringOf(const TableReader& r, const toml::node& node, std::string_v
   const auto* s = node.as_string();
   if (s == nullptr) r.Fail(where, Got("a string", node));
   if (s->get().empty()) r.Fail(where, "must not be empty");
+  if (s->get().find_first_not_of(" \t\r\n") == std::string::npos) {
+    r.Fail(where, "must not be blank (only white space)");
+  }
   return s->get();
 }
 

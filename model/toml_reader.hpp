@@ -12,7 +12,9 @@
 //              (0.2), got 0.2", "\"lfopc\" is listed twice (first at optimisers[1])"
 //   unknown    "unknown key (known: mass, pitch_inertia)"
 //   syntax     key "line L, column C", reason "TOML syntax error: <what toml++ says>"
-//   no file    key "(file)", reason "cannot open the <kind> file"
+//   no file    key "(file)", reason "the <kind> file does not exist", "... is a directory, not a
+//              file", "... is a FIFO (named pipe), not a file: ...", "... cannot be opened:
+//              Permission denied" (model/input_file.hpp: never blocks, never reads a non-file)
 //
 // Each table declares its keys when it is opened, so a misspelt key is refused as itself (not
 // reported as the key it was meant to be, missing) before anything is read.
@@ -33,7 +35,8 @@
 
 namespace vsopt::model {
 
-// The text of an input file; `kind` names it in the message ("vehicle", "road", "study", "suite").
+// The text of an input file (model::ReadInputText: a regular file, a UTF-8 byte-order mark
+// dropped); `kind` names it in the message ("vehicle", "road", "study", "suite").
 std::string ReadInputFile(const std::filesystem::path& file, std::string_view kind);
 // The TOML table of the text; `file` is used in messages only.
 toml::table ParseToml(std::string_view text, const std::string& file);

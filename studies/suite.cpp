@@ -8,6 +8,7 @@
 #include <set>
 #include <stdexcept>
 
+#include "model/input_file.hpp"
 #include "model/toml_reader.hpp"
 #include "optimisers/problems/problems.hpp"
 #include "optimisers/registry.hpp"
@@ -137,8 +138,8 @@ std::vector<Source> ReadSources(const TableReader& top, const Suite& suite,
       sources.push_back({entry, {}, problem});
     } else {
       const std::filesystem::path path = std::filesystem::absolute(base_dir / entry);
-      if (!std::filesystem::is_regular_file(path)) {
-        top.Fail(model::IndexedKey("studies", i), "no study file '" + path.string() + "'");
+      if (auto why = model::InputFileProblem(path)) {
+        top.Fail(model::IndexedKey("studies", i), "the study file '" + path.string() + "' " + *why);
       }
       // Every instance: each re-seeds the roads, and its roads are read (and checked) now.
       std::string name;

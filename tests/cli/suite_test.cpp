@@ -331,7 +331,7 @@ TEST(Suite, BadSuiteFilesAreRefusedBeforeAnyTaskNamingFileAndKey) {
       {good_head + "studies = [\"problem:hs035\"]\noptimisers = [\"lfopc\", \"no_such\"]\n",
        "optimisers[2]", "unknown optimiser 'no_such'"},
       {good_head + "studies = [\"missing.toml\"]\noptimisers = [\"lfopc\"]\n", "studies[1]",
-       "no study file '"},
+       "the study file '"},
       {good_head + "studies = [\"problem:hs035\", \"problem:nope\"]\noptimisers = [\"lfopc\"]\n",
        "studies[2]", "unknown problem 'nope'"},
       {"name = \"bad\"\nbudget = 0\nstudies = [\"problem:hs035\"]\noptimisers = [\"lfopc\"]\n",
@@ -481,7 +481,7 @@ TEST(Suite, EveryKindOfRefusalNamesTheKeyPath) {
   } catch (const vsopt::InputError& e) {
     EXPECT_EQ(e.file(), "/nonexistent/suite.toml");
     EXPECT_EQ(e.key(), "(file)");
-    EXPECT_EQ(e.reason(), "cannot open the suite file");
+    EXPECT_EQ(e.reason(), "the suite file does not exist");
   }
 }
 

@@ -294,6 +294,42 @@ TEST_F(RoadFileRefusalTest, CsvGoodTableIsAccepted) {
   EXPECT_NEAR(road.Height(1.0), 0.0, 1e-12);
 }
 
+// A CSV saved by an editor that writes a UTF-8 byte-order mark reads as the same table.
+TEST_F(RoadFileRefusalTest, CsvWithAByteOrderMarkIsTheSameTable) {
+  const std::string rows = "distance_m,height_m\n0,0.5\n0.5,0.6\n1.0,0.5\n";
+  WriteCsv("plain.csv", rows);
+  WriteCsv("bom.csv", "\xEF\xBB\xBF" + rows);
+  const RoadProfile plain = ParseRoad("type = \"table\"\nfile = \"plain.csv\"\n", "r.toml", dir_);
+  const RoadProfile bom = ParseRoad("type = \"table\"\nfile = \"bom.csv\"\n", "r.toml", dir_);
+  EXPECT_EQ(plain.heights_m(), bom.heights_m());
+  EXPECT_EQ(plain.spacing_m(), bom.spacing_m());
+}
+
+// Too many samples name the key to change: the longest part, or the spacing given finer than the
+// type's default; a road of the same length at the default spacing is accepted.
+TEST_F(RoadFileRefusalTest, TooManySamplesNameTheKeyToChange) {
+  ExpectRefused("type = \"half_round\"\nheight = 0.2\nlead_in = 1e9\n", "lead_in", "samples");
+  ExpectRefused("type = \"ditch\"\ndepth = 0.2\nlength = 1.5\nrun_out = 1e9\n", "run_out",
+                "samples");
+  ExpectRefused("type = \"iso8608\"\nclass = \"C\"\nlead_in = 1e9\n", "lead_in", "samples");
+  ExpectRefused("type = \"ditch\"\ndepth = 0.2\nlength = 1.5\nspacing = 1e-9\n", "spacing",
+                "samples");
+  WriteCsv("t.csv", "distance_m,height_m\n0,0\n1,0.1\n");
+  ExpectRefused("type = \"table\"\nfile = \"t.csv\"\nlead_in = 1e9\n", "lead_in", "samples");
+  // 10^7 samples exactly at the default 2 mm: 20 km in all.
+  EXPECT_NO_THROW(
+      ParseRoad("type = \"ditch\"\ndepth = 0.2\nlength = 1.5\nlead_in = 9998.5\n"
+                "run_out = 10000.0\n",
+                "road.toml", dir_));
+}
+
+TEST_F(RoadFileRefusalTest, CsvThatIsNotARegularFileIsRefusedAsSuch) {
+  std::filesystem::create_directories(dir_ / "folder.csv");
+  ExpectRefused("type = \"table\"\nfile = \"folder.csv\"\n", "file", "is a directory");
+  WriteCsv("utf16.csv", std::string("\xFF\xFE", 2) + "d\0");
+  ExpectRefused("type = \"table\"\nfile = \"utf16.csv\"\n", "file", "UTF-16");
+}
+
 TEST(RoadFileTest, LoadRoadNamesAMissingFile) {
   try {
     LoadRoad("/nonexistent/road.toml");
@@ -301,7 +337,7 @@ TEST(RoadFileTest, LoadRoadNamesAMissingFile) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), "/nonexistent/road.toml");
     EXPECT_EQ(e.key(), "(file)");
-    EXPECT_EQ(e.reason(), "cannot open the road file");
+    EXPECT_EQ(e.reason(), "the road file does not exist");
   }
 }
 

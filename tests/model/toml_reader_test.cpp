@@ -225,7 +225,7 @@ TEST(TomlReader, SyntaxErrorsAndMissingFiles) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), "/nonexistent/input.toml");
     EXPECT_EQ(e.key(), "(file)");
-    EXPECT_EQ(e.reason(), "cannot open the suite file");
+    EXPECT_EQ(e.reason(), "the suite file does not exist");
   }
 }
 

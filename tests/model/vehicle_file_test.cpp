@@ -277,7 +277,7 @@ TEST(VehicleFile, UnreadableFile) {
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), "/nonexistent/vehicle.toml");
     EXPECT_EQ(e.key(), "(file)");
-    EXPECT_EQ(e.reason(), "cannot open the vehicle file");
+    EXPECT_EQ(e.reason(), "the vehicle file does not exist");
   }
 }
 
