@@ -49,9 +49,9 @@ AxleSolution SolveAxle(const Axle& axle, double total_m, double g, int index) {
     f_lo = f(lo);
   }
   if (!(f_hi < 0.0 && f_lo > 0.0)) {
-    throw std::invalid_argument("static equilibrium: no balance of axle " +
-                                std::to_string(index + 1) +
-                                " (do its spring and tyre curves rise?)");
+    throw StaticEquilibriumError(index, "static equilibrium: no balance of axle " +
+                                            std::to_string(index + 1) +
+                                            " (do its spring and tyre curves rise?)");
   }
   double s = 0.5 * (lo + hi);
   for (int iteration = 0; iteration < 200; ++iteration) {
@@ -120,7 +120,7 @@ StaticEquilibrium SolveStaticEquilibrium(const Vehicle& vehicle) {
     }
     double da = 0.0, db = 0.0;
     if (n == 1) {
-      if (!(j11 > 0.0)) throw std::invalid_argument("static equilibrium: zero stiffness");
+      if (!(j11 > 0.0)) throw StaticEquilibriumError(-1, "static equilibrium: zero stiffness");
       da = -r1 / j11;
     } else {
       const double det = j11 * j22 - j12 * j12;
@@ -148,8 +148,8 @@ StaticEquilibrium SolveStaticEquilibrium(const Vehicle& vehicle) {
     r2 = n2;
   }
   if (!(norm(r1, r2) <= tolerance * 10.0)) {
-    throw std::invalid_argument("static equilibrium not found (residual " +
-                                std::to_string(norm(r1, r2)) + " N)");
+    throw StaticEquilibriumError(
+        -1, "static equilibrium not found (residual " + std::to_string(norm(r1, r2)) + " N)");
   }
   evaluate(a, b, r1, r2);
   StaticEquilibrium eq;

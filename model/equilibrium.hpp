@@ -8,6 +8,8 @@
 // deflection) for one common bounce z0 (m, up) and pitch theta0 (rad, nose up). Per axle the
 // wheel balance spring(s_k) + m_u g = tyre(D_k - s_k) fixes s_k (a monotone 1-D solve); the body
 // balance sum F_k = M g, sum x_k F_k = 0 fixes (z0, theta0) (safeguarded Newton).
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "model/vehicle.hpp"
@@ -27,8 +29,20 @@ struct StaticEquilibrium {
 // pass through zero acts as a preload), N at compression s in m.
 double StaticSuspensionForce(const Axle& axle, double compression_m);
 
-// Throws std::invalid_argument when the vehicle is invalid (Problem) or no equilibrium is found
-// (for example a spring or tyre curve that does not rise).
+// No static equilibrium: axle() is the 0-based axle whose wheel cannot balance, or -1 when the
+// body as a whole does not.
+class StaticEquilibriumError : public std::invalid_argument {
+ public:
+  StaticEquilibriumError(int axle, const std::string& what)
+      : std::invalid_argument(what), axle_(axle) {}
+  int axle() const { return axle_; }
+
+ private:
+  int axle_;
+};
+
+// Throws std::invalid_argument when the vehicle is invalid (Problem), StaticEquilibriumError when
+// no equilibrium is found (for example a spring or tyre curve that does not rise).
 StaticEquilibrium SolveStaticEquilibrium(const Vehicle& vehicle);
 
 }  // namespace vsopt::model

@@ -6,5 +6,7 @@
 namespace vsopt::model {
 
 std::string FormatShortest(double value);
+// A derived number for a message, to 4 significant digits ("816.5", "2.006e+05").
+std::string FormatRounded(double value);
 
 }  // namespace vsopt::model

@@ -2,13 +2,16 @@
 
 #include <toml++/toml.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
 
+#include "model/equilibrium.hpp"
 #include "model/format.hpp"
 #include "model/toml_reader.hpp"
+#include "model/vehicle_rules.hpp"
 
 namespace vsopt::model {
 namespace {
@@ -65,11 +68,34 @@ Vehicle ParseVehicle(std::string_view toml_text, const std::string& file) {
       top.Tables("axles", {"x", "unsprung_mass", "spring", "damper", "tyre", "bump_stop", "arm"}, 1,
                  static_cast<std::size_t>(kMaxAxles));
   for (const TableReader& axle : axles) v.axles.push_back(ReadAxle(axle));
-  // Whatever the per-key checks cannot see (axle order, arm geometry, ...).
-  if (auto problem = Problem(v)) {
-    const auto colon = problem->find(": ");
-    top.Fail(problem->substr(0, colon),
-             colon == std::string::npos ? "invalid" : problem->substr(colon + 2));
+  // Whatever the per-key checks cannot see (axle order, arm geometry, ...), then what makes it a
+  // passive suspension on a plausible road vehicle (model/vehicle_rules.hpp).
+  for (auto rule : {Problem, PlausibilityProblem, PassiveProblem}) {
+    if (auto problem = rule(v)) {
+      const auto colon = problem->find(": ");
+      top.Fail(problem->substr(0, colon),
+               colon == std::string::npos ? "invalid" : problem->substr(colon + 2));
+    }
+  }
+  // It must stand at rest, not far down on its springs or tyres: every simulation starts from
+  // its static equilibrium.
+  StaticEquilibrium rest;
+  try {
+    rest = SolveStaticEquilibrium(v);
+  } catch (const StaticEquilibriumError& e) {
+    top.Fail(e.axle() < 0 ? "axles" : IndexedKey("axles", static_cast<std::size_t>(e.axle())),
+             e.what());
+  }
+  for (std::size_t k = 0; k < v.axles.size(); ++k) {
+    const auto sits = [&](const char* part, const char* what, double travel) {
+      if (std::abs(travel) <= kMaxStaticTravelM) return;
+      top.Fail(IndexedKey("axles", k) + "." + part + ".force",
+               "at rest the " + std::string(what) + " is " + FormatRounded(travel) +
+                   " m, more than " + FormatShortest(kMaxStaticTravelM) +
+                   " m: too soft for the load (forces in kN where N was meant?)");
+    };
+    sits("spring", "static suspension compression", rest.suspension_compression[k]);
+    sits("tyre", "static tyre deflection", rest.tyre_deflection[k]);
   }
   return v;
 }

@@ -2,7 +2,8 @@
 // Reads a vehicle TOML file (docs/interface.md §2) with model/toml_reader.hpp. Refuses bad input
 // before any work with an InputError naming the file, the key path and the reason: a missing key,
 // a wrong type, non-increasing breakpoints, a negative mass, a NaN, more than four axles, an
-// unknown tyre model.
+// unknown tyre model, a vehicle that is not a passive suspension or not of a plausible size
+// (model/vehicle_rules.hpp), and one without a static equilibrium.
 #include <filesystem>
 #include <string_view>
 
