@@ -2,12 +2,14 @@
 
 #include <toml++/toml.h>
 
+#include <cmath>
 #include <limits>
 #include <set>
 
 #include "model/format.hpp"
 #include "model/random.hpp"
 #include "model/road_file.hpp"
+#include "model/run_limits.hpp"
 #include "model/toml_reader.hpp"
 #include "model/vehicle_file.hpp"
 #include "studies/design_rules.hpp"
@@ -81,20 +83,25 @@ void ReadSeeds(const TableReader& r, StudyCase& c) {
   }
 }
 
-std::vector<StudyCase> ReadCases(const TableReader& top, const std::filesystem::path& base_dir,
+std::vector<TableReader> CaseTables(const TableReader& top) {
+  return top.Tables("cases",
+                    {"name", "road", "speed_kmh", "weight", "window_start_s", "window_end_s",
+                     "duration_s", "seeds", "statistic", "k"},
+                    1);
+}
+
+std::vector<StudyCase> ReadCases(const TableReader& top, const std::vector<TableReader>& tables,
+                                 const std::filesystem::path& base_dir,
                                  const model::CriteriaWindow& window) {
   std::vector<StudyCase> cases;
   std::set<std::string> names;
-  for (const TableReader& r : top.Tables("cases",
-                                         {"name", "road", "speed_kmh", "weight", "window_start_s",
-                                          "window_end_s", "duration_s", "seeds", "statistic", "k"},
-                                         1)) {
+  for (const TableReader& r : tables) {
     StudyCase c;
     c.name = r.String("name");
     if (c.name.find('/') != std::string::npos) r.Fail("name", "must not contain '/'");
     if (!names.insert(c.name).second) r.Fail("name", "duplicate case name \"" + c.name + "\"");
     c.road_file = base_dir / r.String("road");
-    c.speed_kmh = r.Number("speed_kmh", NumberRange::Positive());
+    c.speed_kmh = r.Number("speed_kmh", NumberRange::Positive().AtMost(model::kMaxSpeedKmh));
     c.weight = r.Number("weight", c.weight, NumberRange::NonNegative());
     c.window = ReadWindow(r, window);
     c.duration_s = r.OptionalNumber("duration_s", NumberRange::Positive());
@@ -216,11 +223,15 @@ std::vector<ObjectiveTerm> ReadObjective(const TableReader& top, const Names& na
        top.Tables("objective", {"criterion", "weight", "case", "normalise"}, 1)) {
     ObjectiveTerm t;
     t.criterion = names.Criterion(r);
-    t.weight = r.Number("weight", t.weight, NumberRange::Finite());
+    // As case weights: a negative weight would reward what the term measures.
+    t.weight = r.Number("weight", t.weight, NumberRange::NonNegative());
     t.case_name = names.Case(r);
     t.normalise = r.Bool("normalise", t.normalise);
     terms.push_back(std::move(t));
   }
+  double weight_sum = 0.0;
+  for (const auto& t : terms) weight_sum += t.weight;
+  if (!(weight_sum > 0.0)) top.Fail("objective", "the objective weights sum to zero");
   return terms;
 }
 
@@ -301,6 +312,52 @@ void ReadRoads(const TableReader& top, Study& study) {
   }
 }
 
+// Every case's run, now that its road is known: a speed and a length the model represents, and a
+// criteria window inside the run (docs/file_formats.md, "What a run must be").
+void CheckRuns(const TableReader& top, const std::vector<TableReader>& case_tables,
+               const Study& study) {
+  const auto criteria = top.OptionalTable("criteria", {"window_start_s", "window_end_s"});
+  const int n_axles = static_cast<int>(study.vehicle.axles.size());
+  for (std::size_t i = 0; i < study.cases.size(); ++i) {
+    const StudyCase& c = study.cases[i];
+    const TableReader& r = case_tables[i];
+    model::SimulationOptions options;
+    options.dt_s = study.dt_s;
+    options.output_every = study.output_every;
+    options.duration_s = c.duration_s;
+    // Each realisation of the case's road (its seeds) is a run of its own; the shortest decides.
+    model::RunPlan plan;
+    bool first = true;
+    for (const std::size_t k : c.road_indices) {
+      const model::RunPlan each =
+          model::PlanRun(study.roads[k], n_axles, model::KmhToMps(c.speed_kmh), options);
+      if (auto why = model::RunProblem(each, c.speed_kmh)) {
+        r.Fail(c.duration_s ? "duration_s" : "speed_kmh", *why);
+      }
+      if (first || each.duration_s < plan.duration_s) plan = each;
+      first = false;
+    }
+    // The key that set each end of the window: the case's own, else [criteria]'s.
+    auto fail_window = [&](std::string_view key, const std::string& reason) {
+      if (r.Has(key) || !criteria || !criteria->Has(key)) r.Fail(key, reason);
+      criteria->Fail(key, reason);
+    };
+    const std::string run =
+        "the run of case \"" + c.name + "\" lasts " + model::FormatRounded(plan.duration_s) + " s" +
+        (c.duration_s ? "" : " (its road at " + FormatShortest(c.speed_kmh) + " km/h)");
+    const double slack = 0.5 * study.dt_s * study.output_every;
+    if (!(c.window.start_s < plan.duration_s)) {
+      fail_window("window_start_s", "the criteria window starts at " +
+                                        FormatShortest(c.window.start_s) +
+                                        " s, after the end: " + run);
+    }
+    if (std::isfinite(c.window.end_s) && c.window.end_s > plan.duration_s + slack) {
+      fail_window("window_end_s", "the criteria window ends at " + FormatShortest(c.window.end_s) +
+                                      " s, after the end: " + run);
+    }
+  }
+}
+
 }  // namespace
 
 std::vector<double> Study::initial() const {
@@ -336,7 +393,8 @@ Study ParseStudy(std::string_view toml_text, const std::filesystem::path& file,
   // The vehicle first: targets and criteria depend on its axles.
   study.vehicle_file = base_dir / top.String("vehicle");
   study.vehicle = model::LoadVehicle(study.vehicle_file);
-  study.cases = ReadCases(top, base_dir, ReadCriteria(top));
+  const std::vector<TableReader> case_tables = CaseTables(top);
+  study.cases = ReadCases(top, case_tables, base_dir, ReadCriteria(top));
   study.gradient = ReadGradient(top);
   study.stop = ReadStop(top);
   study.variables = ReadVariables(top, study.vehicle, study.gradient.step);
@@ -349,6 +407,7 @@ Study ParseStudy(std::string_view toml_text, const std::filesystem::path& file,
   study.constraints = ReadConstraints(top, names);
   CheckDesigns(study);
   ReadRoads(top, study);
+  CheckRuns(top, case_tables, study);
   return study;
 }
 

@@ -177,11 +177,17 @@ case = "ditch-15"
 }
 
 TEST(StudyObjective, NegativeWeightsHaveNoResiduals) {
-  const StudyObjective objective(Parse(StudyText(kWk + R"(
-[[objective]]
-criterion = "max_tyre_force"
-weight = -1e-6
-)")));
+  // A study file cannot give one (the reader refuses weights < 0, as it refuses case weights
+  // < 0); a Study built in code still gets no residual form, whose squares would lose the sign.
+  try {
+    Parse(StudyText(kWk + "[[objective]]\ncriterion = \"max_tyre_force\"\nweight = -1e-6\n"));
+    ADD_FAILURE() << "a negative objective weight was accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.key(), "objective[2].weight");
+  }
+  Study study = Parse(StudyText(kWk + "[[objective]]\ncriterion = \"max_tyre_force\"\n"));
+  study.objective[1].weight = -1e-6;
+  const StudyObjective objective(std::move(study));
   EXPECT_EQ(objective.n_residuals(), 0u);
   EXPECT_TRUE(objective.Evaluate(objective.initial()).residuals.empty());
 }

@@ -295,11 +295,11 @@ TEST(StudyFileError, NonPositiveNumbers) {
   std::string c = kCase;
   c.replace(c.find("20.0"), 4, "0.0");
   EXPECT_EQ(ErrorOf(kHeader + c + kVariable + kObjective, "cases[1].speed_kmh"),
-            "must be > 0, got 0");
+            "must be in (0, 500], got 0");
   c = kCase;
   c.replace(c.find("20.0"), 4, "-20");
   EXPECT_EQ(ErrorOf(kHeader + c + kVariable + kObjective, "cases[1].speed_kmh"),
-            "must be > 0, got -20");
+            "must be in (0, 500], got -20");
   std::string h = kHeader;
   h.replace(h.find("0.001"), 5, "0");
   EXPECT_EQ(ErrorOf(h + kCase + kVariable + kObjective, "dt"), "must be in (0, 0.1], got 0");
