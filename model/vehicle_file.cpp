@@ -4,12 +4,12 @@
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <string>
 
 #include "model/equilibrium.hpp"
 #include "model/format.hpp"
+#include "model/output_file.hpp"
 #include "model/toml_reader.hpp"
 #include "model/vehicle_rules.hpp"
 
@@ -168,21 +168,7 @@ std::string FormatVehicle(const Vehicle& vehicle, std::string_view header) {
 
 void WriteVehicle(const std::filesystem::path& file, const Vehicle& vehicle,
                   std::string_view header) {
-  const std::string text = FormatVehicle(vehicle, header);
-  std::filesystem::path temporary = file;
-  temporary += ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out) throw std::runtime_error("cannot write the vehicle file '" + file.string() + "'");
-  }
-  std::error_code error;
-  std::filesystem::rename(temporary, file, error);
-  if (error) {
-    std::filesystem::remove(temporary, error);
-    throw std::runtime_error("cannot write the vehicle file '" + file.string() + "'");
-  }
+  WriteFileAtomically(file, FormatVehicle(vehicle, header), "vehicle file");
 }
 
 }  // namespace vsopt::model

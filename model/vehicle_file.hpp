@@ -20,8 +20,8 @@ Vehicle ParseVehicle(std::string_view toml_text, const std::string& file);
 // the same vehicle bit for bit (numbers are written in their shortest round-trip form). `header`
 // becomes comment lines at the top (where the design came from). Gravity is not part of the file.
 std::string FormatVehicle(const Vehicle& vehicle, std::string_view header = {});
-// Writes FormatVehicle atomically (a temporary file renamed into place); throws
-// std::runtime_error naming the file when it cannot be written.
+// Writes FormatVehicle atomically (model/output_file.hpp); throws OutputError naming the file and
+// the OS reason when it cannot be written.
 void WriteVehicle(const std::filesystem::path& file, const Vehicle& vehicle,
                   std::string_view header = {});
 
