@@ -58,10 +58,17 @@ int ListCriteria() {
   // Per-axle criteria are listed once, with <k> for the 1-based axle index.
   Table table({"criterion", "unit", "standard", "description"}, 4);
   for (auto info : model::CriteriaCatalogue(1)) {
+    bool per_axle = false;
     for (const std::string axle : {"_axle_1", "axle_1_"}) {
       if (const auto at = info.name.find(axle); at != std::string::npos) {
         info.name.replace(at, axle.size(), axle == "_axle_1" ? "_axle_<k>" : "axle_<k>_");
+        per_axle = true;
       }
+    }
+    // ... and so is its description ("of axle 1" would describe axle 1 only).
+    const std::string of_axle = "of axle 1";
+    if (const auto at = info.description.find(of_axle); per_axle && at != std::string::npos) {
+      info.description.replace(at, of_axle.size(), "of axle <k>");
     }
     table.Add({info.name, info.unit, info.standard, info.description});
   }
