@@ -16,8 +16,8 @@
 //   [[objective]] case (a case name; default every case, summed by case weight),
 //               normalise (bool, default false: divide by the value at the initial design),
 //               weight (default 1)
-//   [[constraints]] case (default: one constraint per case), name (default below), and at least
-//               one of upper, lower
+//   [[constraints]] case (default: one constraint per case), and at least one of upper, lower;
+//               named "<case>/<criterion><=<upper>" and ">=<lower>" (there is no name key)
 //   [gradient]  scheme = "forward" | "central" (default forward), step (absolute step for the
 //               variables without fd_step; default: the harness's sqrt(eps) rule)
 //   [stop]      the shared stopping criteria of the study's runs, every key of
