@@ -134,6 +134,20 @@ add_test(NAME docs.optimiser_tables
                  --check ${PROJECT_SOURCE_DIR}/optimisers/README.md)
 set_tests_properties(docs.optimiser_tables PROPERTIES FIXTURES_REQUIRED optimiser_table_rows)
 
+# The corpus of hostile inputs (tests/hostile/<class>/<case>/, tests/hostile/README.md): each case
+# is run through the built vsopt and must be refused with its exit status and one line on stderr
+# naming its file and key. One CTest entry per class.
+file(GLOB hostile_classes LIST_DIRECTORIES true CONFIGURE_DEPENDS
+     "${CMAKE_CURRENT_SOURCE_DIR}/hostile/*")
+foreach(dir ${hostile_classes})
+  if(IS_DIRECTORY ${dir})
+    get_filename_component(class ${dir} NAME)
+    add_test(NAME hostile.${class}
+             COMMAND ${VSOPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hostile/run_corpus.py
+                     $<TARGET_FILE:vsopt> ${PROJECT_SOURCE_DIR} --class ${class})
+  endif()
+endforeach()
+
 file(GLOB notebooks CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/notebooks/*.ipynb")
 foreach(notebook ${notebooks})
   get_filename_component(name ${notebook} NAME_WE)
