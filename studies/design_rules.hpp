@@ -9,12 +9,10 @@
 namespace vsopt::studies {
 
 // The first reason the vehicle is not a valid design, as "key: reason": model::Problem, then the
-// rules a passive suspension obeys, which a design can break even when the vehicle file could not:
-//  - spring, tyre and bump-stop forces never decrease with compression/deflection (a falling
-//    force is a negative stiffness, statically unstable), and bump-stop forces are >= 0;
-//  - damper forces never decrease with velocity and have the sign of the velocity (bump >= 0,
-//    rebound <= 0): a damper that pushes with the motion generates energy;
-//  - tyre damping >= 0.
+// rules a passive suspension obeys (model::PassiveProblem: forces that never fall, dissipative
+// dampers, bump stops that only push, tyre damping >= 0), which a design can break even when the
+// vehicle file could not. The plausible ranges of a vehicle file (model::PlausibilityProblem) are
+// not applied to designs: a bound of a study variable is the study's to choose.
 std::optional<std::string> DesignProblem(const model::Vehicle& vehicle);
 
 }  // namespace vsopt::studies

@@ -74,10 +74,13 @@ TEST(VehicleRules, DampersMustBeDissipative) {
   EXPECT_FALSE(PassiveProblem(v)) << *PassiveProblem(v);
   v.axles[0].damper =
       Characteristic({-1.0, 2.0}, {-2999.0, 6001.0});  // F(0) = -2999 + 9000 / 3 = +1 N
-  EXPECT_THAT(PassiveProblem(v).value_or(""), StartsWith("axles[1].damper.force: is 1 N at 0 m/s"));
+  // A force at rest is a vehicle-file rule (a design's scaled damper keeps its zero).
+  EXPECT_FALSE(PassiveProblem(v));
+  EXPECT_THAT(PlausibilityProblem(v).value_or(""),
+              StartsWith("axles[1].damper.force: is 1 N at 0 m/s"));
   // Every breakpoint positive: the extrapolation to v < 0 pushes with the motion.
   v.axles[0].damper = Characteristic({0.1, 1.0}, {500.0, 3000.0});
-  EXPECT_THAT(PassiveProblem(v).value_or(""), HasSubstr("at 0 m/s"));
+  EXPECT_THAT(PlausibilityProblem(v).value_or(""), HasSubstr("at 0 m/s"));
   v.axles[0].damper = Characteristic({-1.0, 0.0, 1.0}, {-3000.0, 0.0, -100.0});
   EXPECT_THAT(PassiveProblem(v).value_or(""), HasSubstr("negative damping rate"));
 }
@@ -85,7 +88,8 @@ TEST(VehicleRules, DampersMustBeDissipative) {
 TEST(VehicleRules, SpringsAndTyresMustRiseToTheirEnd) {
   Vehicle v = testing::Shipped("linear_2axle");
   v.axles[1].spring = Characteristic({0.0, 0.1, 0.2}, {0.0, 3000.0, 3000.0});
-  EXPECT_THAT(PassiveProblem(v).value_or(""),
+  EXPECT_FALSE(PassiveProblem(v));  // flat is not falling: a vehicle-file rule only
+  EXPECT_THAT(PlausibilityProblem(v).value_or(""),
               StartsWith("axles[2].spring.force: does not rise on its last segment"));
   v = testing::Shipped("linear_2axle");
   v.axles[0].tyre.force = Characteristic({0.0, 0.05, 0.1}, {0.0, 2e4, 1e4});
