@@ -35,8 +35,8 @@ RunPlan PlanRun(const RoadProfile& road, int n_axles, double speed_mps,
   // As SimulateInto: until the front axle (starting at distance 0) reaches the road's end.
   plan.duration_s =
       options.duration_s ? *options.duration_s : std::max(0.0, road.end_m()) / speed_mps;
-  const double steps = std::floor(plan.duration_s / options.dt_s + 1e-9);
-  plan.samples = std::floor(steps / std::max(1, options.output_every)) + 1.0;
+  plan.steps = std::floor(plan.duration_s / options.dt_s + 1e-9);
+  plan.samples = std::floor(plan.steps / std::max(1, options.output_every)) + 1.0;
   plan.bytes = plan.samples * (kBodyChannels + kAxleChannels * n_axles) * 8.0;
   return plan;
 }
@@ -48,7 +48,8 @@ double MaxRunBytes() {
   return 0.5 * static_cast<double>(pages) * static_cast<double>(page);
 }
 
-std::optional<std::string> RunProblem(const RunPlan& plan, double speed_kmh) {
+std::optional<std::string> RunProblem(const RunPlan& plan, double speed_kmh,
+                                      bool keeps_histories) {
   if (speed_kmh > kMaxSpeedKmh) {
     return FormatShortest(speed_kmh) + " km/h is faster than " + FormatShortest(kMaxSpeedKmh) +
            " km/h, beyond any road vehicle";
@@ -59,8 +60,13 @@ std::optional<std::string> RunProblem(const RunPlan& plan, double speed_kmh) {
            std::to_string(kMinOutputSamples) +
            " the criteria need (a lower speed, a longer road or a longer duration)";
   }
+  if (plan.steps > kMaxRunSteps) {
+    return "the run lasts " + FormatRounded(plan.duration_s) + " s: " +
+           FormatRounded(plan.steps) + " time steps, more than the " +
+           FormatShortest(kMaxRunSteps) + " a run may take (a slip of a duration or a speed?)";
+  }
   const double limit = MaxRunBytes();
-  if (plan.bytes > limit) {
+  if (keeps_histories && plan.bytes > limit) {
     return "the run lasts " + FormatRounded(plan.duration_s) +
            " s: " + FormatShortest(plan.samples) +
            " output samples, whose time histories need about " + Bytes(plan.bytes) +

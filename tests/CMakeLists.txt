@@ -145,6 +145,8 @@ foreach(dir ${hostile_classes})
     add_test(NAME hostile.${class}
              COMMAND ${VSOPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/hostile/run_corpus.py
                      $<TARGET_FILE:vsopt> ${PROJECT_SOURCE_DIR} --class ${class})
+    # A hung case fails after 20 s inside the runner; this bounds the runner itself.
+    set_tests_properties(hostile.${class} PROPERTIES TIMEOUT 900)
   endif()
 endforeach()
 
