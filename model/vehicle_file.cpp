@@ -70,7 +70,7 @@ Vehicle ParseVehicle(std::string_view toml_text, const std::string& file) {
   for (const TableReader& axle : axles) v.axles.push_back(ReadAxle(axle));
   // Whatever the per-key checks cannot see (axle order, arm geometry, ...), then what makes it a
   // passive suspension on a plausible road vehicle (model/vehicle_rules.hpp).
-  for (auto rule : {Problem, PlausibilityProblem, PassiveProblem}) {
+  for (auto rule : {Problem, PassiveProblem, PlausibilityProblem}) {
     if (auto problem = rule(v)) {
       const auto colon = problem->find(": ");
       top.Fail(problem->substr(0, colon),
