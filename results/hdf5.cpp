@@ -5,9 +5,12 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <system_error>
 #include <type_traits>
+
+#include "model/input_file.hpp"
 
 namespace vsopt::results::hdf5 {
 namespace {
@@ -34,6 +37,18 @@ std::string Hdf5Message() {
   H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, walk, &message);
   H5Eclear2(H5E_DEFAULT);
   return message;
+}
+
+// The operating system's reason of a failed write: the one HDF5's message quotes ("..., errno =
+// 28, error message = 'No space left on device', ..."), else errno's, else the message itself.
+std::string OsReasonOf(const std::string& library, int error) {
+  const std::string key = "error message = '";
+  if (const auto at = library.find(key); at != std::string::npos) {
+    const auto end = library.find('\'', at + key.size());
+    if (end != std::string::npos) return library.substr(at + key.size(), end - at - key.size());
+  }
+  if (error != 0) return std::strerror(error);
+  return library.empty() ? "unknown error" : library;
 }
 
 // Owns a temporary HDF5 id (type, space, property list, attribute) for one call.
@@ -123,14 +138,15 @@ std::string Quoted(std::string_view s) {
 // Object
 
 Object::Object(std::int64_t id, HandleKind kind, std::shared_ptr<const std::string> file,
-               std::string path)
-    : id_(id), kind_(kind), file_(std::move(file)), path_(std::move(path)) {}
+               std::string path, bool writing)
+    : id_(id), kind_(kind), file_(std::move(file)), path_(std::move(path)), writing_(writing) {}
 
 Object::Object(Object&& other) noexcept
     : id_(other.id_),
       kind_(other.kind_),
       file_(std::move(other.file_)),
-      path_(std::move(other.path_)) {
+      path_(std::move(other.path_)),
+      writing_(other.writing_) {
   other.id_ = -1;
 }
 
@@ -141,6 +157,7 @@ Object& Object::operator=(Object&& other) noexcept {
     kind_ = other.kind_;
     file_ = std::move(other.file_);
     path_ = std::move(other.path_);
+    writing_ = other.writing_;
     other.id_ = -1;
   }
   return *this;
@@ -161,10 +178,14 @@ void Object::Close() noexcept {
 }
 
 void Object::Fail(std::string_view object, std::string_view what) const {
+  const int error = errno;
   std::string reason(what);
   const std::string library = Hdf5Message();
+  const std::string file = file_ ? *file_ : std::string("?");
+  if (writing_) throw OutputError(file, reason + " " + std::string(object) + ": " +
+                                            OsReasonOf(library, error));
   if (!library.empty()) reason += " (HDF5: " + library + ")";
-  throw Error(file_ ? *file_ : std::string("?"), std::string(object), reason);
+  throw Error(file, std::string(object), reason);
 }
 
 std::string Object::ChildPath(std::string_view name) const {
@@ -378,7 +399,7 @@ Group Group::CreateGroup(std::string_view name) {
   const std::string n(name);
   const hid_t g = H5Gcreate2(id_, n.c_str(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   if (g < 0) Fail(ChildPath(n), "cannot create the group");
-  return Group(g, HandleKind::kGroup, file_, ChildPath(n));
+  return Group(g, HandleKind::kGroup, file_, ChildPath(n), writing_);
 }
 
 Group Group::OpenGroup(std::string_view name) const {
@@ -386,7 +407,7 @@ Group Group::OpenGroup(std::string_view name) const {
   if (!Has(n)) Fail(ChildPath(n), "missing group");
   const hid_t g = H5Gopen2(id_, n.c_str(), H5P_DEFAULT);
   if (g < 0) Fail(ChildPath(n), "not a group");
-  return Group(g, HandleKind::kGroup, file_, ChildPath(n));
+  return Group(g, HandleKind::kGroup, file_, ChildPath(n), writing_);
 }
 
 Dataset Group::OpenDataset(std::string_view name) const {
@@ -394,7 +415,7 @@ Dataset Group::OpenDataset(std::string_view name) const {
   if (!Has(n)) Fail(ChildPath(n), "missing dataset");
   const hid_t d = H5Dopen2(id_, n.c_str(), H5P_DEFAULT);
   if (d < 0) Fail(ChildPath(n), "not a dataset");
-  return Dataset(d, HandleKind::kDataset, file_, ChildPath(n));
+  return Dataset(d, HandleKind::kDataset, file_, ChildPath(n), writing_);
 }
 
 bool Group::Has(std::string_view name) const {
@@ -448,7 +469,7 @@ Dataset Group::CreateDataset(std::string_view name, std::int64_t type, int rank,
   const hid_t d =
       H5Dcreate2(id_, n.c_str(), type, space.get(), H5P_DEFAULT, properties.get(), H5P_DEFAULT);
   if (d < 0) Fail(ChildPath(n), "cannot create the dataset");
-  return Dataset(d, HandleKind::kDataset, file_, ChildPath(n));
+  return Dataset(d, HandleKind::kDataset, file_, ChildPath(n), writing_);
 }
 
 Dataset Group::WriteDoubles(std::string_view name, std::span<const double> values) {
@@ -513,7 +534,7 @@ void Group::CopyFrom(const Group& source, std::string_view name) {
 
 File::File(std::int64_t id, std::shared_ptr<const std::string> name,
            std::filesystem::path final_path, std::filesystem::path temporary_path)
-    : Group(id, HandleKind::kFile, std::move(name), "/"),
+    : Group(id, HandleKind::kFile, std::move(name), "/", !temporary_path.empty()),
       final_path_(std::move(final_path)),
       temporary_path_(std::move(temporary_path)) {}
 
@@ -580,10 +601,9 @@ File File::Create(const std::filesystem::path& path) {
   H5Pset_fclose_degree(access.get(), H5F_CLOSE_STRONG);
   const hid_t id = H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get());
   if (id < 0) {
-    const std::string library = Hdf5Message();
-    throw Error(*name, "/",
-                "cannot create " + Quoted(temporary.string()) +
-                    (library.empty() ? "" : " (HDF5: " + library + ")"));
+    const int error = errno;
+    throw OutputError(*name, "cannot create " + Quoted(temporary.string()) + ": " +
+                                 OsReasonOf(Hdf5Message(), error));
   }
   return File(id, std::move(name), path, std::move(temporary));
 }
@@ -591,7 +611,8 @@ File File::Create(const std::filesystem::path& path) {
 File File::Open(const std::filesystem::path& path) {
   SilenceHdf5();
   auto name = std::make_shared<const std::string>(path.string());
-  if (!std::filesystem::exists(path)) throw Error(*name, "/", "no such file");
+  // A FIFO, a folder or a device is refused from its type: H5Fis_hdf5 would block on a FIFO.
+  if (auto why = model::InputFileProblem(path)) throw Error(*name, "(file)", "the run file " + *why);
   if (H5Fis_hdf5(path.c_str()) <= 0) {
     H5Eclear2(H5E_DEFAULT);
     throw Error(*name, "/", "not an HDF5 file");
@@ -623,8 +644,8 @@ void File::Commit() {
   std::error_code error;
   std::filesystem::rename(temporary_path_, final_path_, error);
   if (error) {
-    throw Error(file_name(), "/",
-                "cannot rename " + Quoted(temporary_path_.string()) + ": " + error.message());
+    throw OutputError(file_name(),
+                      "cannot rename " + Quoted(temporary_path_.string()) + ": " + error.message());
   }
   committed_ = true;
   temporary_path_.clear();

@@ -6,8 +6,9 @@
 // Strings are variable-length UTF-8 everywhere, so that h5py 3 reads attributes as `str` and
 // string datasets as `bytes` objects (`ds.asstr()[()]` gives `str`). Readers accept fixed-length
 // strings too. Datasets of 1024 values or more are chunked and compressed (shuffle + gzip 4).
-// Every failure throws Error, which names the file and the object; HDF5's own error printing is
-// silenced (H5Eset_auto2) and the innermost message of its stack goes into the reason.
+// Every failure throws Error, which names the file and the object, or, in a file being written,
+// OutputError with the operating system's reason; HDF5's own error printing is silenced
+// (H5Eset_auto2) and the innermost message of its stack goes into the reason.
 #include <cstdint>
 #include <filesystem>
 #include <memory>
@@ -63,7 +64,7 @@ class Object {
 
  protected:
   Object(std::int64_t id, HandleKind kind, std::shared_ptr<const std::string> file,
-         std::string path);
+         std::string path, bool writing);
   void Close() noexcept;
   [[noreturn]] void Fail(std::string_view object, std::string_view what) const;
   std::string ChildPath(std::string_view name) const;
@@ -72,6 +73,9 @@ class Object {
   HandleKind kind_ = HandleKind::kGroup;
   std::shared_ptr<const std::string> file_;
   std::string path_;
+  // An object of a file being written (File::Create): a failure is then an OutputError (exit
+  // status 1, the operating system's reason: "No space left on device"), not bad input.
+  bool writing_ = false;
 
   friend class Group;
 };

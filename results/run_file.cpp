@@ -240,6 +240,56 @@ void ReadObjectiveNames(const hdf5::Group& g, Summary& s) {
   }
 }
 
+// What a run must be beyond the types of its attributes, checked whenever it is read (merge,
+// compare, report), so that a defective file is refused with the first thing wrong and never
+// copied on: one value per variable in every per-variable array, one criterion value per name,
+// n_evaluations rows in every history column, a numeric history/f and known history/kind values.
+void ValidateRun(const hdf5::Group& g, const optimisers::Summary& s) {
+  const std::string where = g.path();
+  // Every array of values one per name (x_best per variable_names, criteria_best per
+  // criterion_names, ...) has one value per name.
+  for (const optimisers::SummaryField& field : optimisers::SummaryFields()) {
+    if (field.names == nullptr) continue;
+    const auto* member = std::get_if<std::vector<double> Summary::*>(&field.member);
+    if (member == nullptr) continue;
+    const std::size_t values = (s.**member).size();
+    const std::size_t names = (s.*field.names).size();
+    if (values != names) {
+      std::string_view label = "names";
+      for (const optimisers::SummaryField& f : optimisers::SummaryFields()) {
+        const auto* m = std::get_if<std::vector<std::string> Summary::*>(&f.member);
+        if (m != nullptr && *m == field.names) label = f.name;
+      }
+      throw hdf5::Error(g.file_name(), where + "/" + std::string(field.name),
+                        "has " + std::to_string(values) + " values for the " +
+                            std::to_string(names) + " " + std::string(label));
+    }
+  }
+  if (s.n_evaluations < 0) {
+    throw hdf5::Error(g.file_name(), where + "@n_evaluations",
+                      "negative (" + std::to_string(s.n_evaluations) + ")");
+  }
+  const std::size_t m = static_cast<std::size_t>(s.n_evaluations);
+  if (!g.Has("history")) throw hdf5::Error(g.file_name(), where + "/history", "missing");
+  const hdf5::Group h = g.OpenGroup("history");
+  for (const char* column : {"f", "x", "iteration", "kind", "constraint_violation", "criteria",
+                             "ok", "failure_reason", "time_s"}) {
+    if (!h.Has(column)) {
+      throw hdf5::Error(g.file_name(), where + "/history/" + column, "missing");
+    }
+    CheckRows(h.OpenDataset(column), m);
+  }
+  h.OpenDataset("f").ReadDoubles();  // numeric
+  h.OpenDataset("ok").ReadInts();     // integers
+  const std::vector<std::string> kind = h.ReadStrings("kind");
+  for (std::size_t i = 0; i < m; ++i) {
+    if (!optimisers::ParseEvaluationKind(kind[i])) {
+      throw hdf5::Error(g.file_name(), where + "/history/kind",
+                        "unknown kind '" + kind[i] + "' in row " + std::to_string(i));
+    }
+  }
+}
+
 void ReadHistory(const hdf5::Group& g, Summary& s) {
   const hdf5::Group h = g.OpenGroup("history");
   const std::size_t m = static_cast<std::size_t>(std::max<long>(s.n_evaluations, 0));
@@ -344,6 +394,7 @@ RunRecord ReadRun(const hdf5::Group& runs, const std::string& id, bool with_hist
     s.options.emplace_back(key, options.GetString(key));
   }
   ReadObjectiveNames(g, s);
+  ValidateRun(g, s);
   if (!with_history) return run;
   ReadHistory(g, s);
   ReadIterations(g, s);
@@ -420,7 +471,9 @@ void MergeRunFiles(std::span<const std::filesystem::path> inputs,
   for (const std::filesystem::path& input : inputs) {
     files.push_back(hdf5::File::Open(input));
     metadata.push_back(ReadFileMetadata(files.back(), "runs"));
-    for (const std::string& id : files.back().OpenGroup("runs").Children()) {
+    const hdf5::Group runs = files.back().OpenGroup("runs");
+    for (const std::string& id : runs.Children()) {
+      ReadRun(runs, id, false);  // every run valid, or nothing is merged
       const auto [it, inserted] = owner.emplace(id, files.size() - 1);
       if (!inserted) {
         throw hdf5::Error(input.string(), "/runs/" + id,

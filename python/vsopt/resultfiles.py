@@ -146,13 +146,58 @@ def _read_provenance(group, run_path: str, known=None) -> dict[str, dict]:
     return out
 
 
+# The history columns of a run (docs/results_schema.md): one row per counted evaluation.
+HISTORY_COLUMNS = ["f", "x", "iteration", "kind", "constraint_violation", "ok", "failure_reason",
+                   "time_s", "criteria"]
+
+
+def _validate_run(file: Path, where: str, run, attrs: dict) -> None:
+    """Refuses a run that breaks the layout of docs/results_schema.md, naming the first thing
+    wrong, as `vsopt merge`, `compare` and `report` do: the summary attributes, one value per
+    variable in x_best (and lower, upper, x_initial), a history with a numeric `f` and a `kind`,
+    and n_evaluations rows in every history column."""
+    for key in ("study", "optimiser", "status", "f_best", "n_evaluations"):
+        if key not in attrs:
+            raise ResultFileError(file, where, f"attribute '{key}' missing")
+    n_evaluations = attrs["n_evaluations"]
+    if isinstance(n_evaluations, (bool, float, str)) or int(n_evaluations) < 0:
+        raise ResultFileError(file, f"{where}@n_evaluations",
+                              f"not a count of evaluations: {n_evaluations!r}")
+    names = _strings(run["variable_names"]) if "variable_names" in run else []
+    for key in VECTORS:
+        if key in run and run[key].shape != (len(names),):
+            raise ResultFileError(file, f"{where}/{key}",
+                                  f"shape {run[key].shape} for {len(names)} variables")
+    if "history" not in run:
+        raise ResultFileError(file, f"{where}/history", "missing")
+    h = run["history"]
+    for key in ("f", "kind"):
+        if key not in h:
+            raise ResultFileError(file, f"{where}/history/{key}", "missing")
+    if h["f"].dtype.kind not in "fiu":
+        raise ResultFileError(file, f"{where}/history/f",
+                              f"not numeric (its type is {h['f'].dtype})")
+    if h.get("ok") is not None and h["ok"].dtype.kind not in "iub":
+        raise ResultFileError(file, f"{where}/history/ok", f"not integers ({h['ok'].dtype})")
+    for key in HISTORY_COLUMNS:
+        if key in h and (h[key].ndim == 0 or h[key].shape[0] != int(n_evaluations)):
+            rows = h[key].shape[0] if h[key].ndim else 0
+            raise ResultFileError(file, f"{where}/history/{key}",
+                                  f"{rows} rows but n_evaluations is {int(n_evaluations)} (one "
+                                  f"row per evaluation, docs/interface.md §6)")
+    if "x" in h and h["x"].ndim == 2 and h["x"].shape[1] != len(names):
+        raise ResultFileError(file, f"{where}/history/x",
+                              f"{h['x'].shape[1]} columns for {len(names)} variables")
+    f_best = attrs["f_best"]
+    if isinstance(f_best, str):
+        raise ResultFileError(file, f"{where}@f_best", f"not a number: {f_best!r}")
+
+
 def _read_run(file: Path, run_id: str, run, with_history: bool, with_criteria: bool):
     where = f"/runs/{run_id}"
     attrs = _attributes(run)
     members = set(run.keys())  # one listing instead of a lookup per name
-    for key in ("study", "optimiser", "status"):
-        if key not in attrs:
-            raise ResultFileError(file, where, f"attribute '{key}' missing")
+    _validate_run(file, where, run, attrs)
     row = {"run_id": run_id, **attrs}
     row.setdefault("case", "")
     row.setdefault("instance", 1)

@@ -1,6 +1,7 @@
 #include "studies/cli/cli.hpp"
 
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iostream>
 
 #include "model/input_error.hpp"
@@ -37,6 +38,16 @@ int Run(int argc, char** argv) {
   } catch (const std::invalid_argument& e) {
     std::cerr << "vsopt: " << e.what() << '\n';
     return 2;
+  } catch (const OutputError& e) {
+    // The work was done; its output could not be kept (a full disk): the file and the OS reason.
+    std::cerr << "vsopt: " << e.what() << '\n';
+    return 1;
+  } catch (const std::filesystem::filesystem_error& e) {
+    // A folder removed or made read-only under a running command: the path and the OS reason,
+    // not the library's "filesystem error: ..." wording.
+    std::cerr << "vsopt: " << (e.path1().empty() ? std::string("(file)") : e.path1().string())
+              << ": " << e.code().message() << '\n';
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "vsopt: error: " << e.what() << '\n';
     return 1;

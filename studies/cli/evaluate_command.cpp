@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -13,6 +14,7 @@
 
 #include "model/format.hpp"
 #include "results/simulation_file.hpp"
+#include "studies/cli/checks.hpp"
 #include "studies/cli/commands.hpp"
 #include "studies/cli/design.hpp"
 #include "studies/cli/format.hpp"
@@ -131,7 +133,6 @@ std::vector<std::vector<double>> CheckedDesigns(const EvaluateArgs& args,
         std::string("evaluate: ") + (args.out.empty() ? "--write-vehicle" : "--out") +
         " takes one design (one --x); got " + std::to_string(designs.size()));
   }
-  if (!(args.threads >= 1)) throw std::invalid_argument("evaluate: --threads must be >= 1");
   for (std::size_t k = 0; k < designs.size(); ++k) {
     const std::vector<double>& x = designs[k];
     const std::string which = designs.size() > 1 ? " (design " + std::to_string(k + 1) + ")" : "";
@@ -139,6 +140,13 @@ std::vector<std::vector<double>> CheckedDesigns(const EvaluateArgs& args,
       throw std::invalid_argument("evaluate: --x" + which + " has " + std::to_string(x.size()) +
                                   " values; the study has " + std::to_string(variables.size()) +
                                   " variables (" + VariableList(variables) + ")");
+    }
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      // A NaN or infinite design is bad input, not a failed evaluation.
+      if (!std::isfinite(x[i])) {
+        throw std::invalid_argument("evaluate: --x" + which + ": " + variables[i].name + " = " +
+                                    model::FormatShortest(x[i]) + " is not a finite number");
+      }
     }
     for (std::size_t i = 0; i < x.size(); ++i) {
       if (x[i] < variables[i].lower || x[i] > variables[i].upper) {
@@ -222,6 +230,13 @@ int RunEvaluate(const EvaluateArgs& args) {
   const auto start = std::chrono::steady_clock::now();
   const studies::StudyObjective objective(std::move(study));
   const std::vector<std::vector<double>> designs = CheckedDesigns(args, objective);
+  // The outputs, before any simulation: a missing or read-only folder, a file where the folder
+  // should be, a vehicle file onto a directory or onto an input.
+  if (!args.out.empty()) RequireOutputFolder("--out", args.out);
+  if (!args.write_vehicle.empty()) {
+    RequireOutputFile("--write-vehicle", args.write_vehicle,
+                      {args.study, objective.study().vehicle_file});
+  }
   // Several designs (a parametric study, a grid for a contour plot), or one without --out: in
   // lockstep batches, split over the threads (results in the order given, each as if alone).
   // One design with --out: its simulations are kept as they run (no second simulation).
@@ -272,7 +287,8 @@ void AddEvaluate(CLI::App& app, int& status) {
                   "design); repeat --x for several designs (a table, or a JSON array)")
       ->delimiter(',');
   sub->add_option("--threads", args->threads,
-                  "threads for several designs (default: the machine's cores; 1 uses one core)");
+                  "threads for several designs (default: the machine's cores; 1 uses one core)")
+      ->check(WholeNumberIn(1, 4096));
   sub->add_option("--out", args->out,
                   "write each case's time histories to <folder>/<case>.h5 (the layout of "
                   "simulate --out)");

@@ -2,10 +2,13 @@
 // (docs/interface.md §1).
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -22,6 +25,7 @@
 #include "optimisers/registry.hpp"
 #include "optimisers/summary_fields.hpp"
 #include "results/run_file.hpp"
+#include "studies/cli/checks.hpp"
 #include "studies/cli/commands.hpp"
 #include "studies/cli/design.hpp"
 #include "studies/cli/format.hpp"
@@ -242,7 +246,8 @@ struct Prepared {
   long budget = 0;
 };
 
-Prepared Prepare(const OptimiseArgs& args) {
+// writes_outputs: this process writes --out and --write-vehicle (not an MPI rank > 0).
+Prepared Prepare(const OptimiseArgs& args, bool writes_outputs) {
   if (!args.write_vehicle.empty() && args.study.empty()) {
     throw std::invalid_argument(
         "optimise: --write-vehicle needs a --study (a problem has no vehicle)");
@@ -259,6 +264,18 @@ Prepared Prepare(const OptimiseArgs& args) {
   } else {
     p.objective = optimisers::problems::MakeProblem(args.problem);
     p.source = args.problem;
+  }
+  // Every output is checked before the first evaluation, by the process that writes it (rank 0
+  // under --mpi): a run is never lost to an output path it cannot write (a missing or read-only
+  // folder, a directory, one of the inputs).
+  if (writes_outputs) {
+    std::vector<std::filesystem::path> inputs = {args.study};
+    if (p.study_objective != nullptr) inputs.push_back(p.study_objective->study().vehicle_file);
+    if (!args.out.empty()) RequireOutputFile("--out", args.out, inputs);
+    if (!args.write_vehicle.empty()) {
+      if (!args.out.empty()) inputs.push_back(args.out);
+      RequireOutputFile("--write-vehicle", args.write_vehicle, inputs);
+    }
   }
   p.budget = args.budget > 0 ? args.budget
                              : (args.study.empty() ? kDefaultProblemBudget : kDefaultStudyBudget);
@@ -307,18 +324,24 @@ int RunOptimise(const OptimiseArgs& args) {
         " MPI ranks without --mpi: each would run the whole optimisation; add --mpi to spread "
         "one optimisation over them");
   }
+#ifdef VSOPT_HAVE_MPI
+  const bool writes_outputs = !session || session->rank() == 0;
+#else
+  const bool writes_outputs = true;
+#endif
   std::optional<Prepared> prepared;
   std::exception_ptr input_error;
   try {
-    prepared.emplace(Prepare(args));
+    prepared.emplace(Prepare(args, writes_outputs));
   } catch (...) {
     input_error = std::current_exception();
   }
 #ifdef VSOPT_HAVE_MPI
-  // Together or not at all: rank 0 must not wait for a rank that could not read its input.
+  // Together or not at all: rank 0 must not wait for a rank that could not read its input, and
+  // no rank may evaluate for a rank 0 that cannot write its outputs.
   if (session && !session->AllOk(!input_error) && !input_error) {
     throw std::invalid_argument(
-        "optimise --mpi: another rank could not read its input (its "
+        "optimise --mpi: another rank refused its input or outputs (its "
         "message is above); rank " +
         std::to_string(session->rank()) + " stops too");
   }
@@ -443,12 +466,16 @@ void AddOptimise(CLI::App& app, int& status) {
                   "evaluations, finite-difference probes included (default: " +
                       std::to_string(kDefaultStudyBudget) + " for studies, " +
                       std::to_string(kDefaultProblemBudget) + " for problems)")
-      ->check(CLI::PositiveNumber);
-  sub->add_option("--seed", args->seed, "seed of stochastic optimisers")->capture_default_str();
+      ->check(WholeNumberIn(1, std::numeric_limits<long>::max()));
+  // Seeds are 0 .. 2^63-1 (a run file stores an int64, docs/results_schema.md): a seed
+  // of -1 would otherwise become 18446744073709551615.
+  sub->add_option("--seed", args->seed, "seed of stochastic optimisers")
+      ->check(WholeNumberIn(0, std::numeric_limits<std::int64_t>::max()))
+      ->capture_default_str();
   sub->add_option("--instance", args->instance,
                   "re-seed every random road of the study (docs/interface.md §10); 1: the "
                   "road files' own seeds")
-      ->check(CLI::Range(1, 1 << 30))
+      ->check(WholeNumberIn(1, 1 << 30))
       ->capture_default_str();
   sub->add_option("--set", args->settings, "PREFIX.KEY=VALUE, repeatable (e.g. lfopc.delta=0.5)");
   sub->add_option("--out", args->out, "write the run (summary and full history) to this HDF5 file");

@@ -13,6 +13,7 @@
 
 #include "results/compare.hpp"
 #include "results/run_file.hpp"
+#include "studies/cli/checks.hpp"
 #include "studies/cli/commands.hpp"
 #include "studies/cli/python_module.hpp"
 #include "studies/suite.hpp"
@@ -101,6 +102,7 @@ void AddMerge(CLI::App& app, int& status) {
     // With the suite, no file at all is every task missing (say, a binary no task could run).
     const std::vector<fs::path> files =
         RunFiles(args->inputs, "merge", args->out, suite.has_value());
+    RequireOutputFile("--out", args->out, files);
     if (suite) {
       const std::vector<std::string> missing = MissingTasks(*suite, files, args->inputs);
       if (!missing.empty()) {
@@ -186,6 +188,8 @@ void AddReport(CLI::App& app, int& status) {
   sub->callback([args, &status] {
     if (!fs::exists(args->path))
       throw std::invalid_argument("report: no file or folder '" + args->path + "'");
+    if (!args->html.empty()) RequireOutputFolder("--html", args->html);
+    if (!args->csv.empty()) RequireOutputFolder("--csv", args->csv);
     if (!args->html.empty() || !args->csv.empty()) {
       std::vector<std::string> arguments = {args->path};
       for (const auto& [flag, value] : {std::pair<std::string, std::string>{"--html", args->html},

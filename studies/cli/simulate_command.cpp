@@ -1,19 +1,25 @@
 // vsopt simulate: one vehicle over one or more road cases (docs/interface.md §1, §4).
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "model/criteria.hpp"
 #include "model/equilibrium.hpp"
+#include "model/format.hpp"
+#include "model/input_error.hpp"
 #include "model/modes.hpp"
 #include "model/road_file.hpp"
+#include "model/run_limits.hpp"
 #include "model/simulation.hpp"
 #include "model/vehicle_file.hpp"
 #include "results/simulation_file.hpp"
+#include "studies/cli/checks.hpp"
 #include "studies/cli/commands.hpp"
 #include "studies/cli/format.hpp"
 #include "studies/cli/run_metadata.hpp"
@@ -26,7 +32,7 @@ struct SimulateArgs {
   std::vector<std::string> roads;
   std::vector<double> speeds_kmh;
   double dt_s = 1e-3;
-  double duration_s = 0.0;
+  std::optional<double> duration_s;  // default: until the front axle reaches the road's end
   std::string out;
   bool json = false;
 };
@@ -56,10 +62,40 @@ void CheckArguments(const SimulateArgs& args) {
     throw std::invalid_argument("simulate: --json and --out take exactly one --road");
   }
   for (double speed : args.speeds_kmh) {
-    if (!(speed > 0.0)) throw std::invalid_argument("simulate: --speed must be > 0 km/h");
+    if (!(speed > 0.0 && speed <= model::kMaxSpeedKmh)) {
+      throw std::invalid_argument("simulate: --speed must be in (0, " +
+                                  model::FormatShortest(model::kMaxSpeedKmh) +
+                                  "] km/h (no road vehicle is faster), got " +
+                                  model::FormatShortest(speed));
+    }
   }
   if (!(args.dt_s > 0.0) || args.dt_s > 0.01) {
     throw std::invalid_argument("simulate: --dt must be in (0, 0.01] s");
+  }
+  if (args.duration_s && !(*args.duration_s > 0.0 && std::isfinite(*args.duration_s))) {
+    throw std::invalid_argument("simulate: --duration must be > 0 s and finite, got " +
+                                model::FormatShortest(*args.duration_s));
+  }
+}
+
+// Each run before any runs (model/run_limits.hpp): enough samples for the criteria, a number of
+// steps a run can take and, with --out (which keeps the histories), the memory they need; the
+// output path. InputError naming the road file and --speed or --duration.
+void CheckRuns(const SimulateArgs& args, const model::Vehicle& vehicle,
+               const std::vector<model::RoadProfile>& roads,
+               const model::SimulationOptions& options) {
+  for (std::size_t i = 0; i < roads.size(); ++i) {
+    const double speed_kmh = args.speeds_kmh.size() == 1 ? args.speeds_kmh[0] : args.speeds_kmh[i];
+    const model::RunPlan plan = model::PlanRun(roads[i], static_cast<int>(vehicle.axles.size()),
+                                               model::KmhToMps(speed_kmh), options);
+    if (auto why = model::RunProblem(plan, speed_kmh, !args.out.empty())) {
+      throw InputError(args.roads[i], args.duration_s ? "--duration" : "--speed", *why);
+    }
+  }
+  if (!args.out.empty()) {
+    std::vector<std::filesystem::path> inputs = {args.vehicle};
+    inputs.insert(inputs.end(), args.roads.begin(), args.roads.end());
+    RequireOutputFile("--out", args.out, inputs);
   }
 }
 
@@ -149,7 +185,8 @@ int RunSimulate(const SimulateArgs& args) {
 
   model::SimulationOptions options;
   options.dt_s = args.dt_s;
-  if (args.duration_s > 0.0) options.duration_s = args.duration_s;
+  options.duration_s = args.duration_s;
+  CheckRuns(args, vehicle, roads, options);
   std::vector<RoadCase> cases;
   for (std::size_t i = 0; i < roads.size(); ++i) {
     RoadCase c;

@@ -9,6 +9,7 @@
 #include <fcntl.h>
 #include <signal.h>
 #include <spawn.h>
+#include <sys/file.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -33,6 +34,7 @@
 #include "optimisers/registry.hpp"
 #include "results/hdf5.hpp"
 #include "results/run_file.hpp"
+#include "studies/cli/checks.hpp"
 #include "studies/cli/commands.hpp"
 #include "studies/cli/format.hpp"
 #include "studies/cli/settings.hpp"
@@ -88,6 +90,7 @@ SuitePlan PlanSuite(const SuiteArgs& args) {
   if (args.jobs < 1) throw std::invalid_argument("suite: --jobs must be at least 1");
   plan.tasks = studies::TasksOfShard(plan.suite.tasks, plan.shard);
   plan.out = fs::absolute(args.out);
+  RequireOutputFolder("--out", plan.out);
   // J processes share the cores: one thread each for finite-difference probes unless the suite
   // says otherwise (the results do not depend on the thread count).
   bool threads_given = false;
@@ -104,9 +107,55 @@ SuitePlan PlanSuite(const SuiteArgs& args) {
 
 // --- Running: one `vsopt optimise` process per task, J at a time, stopped by SIGTERM/SIGINT ---
 
-// Starts `exe optimise ...` with stdout and stderr to the task's log files and the signal mask.
+std::string ReadText(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The fd a task's process holds its lock on (TryLockTask).
+constexpr int kTaskLockFd = 3;
+
+// A task's lock: an flock on <out>/.logs/<run_id>.lock, taken before the task starts and handed
+// to its process (as fd kTaskLockFd), so that it is held while the task runs, whether or not the
+// suite that started it still lives. A second suite on the same folder, or a suite resumed after
+// a kill of the suite alone, skips a task whose process still runs and never removes its
+// temporaries (docs/command_line.md, "Two suites on one folder"). The fd (>= 10, close-on-exec)
+// or -1 with `holder` set ("process 1234"): the lock file holds the pid of the task's process.
+int TryLockTask(const fs::path& lock, std::string& holder) {
+  const int opened = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (opened < 0) {
+    throw std::system_error(errno, std::generic_category(), "suite: cannot open " + lock.string());
+  }
+  // Never fd 3 itself: the dup2 onto kTaskLockFd at the spawn must make a new descriptor.
+  const int fd = ::fcntl(opened, F_DUPFD_CLOEXEC, 10);
+  ::close(opened);
+  if (fd < 0) throw std::system_error(errno, std::generic_category(), "suite: fcntl");
+  if (::flock(fd, LOCK_EX | LOCK_NB) == 0) return fd;
+  const int error = errno;
+  ::close(fd);
+  if (error != EWOULDBLOCK) {
+    throw std::system_error(error, std::generic_category(), "suite: cannot lock " + lock.string());
+  }
+  holder = ReadText(lock);
+  while (!holder.empty() && (holder.back() == '\n' || holder.back() == ' ')) holder.pop_back();
+  if (holder.empty()) holder = "another process";
+  return -1;
+}
+
+// Records the task's process in its lock file, for the message of a suite that finds it held.
+void RecordLockHolder(int fd, pid_t pid) {
+  const std::string text = "process " + std::to_string(pid) + "\n";
+  if (::ftruncate(fd, 0) == 0) {
+    [[maybe_unused]] const ssize_t written = ::pwrite(fd, text.data(), text.size(), 0);
+  }
+}
+
+// Starts `exe optimise ...` with stdout and stderr to the task's log files, the signal mask and
+// the task's lock as fd kTaskLockFd.
 pid_t Spawn(const fs::path& exe, const studies::SuiteTask& task, const fs::path& out,
-            const sigset_t& mask) {
+            const sigset_t& mask, int lock_fd) {
   std::vector<std::string> argv_text{exe.string()};
   for (std::string& a : task.OptimiseArguments(task.ResultFile(out))) argv_text.push_back(a);
   std::vector<char*> argv;
@@ -122,6 +171,7 @@ pid_t Spawn(const fs::path& exe, const studies::SuiteTask& task, const fs::path&
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
   posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, stderr_log.c_str(),
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, lock_fd, kTaskLockFd);
   // The suite blocks the signals it waits for (BlockedSignals); its tasks start without that.
   posix_spawnattr_t attributes;
   posix_spawnattr_init(&attributes);
@@ -183,6 +233,10 @@ struct FinishedTask {
   int wait_status = 0;  // of waitpid
   double seconds = 0.0;
   int stop_signal = 0;  // the signal the suite was stopping for when the task ended, else 0
+  // Not run here: the process that runs it (held_by, "process 1234"), or done by another suite
+  // since this one looked (done_elsewhere).
+  std::string held_by;
+  bool done_elsewhere = false;
 };
 
 // Runs the tasks `jobs` at a time, each writing into `out`, and calls `finished` as each ends.
@@ -209,10 +263,33 @@ int RunTasks(const std::vector<studies::SuiteTask>& tasks, const fs::path& out, 
     while (stop_signal == 0 && running.size() < static_cast<std::size_t>(jobs) &&
            next < tasks.size()) {
       const studies::SuiteTask& task = tasks[next++];
-      // What a killed earlier run of this task may have left.
+      FinishedTask skipped{task, 0, 0.0, 0, "", false};
+      const int lock = TryLockTask(studies::LogFolder(out) / (task.run_id + ".lock"),
+                                   skipped.held_by);
+      if (lock < 0) {
+        finished(skipped);
+        continue;
+      }
+      if (fs::exists(task.ResultFile(out))) {
+        ::close(lock);
+        skipped.done_elsewhere = true;
+        finished(skipped);
+        continue;
+      }
+      // What a killed earlier run of this task may have left: no process runs the task now (the
+      // lock is ours), so none of them is being written.
       results::hdf5::File::RemoveTemporaries(task.ResultFile(out));
       const Clock::time_point start = Clock::now();
-      running.emplace(Spawn(exe, task, out, signals.previous()), Running{task, start});
+      pid_t pid = 0;
+      try {
+        pid = Spawn(exe, task, out, signals.previous(), lock);
+      } catch (...) {
+        ::close(lock);
+        throw;
+      }
+      RecordLockHolder(lock, pid);
+      ::close(lock);  // the task's process holds it now, until it ends
+      running.emplace(pid, Running{task, start});
     }
     if (running.empty()) break;  // stopped before the next task
     const int signal = sigwaitinfo(&signals.set(), nullptr);
@@ -259,13 +336,6 @@ std::optional<results::RunRecord> ReadTaskRun(const fs::path& result) {
   return std::nullopt;
 }
 
-std::string ReadText(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
 // Why a process ended, for people: "" when it exited 0.
 std::string ExitText(int wait_status) {
   if (WIFEXITED(wait_status)) {
@@ -290,6 +360,17 @@ class SuiteProgress {
   // logs removed), "stopped" for a task the suite stopped, else FAILED and the task's stderr (its
   // logs kept).
   void Finished(const FinishedTask& f) {
+    if (f.done_elsewhere) {
+      ++done_elsewhere_;
+      return;
+    }
+    if (!f.held_by.empty()) {
+      ++busy_;
+      std::cerr << "[-] " << f.task.run_id << std::string(id_width_ - f.task.run_id.size(), ' ')
+                << "  skipped: running in " << f.held_by << " (another suite on "
+                << plan_.out.string() << ")\n";
+      return;
+    }
     ++finished_;
     const std::string line = "[" + std::to_string(finished_) + "/" +
                              std::to_string(plan_.pending.size()) + "] " + f.task.run_id +
@@ -331,21 +412,24 @@ class SuiteProgress {
     std::cerr << "suite " << plan_.suite.name << ": " << finished_ - failed_ - stopped_ << " of "
               << plan_.pending.size() << " tasks recorded"
               << (counts.empty() ? "" : " (" + counts + ")") << ", " << failed_ << " failed, "
-              << plan_.tasks.size() - plan_.pending.size() << " skipped (already done), "
-              << FormatNumber(wall_s) << " s";
+              << plan_.tasks.size() - plan_.pending.size() + done_elsewhere_
+              << " skipped (already done)";
+    if (busy_ > 0) std::cerr << ", " << busy_ << " skipped (running in another process)";
+    std::cerr << ", " << FormatNumber(wall_s) << " s";
     if (stop_signal != 0) {
       std::cerr << "; stopped by " << strsignal(stop_signal) << " (" << stopped_ << " stopped, "
-                << plan_.pending.size() - finished_ << " not started)";
+                << plan_.pending.size() - finished_ - busy_ - done_elsewhere_ << " not started)";
     }
     std::cerr << '\n';
     if (stop_signal != 0) return 128 + stop_signal;  // as a shell reports a process it signalled
-    return failed_ > 0 ? 1 : 0;
+    // A task another process runs is not recorded yet: run the suite again once it has ended.
+    return failed_ > 0 || busy_ > 0 ? 1 : 0;
   }
 
  private:
   const SuitePlan& plan_;
   std::size_t id_width_ = 0;
-  std::size_t finished_ = 0, failed_ = 0, stopped_ = 0;
+  std::size_t finished_ = 0, failed_ = 0, stopped_ = 0, busy_ = 0, done_elsewhere_ = 0;
   std::map<std::string, int> statuses_;
 };
 

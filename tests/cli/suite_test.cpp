@@ -552,6 +552,72 @@ TEST(Suite, SigtermStopsTheRunningTaskStartsNoMoreAndLeavesNothingBehind) {
   fs::remove_all(dir);
 }
 
+// Whether the process exists and is not a zombie (an orphan's zombie may wait for a reaper).
+bool Alive(pid_t pid) {
+  std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+  std::string text((std::istreambuf_iterator<char>(stat)), {});
+  const auto paren = text.rfind(')');
+  return paren != std::string::npos && text.size() > paren + 2 && text[paren + 2] != 'Z';
+}
+
+TEST(Suite, ASecondSuiteOnTheSameFolderSkipsATaskThatRunsEvenAfterAKillOfTheFirstSuite) {
+  // One slow task (tens of seconds: it is stopped long before its end). While it runs, a second
+  // suite on the same folder must not run it too, nor remove its temporaries, and must say which
+  // process runs it; after a kill of the first suite alone (SIGKILL: its task lives on), a
+  // resumed suite must not start it again either.
+  const fs::path dir = TempDir();
+  Write(dir / "slow.toml", "name = \"slow\"\nbudget = 3000\nstudies = [\"" +
+                               std::string(VSOPT_SOURCE_DIR) +
+                               "/studies/thesis/damper_ditch_bump.toml\"]\noptimisers = "
+                               "[\"lfopc\"]\n");
+  const fs::path out = dir / "out";
+  std::vector<std::string> words = {VSOPT_BINARY, "suite", "--suite", (dir / "slow.toml").string(),
+                                    "--out", out.string()};
+  std::vector<char*> argv;
+  for (std::string& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, (dir / "first.stderr").c_str(),
+                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  pid_t first = 0;
+  ASSERT_EQ(posix_spawn(&first, VSOPT_BINARY, &actions, nullptr, argv.data(), environ), 0);
+  posix_spawn_file_actions_destroy(&actions);
+  std::vector<pid_t> tasks;
+  for (int i = 0; i < 600 && tasks.empty(); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    if (fs::exists(out / ".logs")) tasks = ChildrenOf(first);
+  }
+  ASSERT_EQ(tasks.size(), 1u) << "no running task seen";
+  const std::string suite_args =
+      "suite --suite " + Quoted(dir / "slow.toml") + " --out " + Quoted(out);
+  const std::string held = "skipped: running in process " + std::to_string(tasks[0]);
+
+  const Result second = Vsopt(suite_args);
+  EXPECT_EQ(second.status, 1) << second.err;
+  EXPECT_NE(second.err.find(held), std::string::npos) << second.err;
+  EXPECT_NE(second.err.find("1 skipped (running in another process)"), std::string::npos)
+      << second.err;
+  EXPECT_TRUE(Alive(tasks[0]));
+
+  // The first suite killed alone: its task keeps running, and keeps its lock.
+  ASSERT_EQ(::kill(first, SIGKILL), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(first, &status, 0), first);
+  ASSERT_TRUE(Alive(tasks[0]));
+  const Result resumed = Vsopt(suite_args);
+  EXPECT_EQ(resumed.status, 1) << resumed.err;
+  EXPECT_NE(resumed.err.find(held), std::string::npos) << resumed.err;
+
+  ::kill(tasks[0], SIGTERM);
+  for (int i = 0; i < 300 && Alive(tasks[0]); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  EXPECT_FALSE(Alive(tasks[0]));
+  EXPECT_TRUE(RunIdsIn(out).empty());
+  fs::remove_all(dir);
+}
+
 TEST(Suite, ShippedSuitesAreValid) {
   for (const char* name :
        {"ci", "thesis", "problems", "constrained", "pagmo", "python", "hard", "hard_ci"}) {

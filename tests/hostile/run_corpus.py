@@ -12,6 +12,9 @@ Each case is a folder with the hostile files and case.toml:
     folders = ["empty_folder"]    # empty folders made there (git keeps none)
     absent = ["out.h5"]           # files that must not exist after the run
     tmpfs = "full"                # a 64 KB tmpfs mounted there (root only; skipped otherwise)
+    tmpfs_options = "ro"          # more mount options for it ("ro": a read-only file system)
+    result_defect = "f_best_missing"   # run.h5 written there: a run with that defect
+                                       # (result/make_files.py)
 
 The case runs in a copy of its folder (so outputs never land in the repository), with `{root}`
 replaced by the repository (in `args` and inside its .toml and .csv files) and `{work}` by the
@@ -64,6 +67,11 @@ def run_case(vsopt: str, root: Path, case: Path) -> tuple[Path, list[str], str]:
                 text = path.read_text(errors="surrogateescape")
                 if "{root}" in text:
                     path.write_text(text.replace("{root}", str(root)), errors="surrogateescape")
+        if "result_defect" in spec:
+            if str(HERE / "result") not in sys.path:
+                sys.path.insert(0, str(HERE / "result"))
+            import make_files  # h5py: only the result cases need it
+            make_files.write_defective(spec["result_defect"], work / "run.h5")
         for name in spec.get("fifo", []):
             os.mkfifo(work / name)
         for name in spec.get("folders", []):
@@ -74,7 +82,8 @@ def run_case(vsopt: str, root: Path, case: Path) -> tuple[Path, list[str], str]:
                 return case, [], "skipped (mounting a tmpfs needs root)"
             mounted = work / spec["tmpfs"]
             mounted.mkdir(exist_ok=True)
-            done = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=64k", "tmpfs", str(mounted)],
+            options = ",".join(["size=64k", *filter(None, [spec.get("tmpfs_options")])])
+            done = subprocess.run(["mount", "-t", "tmpfs", "-o", options, "tmpfs", str(mounted)],
                                   capture_output=True, text=True)
             if done.returncode != 0:
                 return case, [], f"skipped (mount not allowed here: {done.stderr.strip()})"

@@ -54,8 +54,8 @@ def write_result_file(path, runs, root=None):
                         "max_constraint_violation": 0.0}
             for k, v in {**defaults, **run["attrs"]}.items():
                 g.attrs[k] = v
-            if "f_best" not in run["attrs"] and rows:
-                g.attrs["f_best"] = np.min(fv if fv.ndim == 1 else fv[:, 0])
+            if "f_best" not in run["attrs"]:  # NaN: no best point (a run with no evaluation)
+                g.attrs["f_best"] = np.min(fv if fv.ndim == 1 else fv[:, 0]) if rows else np.nan
             g["variable_names"] = strings(run["variable_names"])
             for key in ("lower", "upper", "x_initial", "x_best"):
                 g[key] = np.asarray(run.get(key, np.zeros(n)), float)

@@ -115,3 +115,41 @@ def test_reads_a_suite_folder_and_refuses_a_run_twice(tmp_path):
     write_result_file(folder / "three.h5", [simple_run("r1", "s", "a", [2, 1])])
     with pytest.raises(resultfiles.ResultFileError, match="duplicate run id"):
         resultfiles.read(folder)
+
+
+def test_refuses_a_run_that_breaks_the_layout_naming_the_object(tmp_path):
+    # Each defect of issue 10 that merge and report used to copy on, on a run of the CI baseline.
+    def defective(name, edit):
+        path = tmp_path / f"{name}.h5"
+        with h5py.File(CI_FILE) as source, h5py.File(path, "w") as f:
+            for k, v in source.attrs.items():
+                f.attrs[k] = v
+            source.copy(source["runs/problem:hs071__lfopc__s1"], f.create_group("runs"), name="r")
+            edit(f["runs/r"])
+        return path
+
+    def replace(path, value):
+        def edit(run):
+            del run[path]
+            run[path] = value
+        return edit
+
+    def extra_row(run):
+        replace("history/f", np.append(run["history/f"][()], 1.0))(run)
+
+    cases = [
+        ("no_f_best", lambda run: run.attrs.__delitem__("f_best"), "/runs/r: attribute 'f_best'"),
+        ("extra_row", extra_row, "/runs/r/history/f: 101 rows but n_evaluations is 100"),
+        ("text_f", replace("history/f", np.array(["1"] * 100, dtype=h5py.string_dtype())),
+         "/runs/r/history/f: not numeric"),
+        ("short_x_best", replace("x_best", np.zeros(3)),
+         r"/runs/r/x_best: shape \(3,\) for 4 variables"),
+        ("no_kind", lambda run: run.__delitem__("history/kind"), "/runs/r/history/kind: missing"),
+    ]
+    for name, edit, message in cases:
+        path = defective(name, edit)
+        for history in (True, False):  # the summaries alone are checked as strictly
+            with pytest.raises(resultfiles.ResultFileError, match=message):
+                resultfiles.read(path, history=history)
+    # The untouched copy reads.
+    assert len(resultfiles.read(defective("intact", lambda run: None)).runs) == 1

@@ -1,0 +1,122 @@
+"""The defective result files of the `result` cases: one run of the CI baseline with one defect,
+written with h5py (independently of vsopt's writer). run_corpus.py writes a case's file into its
+work folder when the case says `result_defect = "<name>"`, so no binary file is committed.
+Run this to write the cases' case.toml files again after adding a defect:
+
+    /usr/bin/python3 tests/hostile/result/make_files.py
+"""
+
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+SOURCE = HERE.parents[2] / "results" / "reference" / "ci.h5"
+RUN = "problem:hs071__lfopc__s1"  # 100 evaluations, 4 variables
+
+
+def strings(values):
+    return np.array(list(values), dtype=h5py.string_dtype())
+
+
+def delete(path):
+    return lambda run: run.__delitem__(path)
+
+
+def delete_attribute(name):
+    return lambda run: run.attrs.__delitem__(name)
+
+
+def replace(path, value):
+    def edit(run):
+        del run[path]
+        run[path] = value
+    return edit
+
+
+def set_attribute(name, value):
+    return lambda run: run.attrs.__setitem__(name, value)
+
+
+def extra_history_row(run):
+    f = run["history/f"][()]
+    replace("history/f", np.append(f, f[-1]))(run)
+
+
+# case folder -> (what, the key the message must name, the defect)
+DEFECTS = {
+    "f_best_missing": ("no f_best attribute", "f_best", delete_attribute("f_best")),
+    "f_best_text": ("f_best is a string", "f_best", set_attribute("f_best", "76.4")),
+    "n_evaluations_missing": ("no n_evaluations attribute", "n_evaluations",
+                              delete_attribute("n_evaluations")),
+    "n_evaluations_negative": ("n_evaluations of -1", "n_evaluations",
+                               set_attribute("n_evaluations", -1)),
+    "history_extra_row": ("101 history/f rows for n_evaluations 100", "history/f",
+                          extra_history_row),
+    "history_fewer_rows": ("n_evaluations 101 for 100 history rows", "history",
+                           set_attribute("n_evaluations", 101)),
+    "history_f_text": ("history/f holds strings", "history/f",
+                       replace("history/f", strings(["1.0"] * 100))),
+    "history_kind_missing": ("no history/kind", "history/kind", delete("history/kind")),
+    "history_kind_unknown": ("a history/kind that is not a kind", "history/kind",
+                             replace("history/kind", strings(["value"] * 99 + ["guess"]))),
+    "history_missing": ("no history group", "history", delete("history")),
+    "history_x_columns": ("history/x with 3 columns for 4 variables", "history/x",
+                          replace("history/x", np.zeros((100, 3)))),
+    "history_ok_text": ("history/ok holds strings", "history/ok",
+                        replace("history/ok", strings(["1"] * 100))),
+    "x_best_short": ("x_best of 3 values for 4 variables", "x_best",
+                     replace("x_best", np.zeros(3))),
+    "x_best_long": ("x_best of 5 values for 4 variables", "x_best",
+                    replace("x_best", np.zeros(5))),
+    "lower_short": ("lower of 2 values for 4 variables", "lower", replace("lower", np.zeros(2))),
+    "criteria_best_short": ("criteria_best with fewer values than criterion_names",
+                            "criteria_best", replace("criteria_best", np.zeros(0))),
+    "status_unknown": ("a status that is not a status", "status",
+                       set_attribute("status", "finished")),
+    "seed_negative": ("a seed of -1", "seed", set_attribute("seed", -1)),
+    "study_missing": ("no study attribute", "study", delete_attribute("study")),
+}
+
+
+# The commands that read result files; merge takes every defect, report and compare the ones
+# issue 10 found copied on.
+COMMANDS = {
+    "merge": (["merge", "run.h5", "--out", "merged.h5"], list(DEFECTS)),
+    "report": (["report", "run.h5"], ["f_best_missing", "history_extra_row", "history_f_text",
+                                      "x_best_short", "history_kind_missing"]),
+    "compare": (["compare", "{root}/results/reference/ci.h5", "run.h5"],
+                ["f_best_missing", "history_extra_row", "history_f_text", "x_best_short",
+                 "history_kind_missing"]),
+}
+
+
+def write_defective(name: str, path: Path) -> None:
+    """The run of the CI baseline with defect `name` as the result file `path`."""
+    defect = DEFECTS[name][2]
+    with h5py.File(SOURCE) as source, h5py.File(path, "w") as f:
+        for k, v in source.attrs.items():
+            f.attrs[k] = v
+        runs = f.create_group("runs")
+        source.copy(source["runs"][RUN], runs, name=RUN)
+        defect(runs[RUN])
+
+
+def main():
+    for command, (args, names) in COMMANDS.items():
+        for name in names:
+            what, key = DEFECTS[name][:2]
+            folder = HERE / f"{command}_{name}"
+            folder.mkdir(exist_ok=True)
+            (folder / "case.toml").write_text(
+                f'what = "{what}: {command} refuses the file"\n'
+                f"args = {args!r}\n".replace("'", '"') +
+                "status = 2\n"
+                f'names = ["run.h5", "{key}"]\n'
+                f'result_defect = "{name}"\n' +
+                ('absent = ["merged.h5"]\n' if command == "merge" else ""))
+
+
+if __name__ == "__main__":
+    main()
