@@ -18,6 +18,7 @@ packages=(
   libeigen3-dev libnlopt-cxx-dev coinor-libipopt-dev libceres-dev libpagmo-dev libhdf5-dev
   libbenchmark-dev libgtest-dev libgmock-dev
   libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev libhwy-dev
+  nettle-dev  # SHA-256 of the input files a run records (results/provenance.cpp)
   python3 python3-h5py python3-numpy python3-scipy python3-matplotlib python3-pandas
   python3-nbclient python3-nbformat python3-ipykernel jupyter-nbconvert python3-pytest
   python3-dev pybind11-dev python3-pybind11 python3-optuna  # the module vsopt._core, contrib

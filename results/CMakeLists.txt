@@ -10,6 +10,10 @@ target_include_directories(vsopt_results PUBLIC ${PROJECT_SOURCE_DIR})
 # HDF5 is public so that tests can check the layout with the raw C API, independently of ours.
 target_include_directories(vsopt_results SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
 target_link_libraries(vsopt_results PUBLIC vsopt_model vsopt_optimisers ${HDF5_C_LIBRARIES})
+# SHA-256 of a run's input files (provenance.cpp): Debian's nettle (nettle-dev).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
+target_link_libraries(vsopt_results PRIVATE PkgConfig::NETTLE)
 target_compile_definitions(vsopt_results PUBLIC ${HDF5_C_DEFINITIONS}
                            PRIVATE VSOPT_VERSION="${PROJECT_VERSION}")
 target_compile_options(vsopt_results PRIVATE ${VSOPT_WARNINGS})

@@ -32,6 +32,7 @@
 
 #include "optimisers/optimiser.hpp"
 #include "results/metadata.hpp"
+#include "results/provenance.hpp"
 
 namespace vsopt::results {
 
@@ -45,6 +46,10 @@ struct RunRecord {
   optimisers::Summary summary;
   // Read back only: where the run was written (the root attributes of its original file).
   std::string vsopt_version, git_commit, created_utc;
+  // What the run read (provenance.hpp), written as the group inputs/ when not empty; read back
+  // as recorded (empty for files written before it existed).
+  std::string command_line;
+  std::vector<InputFile> inputs;
 };
 
 // A stable run id: study, case (when not empty), optimiser, seed and instance (when not 1) joined

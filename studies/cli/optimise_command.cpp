@@ -13,6 +13,7 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <string>
 #include <type_traits>
 #include <variant>
@@ -24,6 +25,7 @@
 #include "optimisers/problems/problems.hpp"
 #include "optimisers/registry.hpp"
 #include "optimisers/summary_fields.hpp"
+#include "results/provenance.hpp"
 #include "results/run_file.hpp"
 #include "studies/cli/checks.hpp"
 #include "studies/cli/commands.hpp"
@@ -244,6 +246,9 @@ struct Prepared {
   optimisers::HarnessOptions harness_options;
   std::string source;
   long budget = 0;
+  // The files read, with each one's SHA-256 (results/provenance.hpp), recorded when they are
+  // read rather than after the run, so that an edit during a long run cannot be misrecorded.
+  std::vector<results::InputFile> inputs;
 };
 
 // writes_outputs: this process writes --out and --write-vehicle (not an MPI rank > 0).
@@ -261,6 +266,15 @@ Prepared Prepare(const OptimiseArgs& args, bool writes_outputs) {
     auto owned = std::make_unique<studies::StudyObjective>(std::move(study));
     p.study_objective = owned.get();
     p.objective = std::move(owned);
+    const studies::Study& loaded = p.study_objective->study();
+    p.inputs.push_back(results::RecordInput("study", loaded.file));
+    p.inputs.push_back(results::RecordInput("vehicle", loaded.vehicle_file));
+    std::set<std::filesystem::path> roads;
+    for (const studies::StudyCase& c : loaded.cases) {
+      if (roads.insert(c.road_file).second) {
+        p.inputs.push_back(results::RecordInput("road", c.road_file));
+      }
+    }
   } else {
     p.objective = optimisers::problems::MakeProblem(args.problem);
     p.source = args.problem;
@@ -347,7 +361,8 @@ int RunOptimise(const OptimiseArgs& args) {
   }
 #endif
   if (input_error) std::rethrow_exception(input_error);
-  auto& [optimiser, objective, study_objective, harness_options, source, budget] = *prepared;
+  auto& [optimiser, objective, study_objective, harness_options, source, budget, inputs] =
+      *prepared;
 #ifdef VSOPT_HAVE_MPI
   if (session && session->rank() > 0) {
     optimisers::mpi::Serve(*session, *objective);
@@ -383,6 +398,8 @@ int RunOptimise(const OptimiseArgs& args) {
     record.run_id =
         results::MakeRunId(record.study, "", record.optimiser, record.seed, record.instance);
     record.summary = summary;
+    record.command_line = results::CommandLine();
+    record.inputs = inputs;
     results::FileMetadata metadata = RunMetadata();
     metadata.libraries = optimisers::LibraryVersions();
     results::WriteRuns(args.out, metadata, std::span(&record, 1));
