@@ -22,6 +22,7 @@ option(VSOPT_SANITIZED_OPTIMISER_TESTS "Also build the optimiser tests under ASa
 # AUTO builds it where MPI is found; ON requires it; OFF leaves it out.
 set(VSOPT_MPI AUTO CACHE STRING "Build vsopt optimise --mpi: AUTO, ON or OFF")
 set_property(CACHE VSOPT_MPI PROPERTY STRINGS AUTO ON OFF)
+option(VSOPT_FUZZ "Build the libFuzzer targets of the file readers (clang only; fuzz/README.md)" OFF)
 
 set(VSOPT_WARNINGS -Wall -Wextra -Wpedantic -Wshadow)
 
@@ -40,4 +41,8 @@ if(VSOPT_BUILD_TESTS)
 endif()
 if(VSOPT_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(VSOPT_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)
 endif()
