@@ -48,8 +48,7 @@ double MaxRunBytes() {
   return 0.5 * static_cast<double>(pages) * static_cast<double>(page);
 }
 
-std::optional<std::string> RunProblem(const RunPlan& plan, double speed_kmh,
-                                      bool keeps_histories) {
+std::optional<std::string> RunProblem(const RunPlan& plan, double speed_kmh, bool keeps_histories) {
   if (speed_kmh > kMaxSpeedKmh) {
     return FormatShortest(speed_kmh) + " km/h is faster than " + FormatShortest(kMaxSpeedKmh) +
            " km/h, beyond any road vehicle";
@@ -61,9 +60,9 @@ std::optional<std::string> RunProblem(const RunPlan& plan, double speed_kmh,
            " the criteria need (a lower speed, a longer road or a longer duration)";
   }
   if (plan.steps > kMaxRunSteps) {
-    return "the run lasts " + FormatRounded(plan.duration_s) + " s: " +
-           FormatRounded(plan.steps) + " time steps, more than the " +
-           FormatShortest(kMaxRunSteps) + " a run may take (a slip of a duration or a speed?)";
+    return "the run lasts " + FormatRounded(plan.duration_s) + " s: " + FormatRounded(plan.steps) +
+           " time steps, more than the " + FormatShortest(kMaxRunSteps) +
+           " a run may take (a slip of a duration or a speed?)";
   }
   const double limit = MaxRunBytes();
   if (keeps_histories && plan.bytes > limit) {

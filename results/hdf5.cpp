@@ -182,8 +182,8 @@ void Object::Fail(std::string_view object, std::string_view what) const {
   std::string reason(what);
   const std::string library = Hdf5Message();
   const std::string file = file_ ? *file_ : std::string("?");
-  if (writing_) throw OutputError(file, reason + " " + std::string(object) + ": " +
-                                            OsReasonOf(library, error));
+  if (writing_)
+    throw OutputError(file, reason + " " + std::string(object) + ": " + OsReasonOf(library, error));
   if (!library.empty()) reason += " (HDF5: " + library + ")";
   throw Error(file, std::string(object), reason);
 }
@@ -612,7 +612,8 @@ File File::Open(const std::filesystem::path& path) {
   SilenceHdf5();
   auto name = std::make_shared<const std::string>(path.string());
   // A FIFO, a folder or a device is refused from its type: H5Fis_hdf5 would block on a FIFO.
-  if (auto why = model::InputFileProblem(path)) throw Error(*name, "(file)", "the run file " + *why);
+  if (auto why = model::InputFileProblem(path))
+    throw Error(*name, "(file)", "the run file " + *why);
   if (H5Fis_hdf5(path.c_str()) <= 0) {
     H5Eclear2(H5E_DEFAULT);
     throw Error(*name, "/", "not an HDF5 file");

@@ -295,7 +295,7 @@ void ValidateRun(const hdf5::Group& g, const optimisers::Summary& s) {
     CheckRows(h.OpenDataset(column), m);
   }
   h.OpenDataset("f").ReadDoubles();  // numeric
-  h.OpenDataset("ok").ReadInts();     // integers
+  h.OpenDataset("ok").ReadInts();    // integers
   const std::vector<std::string> kind = h.ReadStrings("kind");
   for (std::size_t i = 0; i < m; ++i) {
     if (!optimisers::ParseEvaluationKind(kind[i])) {
@@ -410,8 +410,7 @@ RunRecord ReadRun(const hdf5::Group& runs, const std::string& id, bool with_hist
     const std::vector<std::string> path = inputs.ReadStrings("path");
     const std::vector<std::string> sha256 = inputs.ReadStrings("sha256");
     const std::vector<std::string> text = inputs.ReadStrings("text");
-    if (path.size() != role.size() || sha256.size() != role.size() ||
-        text.size() != role.size()) {
+    if (path.size() != role.size() || sha256.size() != role.size() || text.size() != role.size()) {
       throw hdf5::Error(g.file_name(), g.path() + "/inputs", "columns of different lengths");
     }
     for (std::size_t i = 0; i < role.size(); ++i) {

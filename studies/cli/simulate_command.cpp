@@ -63,10 +63,9 @@ void CheckArguments(const SimulateArgs& args) {
   }
   for (double speed : args.speeds_kmh) {
     if (!(speed > 0.0 && speed <= model::kMaxSpeedKmh)) {
-      throw std::invalid_argument("simulate: --speed must be in (0, " +
-                                  model::FormatShortest(model::kMaxSpeedKmh) +
-                                  "] km/h (no road vehicle is faster), got " +
-                                  model::FormatShortest(speed));
+      throw std::invalid_argument(
+          "simulate: --speed must be in (0, " + model::FormatShortest(model::kMaxSpeedKmh) +
+          "] km/h (no road vehicle is faster), got " + model::FormatShortest(speed));
     }
   }
   if (!(args.dt_s > 0.0) || args.dt_s > 0.01) {

@@ -264,8 +264,8 @@ int RunTasks(const std::vector<studies::SuiteTask>& tasks, const fs::path& out, 
            next < tasks.size()) {
       const studies::SuiteTask& task = tasks[next++];
       FinishedTask skipped{task, 0, 0.0, 0, "", false};
-      const int lock = TryLockTask(studies::LogFolder(out) / (task.run_id + ".lock"),
-                                   skipped.held_by);
+      const int lock =
+          TryLockTask(studies::LogFolder(out) / (task.run_id + ".lock"), skipped.held_by);
       if (lock < 0) {
         finished(skipped);
         continue;

@@ -571,8 +571,8 @@ TEST(Suite, ASecondSuiteOnTheSameFolderSkipsATaskThatRunsEvenAfterAKillOfTheFirs
                                "/studies/thesis/damper_ditch_bump.toml\"]\noptimisers = "
                                "[\"lfopc\"]\n");
   const fs::path out = dir / "out";
-  std::vector<std::string> words = {VSOPT_BINARY, "suite", "--suite", (dir / "slow.toml").string(),
-                                    "--out", out.string()};
+  std::vector<std::string> words = {
+      VSOPT_BINARY, "suite", "--suite", (dir / "slow.toml").string(), "--out", out.string()};
   std::vector<char*> argv;
   for (std::string& w : words) argv.push_back(w.data());
   argv.push_back(nullptr);
