@@ -319,7 +319,8 @@ TEST(RunFileTest, ReaderChecksTheHistoryLength) {
     H5Fclose(file);
   }
   EXPECT_THROW(ReadRuns(path), hdf5::Error);
-  EXPECT_EQ(ReadRuns(path, false).at(0).summary.n_evaluations, 9);
+  // The summaries alone are checked as strictly (compare and report read them; issue 10).
+  EXPECT_THROW(ReadRuns(path, false), hdf5::Error);
 }
 
 TEST(RunFileTest, InstanceIsAnAttributeAndOneWhenAbsent) {
