@@ -314,7 +314,8 @@ int RunTasks(const std::vector<studies::SuiteTask>& tasks, const fs::path& out, 
       const auto it = running.find(pid);
       if (it == running.end()) continue;  // not one of ours
       const double seconds = std::chrono::duration<double>(Clock::now() - it->second.start).count();
-      const FinishedTask done{std::move(it->second.task), wait_status, seconds, stop_signal};
+      const FinishedTask done{
+          std::move(it->second.task), wait_status, seconds, stop_signal, "", false};
       running.erase(it);
       finished(done);
     }
