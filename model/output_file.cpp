@@ -103,6 +103,7 @@ std::optional<std::string> OutputFileProblem(const fs::path& file,
   if (!fs::exists(folder_status)) return "its folder " + folder.string() + " does not exist";
   if (!fs::is_directory(folder_status)) return folder.string() + " is not a folder";
   for (const fs::path& input : inputs) {
+    if (input.empty()) continue;  // an input not given (optimise --problem has no study)
     if (SameFile(file, input)) return "is also an input (" + input.string() + ")";
   }
   if (auto why = ProbeWritable(folder)) return *why;

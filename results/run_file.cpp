@@ -294,6 +294,12 @@ void ValidateRun(const hdf5::Group& g, const optimisers::Summary& s) {
     }
     CheckRows(h.OpenDataset(column), m);
   }
+  const std::size_t n = s.variable_names.size();
+  const std::vector<std::size_t> x_shape = h.OpenDataset("x").shape();
+  if (m > 0 && (x_shape.size() != 2 || x_shape[1] != n)) {
+    throw hdf5::Error(g.file_name(), where + "/history/x",
+                      "not " + std::to_string(m) + " rows of " + std::to_string(n) + " variables");
+  }
   h.OpenDataset("f").ReadDoubles();  // numeric
   h.OpenDataset("ok").ReadInts();    // integers
   const std::vector<std::string> kind = h.ReadStrings("kind");

@@ -72,7 +72,7 @@ DEFECTS = {
                     replace("x_best", np.zeros(5))),
     "lower_short": ("lower of 2 values for 4 variables", "lower", replace("lower", np.zeros(2))),
     "criteria_best_short": ("criteria_best with fewer values than criterion_names",
-                            "criteria_best", replace("criteria_best", np.zeros(0))),
+                            "criteria_best", replace("criteria_best", np.zeros(3))),
     "status_unknown": ("a status that is not a status", "status",
                        set_attribute("status", "finished")),
     "seed_negative": ("a seed of -1", "seed", set_attribute("seed", -1)),
