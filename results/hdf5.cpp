@@ -11,6 +11,7 @@
 #include <type_traits>
 
 #include "model/input_file.hpp"
+#include "model/output_file.hpp"
 
 namespace vsopt::results::hdf5 {
 namespace {
@@ -533,17 +534,20 @@ void Group::CopyFrom(const Group& source, std::string_view name) {
 // File
 
 File::File(std::int64_t id, std::shared_ptr<const std::string> name,
-           std::filesystem::path final_path, std::filesystem::path temporary_path)
+           std::filesystem::path final_path, std::filesystem::path temporary_path, int temporary_fd)
     : Group(id, HandleKind::kFile, std::move(name), "/", !temporary_path.empty()),
       final_path_(std::move(final_path)),
-      temporary_path_(std::move(temporary_path)) {}
+      temporary_path_(std::move(temporary_path)),
+      temporary_fd_(temporary_fd) {}
 
 File::File(File&& other) noexcept
     : Group(std::move(other)),
       final_path_(std::move(other.final_path_)),
       temporary_path_(std::move(other.temporary_path_)),
+      temporary_fd_(other.temporary_fd_),
       committed_(other.committed_) {
   other.temporary_path_.clear();
+  other.temporary_fd_ = -1;
 }
 
 File& File::operator=(File&& other) noexcept {
@@ -552,8 +556,10 @@ File& File::operator=(File&& other) noexcept {
     Group::operator=(std::move(other));
     final_path_ = std::move(other.final_path_);
     temporary_path_ = std::move(other.temporary_path_);
+    temporary_fd_ = other.temporary_fd_;
     committed_ = other.committed_;
     other.temporary_path_.clear();
+    other.temporary_fd_ = -1;
   }
   return *this;
 }
@@ -561,11 +567,10 @@ File& File::operator=(File&& other) noexcept {
 File::~File() { Abandon(); }
 
 void File::Abandon() noexcept {
-  Close();
-  if (!temporary_path_.empty() && !committed_) {
-    std::error_code ignored;
-    std::filesystem::remove(temporary_path_, ignored);
-  }
+  Close();  // a file in memory: closing it touches no disk, so it cannot fail half-way
+  if (temporary_fd_ >= 0) ::close(temporary_fd_);
+  temporary_fd_ = -1;
+  if (!temporary_path_.empty() && !committed_) ::unlink(temporary_path_.c_str());
   temporary_path_.clear();
 }
 
@@ -584,28 +589,39 @@ void File::RemoveTemporaries(const std::filesystem::path& path) {
   std::error_code error;
   for (const auto& entry : std::filesystem::directory_iterator(folder, error)) {
     const std::string name = entry.path().filename().string();
-    const bool digits = name.size() > prefix.size() &&
-                        std::all_of(name.begin() + static_cast<std::ptrdiff_t>(prefix.size()),
-                                    name.end(), [](char c) { return c >= '0' && c <= '9'; });
-    if (name.rfind(prefix, 0) == 0 && digits) std::filesystem::remove(entry.path(), error);
+    if (name.rfind(prefix, 0) != 0) continue;
+    // <pid>, or <pid>.<n> when model::CreateTemporaryBeside found <pid> taken.
+    const std::string tail = name.substr(prefix.size());
+    const std::size_t dot = tail.find('.');
+    auto digits = [](std::string_view t) {
+      return !t.empty() &&
+             std::all_of(t.begin(), t.end(), [](char c) { return c >= '0' && c <= '9'; });
+    };
+    const bool ours = dot == std::string::npos ? digits(tail)
+                                               : digits(std::string_view(tail).substr(0, dot)) &&
+                                                     digits(std::string_view(tail).substr(dot + 1));
+    if (ours) std::filesystem::remove(entry.path(), error);
   }
 }
 
 File File::Create(const std::filesystem::path& path) {
   SilenceHdf5();
   auto name = std::make_shared<const std::string>(path.string());
-  std::filesystem::path temporary = path;
-  temporary += std::string(kTemporaryMark) + std::to_string(::getpid());
+  std::filesystem::path temporary;
+  const int fd = model::CreateTemporaryBeside(path, temporary);  // OutputError with the reason
   Temp access(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
-  // Closing the file closes every object still open in it, so Commit() renames a complete file.
+  // In memory, grown 1 MiB at a time, never written by HDF5 itself (no backing store).
+  H5Pset_fapl_core(access.get(), std::size_t{1} << 20, 0);
+  // Closing the file closes every object still open in it.
   H5Pset_fclose_degree(access.get(), H5F_CLOSE_STRONG);
   const hid_t id = H5Fcreate(temporary.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, access.get());
   if (id < 0) {
-    const int error = errno;
-    throw OutputError(*name, "cannot create " + Quoted(temporary.string()) + ": " +
-                                 OsReasonOf(Hdf5Message(), error));
+    const std::string library = Hdf5Message();
+    ::close(fd);
+    ::unlink(temporary.c_str());
+    throw OutputError(*name, "cannot create the file in memory: " + library);
   }
-  return File(id, std::move(name), path, std::move(temporary));
+  return File(id, std::move(name), path, std::move(temporary), fd);
 }
 
 File File::Open(const std::filesystem::path& path) {
@@ -625,7 +641,7 @@ File File::Open(const std::filesystem::path& path) {
     const std::string library = Hdf5Message();
     throw Error(*name, "/", "cannot open" + (library.empty() ? "" : " (HDF5: " + library + ")"));
   }
-  return File(id, std::move(name), path, {});
+  return File(id, std::move(name), path, {}, -1);
 }
 
 void File::Commit() {
@@ -633,20 +649,29 @@ void File::Commit() {
     throw std::logic_error("hdf5::File::Commit: " + file_name() + " is not open for writing");
   }
   if (H5Fflush(id_, H5F_SCOPE_GLOBAL) < 0) Fail("/", "cannot flush");
+  const ssize_t size = H5Fget_file_image(id_, nullptr, 0);
+  if (size < 0) Fail("/", "cannot take the image of");
+  std::string image(static_cast<std::size_t>(size), '\0');
+  if (H5Fget_file_image(id_, image.data(), image.size()) != size) {
+    Fail("/", "cannot take the image of");
+  }
   const hid_t id = id_;
   id_ = -1;
   if (H5Fclose(id) < 0) Fail("/", "cannot close");
   // The data reach the disk before the name does, so a power cut cannot leave a torn file.
-  const int fd = ::open(temporary_path_.c_str(), O_RDONLY);
-  if (fd >= 0) {
-    ::fsync(fd);
-    ::close(fd);
+  const bool written = model::WriteAllAndSync(temporary_fd_, image);
+  const int write_error = errno;
+  const bool closed = ::close(temporary_fd_) == 0;
+  const int close_error = errno;
+  temporary_fd_ = -1;
+  if (!written || !closed) {
+    throw OutputError(file_name(), "cannot write " + Quoted(temporary_path_.string()) + ": " +
+                                       std::strerror(written ? close_error : write_error));
   }
-  std::error_code error;
-  std::filesystem::rename(temporary_path_, final_path_, error);
-  if (error) {
-    throw OutputError(file_name(),
-                      "cannot rename " + Quoted(temporary_path_.string()) + ": " + error.message());
+  if (::rename(temporary_path_.c_str(), final_path_.c_str()) != 0) {
+    const int error = errno;
+    throw OutputError(file_name(), "cannot rename " + Quoted(temporary_path_.string()) + ": " +
+                                       std::strerror(error));
   }
   committed_ = true;
   temporary_path_.clear();

@@ -132,9 +132,12 @@ class Group : public Object {
 // The file, which is also its root group "/".
 class File : public Group {
  public:
-  // A new file that appears under `path` only when Commit() succeeds: until then it is written
-  // to a temporary name beside it, which the destructor removes (a crash or an exception never
-  // leaves a half-written file under the final name). An existing file at `path` is replaced.
+  // A new file that appears under `path` only when Commit() succeeds. It is built in memory
+  // (HDF5's core driver), and Commit() writes the finished image to a temporary beside `path`,
+  // created here (so an unwritable folder fails now), then syncs and renames it. No write of
+  // HDF5's own can fail on a full disk and leave its objects half-closed: every disk write is
+  // ours, with the operating system's reason, and every error path removes the temporary (the
+  // destructor too). An existing file at `path` is replaced.
   static File Create(const std::filesystem::path& path);
   static File Open(const std::filesystem::path& path);  // read-only
   // Removes the temporaries that writers of `path` killed before Commit left beside it (a suite
@@ -145,18 +148,20 @@ class File : public Group {
   File& operator=(File&& other) noexcept;
   ~File() override;
 
-  // Flushes, closes (every object of the file), syncs to disk and renames to the final path.
+  // Closes (every object of the file), writes its image to the temporary, syncs it to disk and
+  // renames it to the final path.
   void Commit();
   const std::filesystem::path& final_path() const { return final_path_; }
   const std::filesystem::path& temporary_path() const { return temporary_path_; }
 
  private:
   File(std::int64_t id, std::shared_ptr<const std::string> name, std::filesystem::path final_path,
-       std::filesystem::path temporary_path);
+       std::filesystem::path temporary_path, int temporary_fd);
   void Abandon() noexcept;
 
   std::filesystem::path final_path_;
   std::filesystem::path temporary_path_;  // empty for files opened read-only
+  int temporary_fd_ = -1;                 // open for writing until Commit
   bool committed_ = false;
 };
 
