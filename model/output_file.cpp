@@ -115,6 +115,7 @@ std::optional<std::string> OutputFolderProblem(const fs::path& folder) {
   std::error_code error;
   fs::path existing = fs::absolute(folder, error);
   const fs::file_status status = fs::status(existing, error);
+  if (fs::is_regular_file(status)) return "is a file, not a folder";
   if (fs::exists(status) && !fs::is_directory(status)) return "exists and is not a folder";
   // The nearest folder that exists: where the first missing one would be created.
   while (!fs::exists(existing, error) && existing.has_relative_path()) {
