@@ -29,6 +29,7 @@
 #include "optimisers/problems/problems.hpp"
 #include "optimisers/registry.hpp"
 #include "results/run_file.hpp"
+#include "studies/cli/checks.hpp"
 #include "studies/cli/design.hpp"
 #include "studies/cli/optimise.hpp"
 #include "studies/cli/run_metadata.hpp"
@@ -60,6 +61,7 @@ class Problem {
     p->harness_options_ = studies::HarnessOptionsFor(study);
     p->record_name_ = study.name;
     p->file_ = file;
+    p->inputs_ = cli::StudyInputs(study);
     auto objective = std::make_unique<studies::StudyObjective>(std::move(study));
     p->study_ = objective.get();
     p->objective_ = std::move(objective);
@@ -78,6 +80,8 @@ class Problem {
   const std::string& record_name() const { return record_name_; }
   const std::string& file() const { return file_; }
   int instance() const { return instance_; }
+  // The files the study read (none for a built-in problem), recorded at load (provenance).
+  const std::vector<results::InputFile>& inputs() const { return inputs_; }
   const optimisers::HarnessOptions& harness_options() const { return harness_options_; }
   long default_budget() const {
     return is_study() ? cli::kDefaultStudyBudget : cli::kDefaultProblemBudget;
@@ -114,6 +118,7 @@ class Problem {
   optimisers::HarnessOptions harness_options_;
   std::string record_name_, file_;
   int instance_ = 1;
+  std::vector<results::InputFile> inputs_;
 };
 
 // A numpy array that owns the vector's storage (no copy).
@@ -324,6 +329,8 @@ void WriteRun(const std::string& out, const Problem& problem, const std::string&
   record.run_id =
       results::MakeRunId(record.study, "", record.optimiser, record.seed, record.instance);
   record.summary = summary;
+  record.command_line = results::CommandLine();
+  record.inputs = problem.inputs();
   results::WriteRuns(out, MetadataWith(libraries), std::span(&record, 1));
 }
 
@@ -513,6 +520,8 @@ optimisers::Summary Optimise(const std::shared_ptr<Problem>& problem, const std:
                              long budget, std::uint64_t seed,
                              const std::vector<std::string>& settings, const std::string& out) {
   auto optimiser = optimisers::MakeOptimiser(name);
+  // Before the first evaluation: a run is never lost to an output it cannot write.
+  if (!out.empty()) cli::RequireOutputFile("out", out, cli::InputPaths(problem->inputs()));
   if (budget <= 0) budget = problem->default_budget();
   const optimisers::HarnessOptions options =
       HarnessOptionsWith(*problem, budget, name, *optimiser, settings);
@@ -803,6 +812,14 @@ PYBIND11_MODULE(_core, m) {
       .def_property_readonly("summary", &RunCore::summary, py::return_value_policy::copy);
 
   m.def("load_study", &Problem::FromStudy, py::arg("file"), py::arg("instance") = 1);
+  // InputError (ValueError) when `out` cannot be written as the run's result file: checked before
+  // the first evaluation (docs/command_line.md, "What is checked before any work").
+  m.def(
+      "require_output_file",
+      [](const std::string& option, const std::string& out, const Problem& problem) {
+        cli::RequireOutputFile(option, out, cli::InputPaths(problem.inputs()));
+      },
+      py::arg("option"), py::arg("out"), py::arg("problem"));
   m.def("problem", &Problem::FromName, py::arg("name"));
   m.def("problem_names", [] {
     std::vector<std::string> names;

@@ -95,6 +95,8 @@ class Run:
                  libraries: dict | None = None):
         if capabilities is None:
             capabilities = {"inequality_constraints": True, "equality_constraints": True}
+        if out is not None:  # before x0 is evaluated: no run is lost to an unwritable output
+            _core.require_output_file("out", os.fspath(out), problem)
         self._core = _core.RunCore(problem, optimiser, int(budget or 0), int(seed),
                                    _settings(settings), dict(capabilities),
                                    [(k, str(v)) for k, v in (libraries or {}).items()])

@@ -31,6 +31,8 @@ def main(argv=None) -> int:
 
     try:
         problem = (vsopt.load_study(args.study, args.instance) if args.study else vsopt.problem(args.problem))
+        if args.out:
+            _core.require_output_file("--out", args.out, problem)
         function = _api.resolve_python_optimiser(args.optimiser)
         refusal = _core.refusal(args.optimiser, dict(getattr(function, "capabilities", {})),
                                 problem)

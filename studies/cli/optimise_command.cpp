@@ -13,7 +13,6 @@
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <set>
 #include <string>
 #include <type_traits>
 #include <variant>
@@ -266,15 +265,7 @@ Prepared Prepare(const OptimiseArgs& args, bool writes_outputs) {
     auto owned = std::make_unique<studies::StudyObjective>(std::move(study));
     p.study_objective = owned.get();
     p.objective = std::move(owned);
-    const studies::Study& loaded = p.study_objective->study();
-    p.inputs.push_back(results::RecordInput("study", loaded.file));
-    p.inputs.push_back(results::RecordInput("vehicle", loaded.vehicle_file));
-    std::set<std::filesystem::path> roads;
-    for (const studies::StudyCase& c : loaded.cases) {
-      if (roads.insert(c.road_file).second) {
-        p.inputs.push_back(results::RecordInput("road", c.road_file));
-      }
-    }
+    p.inputs = StudyInputs(p.study_objective->study());
   } else {
     p.objective = optimisers::problems::MakeProblem(args.problem);
     p.source = args.problem;
@@ -283,8 +274,7 @@ Prepared Prepare(const OptimiseArgs& args, bool writes_outputs) {
   // under --mpi): a run is never lost to an output path it cannot write (a missing or read-only
   // folder, a directory, one of the inputs).
   if (writes_outputs) {
-    std::vector<std::filesystem::path> inputs = {args.study};
-    if (p.study_objective != nullptr) inputs.push_back(p.study_objective->study().vehicle_file);
+    std::vector<std::filesystem::path> inputs = InputPaths(p.inputs);
     if (!args.out.empty()) RequireOutputFile("--out", args.out, inputs);
     if (!args.write_vehicle.empty()) {
       if (!args.out.empty()) inputs.push_back(args.out);
