@@ -101,3 +101,14 @@ status=0
 [ "$status" -ne 0 ] || fail "mpirun -n 2 without --mpi exited 0"
 grep -q "without --mpi" "$out/no-flag.err" || fail "no message: $(tail -n 3 "$out/no-flag.err")"
 echo "mpirun -n 2 without --mpi: exit $status, $(grep -m1 "without --mpi" "$out/no-flag.err")"
+
+# 4. An --out rank 0 cannot write: refused before any evaluation (exit 2, naming the file and
+#    --out), on every rank, rather than found after the whole run.
+status=0
+"${mpi[@]}" -n 2 "$vsopt" "${common[@]}" --mpi --out "$out/no-such-folder/run.h5" \
+  > "$out/bad-out.txt" 2> "$out/bad-out.err" || status=$?
+[ "$status" -eq 2 ] || fail "--mpi with an unwritable --out: exit $status, expected 2"
+grep -q "no-such-folder/run.h5: --out: cannot be written" "$out/bad-out.err" ||
+  fail "no message naming --out: $(tail -n 3 "$out/bad-out.err")"
+! grep -q "evaluations" "$out/bad-out.txt" || fail "--mpi with an unwritable --out ran the optimisation"
+echo "mpirun -n 2 --mpi --out <missing folder>: exit $status, $(grep -m1 -- "--out" "$out/bad-out.err")"

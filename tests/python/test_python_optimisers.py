@@ -2,6 +2,7 @@
 suites, run through the same harness; the SciPy and Optuna adapters reach the published optima
 (Hock and Schittkowski 1981) and refuse what they cannot take, as the C++ families do."""
 
+import hashlib
 import json
 import os
 import subprocess
@@ -74,6 +75,50 @@ def test_scipy_bound_methods_on_rosenbrock():
     for method in ("L-BFGS-B", "Nelder-Mead", "Powell"):
         s = vsopt.optimise(p, f"python:vsopt.contrib.scipy:{method}", budget=3000)
         assert s.f_best < 1e-6, method  # f* = 0 at (1, 1)
+
+
+def test_an_unwritable_out_is_refused_before_the_first_evaluation(tmp_path):
+    (tmp_path / "counting.py").write_text(textwrap.dedent(f"""
+        def search(run):
+            open({str(tmp_path / "evaluated")!r}, "w").close()
+            run.f(run.x0)
+            return "max_iterations", "done"
+        """))
+    env = {**os.environ, "PYTHONPATH": f"{tmp_path}:{os.environ.get('PYTHONPATH', '')}"}
+    missing = tmp_path / "no-such-folder" / "r.h5"
+    study = SOURCE_DIR / "studies/thesis/damper_ditch_bump.toml"
+    done = optimise("--study", str(study), "--optimiser", "python:counting:search", "--out",
+                    str(missing), env=env)
+    assert done.returncode == 2 and done.stdout == ""
+    assert f"{missing}: --out: cannot be written: its folder" in done.stderr
+    # The study itself is an input: never overwritten by a result.
+    done = optimise("--study", str(study), "--optimiser", "python:counting:search", "--out",
+                    str(study), env=env)
+    assert done.returncode == 2 and "is also an input" in done.stderr
+    assert not (tmp_path / "evaluated").exists()
+    # In Python: vsopt.Run and vsopt.optimise refuse it before x0 is evaluated.
+    problem = vsopt.problem("hs071")
+    with pytest.raises(ValueError, match="out: cannot be written"):
+        vsopt.Run(problem, out=missing)
+    with pytest.raises(ValueError, match="out: cannot be written"):
+        vsopt.optimise(problem, "lfopc", budget=10, out=missing)
+
+
+def test_a_study_run_records_what_it_read(tmp_path):
+    study = SOURCE_DIR / "studies/thesis/damper_ditch_bump.toml"
+    out = tmp_path / "r.h5"
+    done = optimise("--study", str(study), "--optimiser", "python:vsopt.contrib.scipy:Powell",
+                    "--budget", "5", "--quiet", "--out", str(out))
+    assert done.returncode == 0, done.stderr
+    with h5py.File(out) as f:
+        (run,) = f["runs"].values()
+        inputs = run["inputs"]
+        roles = [r.decode() for r in inputs["role"][()]]
+        assert roles[:2] == ["study", "vehicle"] and "road" in roles
+        assert "vsopt.optimise_command" in inputs.attrs["command_line"]
+        text = inputs["text"][0].decode()
+        assert text == study.read_text()
+        assert inputs["sha256"][0].decode() == hashlib.sha256(study.read_bytes()).hexdigest()
 
 
 def test_refusals_as_the_cpp_families_give_them(tmp_path):
