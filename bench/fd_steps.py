@@ -8,14 +8,17 @@ estimates agree over a range of h the derivative is resolved; below it round-off
 integrator's noise take over, above it the piecewise-linear kinks and the curvature. Writes a CSV
 and a figure (docs/images/fd_steps.png).
 
-Usage: bench/fd_steps.py VSOPT STUDY OUT_PREFIX VARIABLE [VARIABLE ...]
-(the variables by name, e.g. damper_bump_1_1 spring_1_1 bump_stop_1_1 tyre_1_1)
+Usage: bench/fd_steps.py VSOPT STUDY OUT_PREFIX [--at RUN.h5] VARIABLE [VARIABLE ...]
+(the variables by name, e.g. damper_bump_1_1 spring_1_1 bump_stop_1_1 tyre_1_1). The design is
+the study's initial one, or with --at the best design (x_best) of the one run in a result file
+of the study (`vsopt optimise --out`, a suite's task file).
 """
 import csv
 import json
 import subprocess
 import sys
 
+import h5py
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -25,10 +28,19 @@ STEPS = [10.0 ** (-k / 2.0) for k in range(12, 3, -1)]  # 1e-6 .. 1e-2, half dec
 
 def main() -> int:
     vsopt, study, out, names = sys.argv[1], sys.argv[2], sys.argv[3], sys.argv[4:]
+    at = None
+    if names[:1] == ["--at"]:
+        at, names = names[1], names[2:]
     listing = json.loads(subprocess.run([vsopt, "evaluate", "--study", study, "--json"],
                                         check=True, capture_output=True, text=True).stdout)
-    variables = listing["variables"] if "variables" in listing else None
+    variables = listing["variables"]
     x0 = listing["x"]
+    if at is not None:
+        with h5py.File(at, "r") as f:
+            (run,) = f["runs"].values()
+            if [v.decode() for v in run["variable_names"][()]] != variables:
+                raise SystemExit(f"{at}: its run is not of {study}'s variables")
+            x0 = [float(v) for v in run["x_best"][()]]
     index = {n: i for i, n in enumerate(variables)}
     designs = [list(x0)]
     where = []
@@ -72,7 +84,7 @@ def main() -> int:
     axes[0][0].legend(fontsize=8)
     fig.tight_layout()
     fig.savefig(out + ".png", dpi=110)
-    print(f"f0 = {f0!r}; wrote {out}.csv and {out}.png")
+    print(f"f0 = {f0!r} ({'the best of ' + at if at else 'the initial design'}); wrote {out}.csv and {out}.png")
     return 0
 
 

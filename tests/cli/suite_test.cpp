@@ -619,8 +619,8 @@ TEST(Suite, ASecondSuiteOnTheSameFolderSkipsATaskThatRunsEvenAfterAKillOfTheFirs
 }
 
 TEST(Suite, ShippedSuitesAreValid) {
-  for (const char* name :
-       {"ci", "thesis", "problems", "constrained", "pagmo", "python", "hard", "hard_ci"}) {
+  for (const char* name : {"ci", "thesis", "problems", "constrained", "pagmo", "python", "hard",
+                           "hard_ci", "hard_2core"}) {
     const auto suite = vsopt::studies::LoadSuite(fs::path(VSOPT_SOURCE_DIR) / "bench/suites" /
                                                  (name + std::string(".toml")));
     EXPECT_EQ(suite.name, name);
