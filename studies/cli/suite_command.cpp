@@ -7,9 +7,11 @@
 // and writes its run later (Slurm's proctrack/linuxproc, or a plain kill of the suite, would miss
 // a task started in the meantime).
 #include <fcntl.h>
+#include <poll.h>
 #include <signal.h>
 #include <spawn.h>
 #include <sys/file.h>
+#include <sys/signalfd.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -152,10 +154,11 @@ void RecordLockHolder(int fd, pid_t pid) {
   }
 }
 
-// Starts `exe optimise ...` with stdout and stderr to the task's log files, the signal mask and
-// the task's lock as fd kTaskLockFd.
+// Starts `exe optimise ...` with stdout to the task's log file, stderr to `stderr_fd` (the write
+// end of a pipe the suite reads: TaskOutput), the signal mask and the task's lock as fd
+// kTaskLockFd.
 pid_t Spawn(const fs::path& exe, const studies::SuiteTask& task, const fs::path& out,
-            const sigset_t& mask, int lock_fd) {
+            const sigset_t& mask, int lock_fd, int stderr_fd) {
   std::vector<std::string> argv_text{exe.string()};
   for (std::string& a : task.OptimiseArguments(task.ResultFile(out))) argv_text.push_back(a);
   std::vector<char*> argv;
@@ -163,14 +166,12 @@ pid_t Spawn(const fs::path& exe, const studies::SuiteTask& task, const fs::path&
   argv.push_back(nullptr);
 
   const fs::path stdout_log = task.StdoutLog(out);
-  const fs::path stderr_log = task.StderrLog(out);
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
   posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, stdout_log.c_str(),
                                    O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, STDERR_FILENO, stderr_log.c_str(),
-                                   O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  posix_spawn_file_actions_adddup2(&actions, stderr_fd, STDERR_FILENO);
   posix_spawn_file_actions_adddup2(&actions, lock_fd, kTaskLockFd);
   // The suite blocks the signals it waits for (BlockedSignals); its tasks start without that.
   posix_spawnattr_t attributes;
@@ -188,6 +189,103 @@ pid_t Spawn(const fs::path& exe, const studies::SuiteTask& task, const fs::path&
   }
   return pid;
 }
+
+// A running task's stderr: read from a pipe as it comes, kept in memory (its last kMaxKept bytes)
+// and copied into its log file <out>/.logs/<run_id>.stderr. So the reason of a failure survives
+// a log that cannot be written (a full disk): the suite prints it from memory, says why the log
+// is missing, and removes the log rather than leave it empty or torn.
+class TaskOutput {
+ public:
+  static constexpr std::size_t kMaxKept = 256 * 1024;
+
+  // The pipe (its write end for the task's stderr: write_end()) and the log file.
+  explicit TaskOutput(const fs::path& log) : log_(log) {
+    int fds[2];
+    if (::pipe2(fds, O_CLOEXEC | O_NONBLOCK) != 0) {
+      throw std::system_error(errno, std::generic_category(), "suite: pipe");
+    }
+    read_end_ = fds[0];
+    write_end_ = fds[1];
+    log_fd_ = ::open(log_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (log_fd_ < 0) log_error_ = errno;
+  }
+  TaskOutput(const TaskOutput&) = delete;
+  TaskOutput& operator=(const TaskOutput&) = delete;
+  ~TaskOutput() {
+    for (const int fd : {read_end_, write_end_, log_fd_}) {
+      if (fd >= 0) ::close(fd);
+    }
+  }
+
+  int read_end() const { return read_end_; }
+  int write_end() const { return write_end_; }
+  // Once the task has its copy.
+  void CloseWriteEnd() {
+    ::close(write_end_);
+    write_end_ = -1;
+  }
+
+  // Reads what is there (non-blocking); false at the end of the output (every writer gone).
+  bool Read() {
+    char buffer[65536];
+    while (read_end_ >= 0) {
+      const ssize_t n = ::read(read_end_, buffer, sizeof buffer);
+      if (n > 0) {
+        Keep(std::string_view(buffer, static_cast<std::size_t>(n)));
+        continue;
+      }
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) return true;
+      ::close(read_end_);  // the end, or an error: nothing more to read either way
+      read_end_ = -1;
+    }
+    return false;
+  }
+
+  // After the task has ended: what is left in the pipe, then the log closed. Does not wait for
+  // a process the task left behind that still holds the pipe.
+  void Finish() {
+    Read();
+    if (read_end_ >= 0) {
+      ::close(read_end_);
+      read_end_ = -1;
+    }
+    if (log_fd_ >= 0) {
+      if (::close(log_fd_) != 0 && log_error_ == 0) log_error_ = errno;
+      log_fd_ = -1;
+    }
+  }
+
+  const std::string& text() const { return text_; }
+  bool truncated() const { return truncated_; }
+  const fs::path& log() const { return log_; }
+  int log_error() const { return log_error_; }  // errno of the log's first failed write, or 0
+
+ private:
+  void Keep(std::string_view bytes) {
+    text_.append(bytes);
+    if (text_.size() > kMaxKept) {
+      text_.erase(0, text_.size() - kMaxKept);
+      truncated_ = true;
+    }
+    if (log_fd_ < 0 || log_error_ != 0) return;
+    while (!bytes.empty()) {
+      const ssize_t n = ::write(log_fd_, bytes.data(), bytes.size());
+      if (n < 0 && errno == EINTR) continue;
+      if (n < 0) {
+        log_error_ = errno;
+        return;
+      }
+      bytes.remove_prefix(static_cast<std::size_t>(n));
+    }
+  }
+
+  fs::path log_;
+  int read_end_ = -1, write_end_ = -1, log_fd_ = -1;
+  int log_error_ = 0;
+  std::string text_;
+  bool truncated_ = false;
+};
 
 // Blocks SIGCHLD and the stop signals, SIGTERM and SIGINT (unless the suite was started with
 // one of them ignored), for the life of the object, so that the suite takes them one at a time
@@ -237,6 +335,7 @@ struct FinishedTask {
   // since this one looked (done_elsewhere).
   std::string held_by;
   bool done_elsewhere = false;
+  std::shared_ptr<TaskOutput> output;  // its stderr (null when it did not run)
 };
 
 // Runs the tasks `jobs` at a time, each writing into `out`, and calls `finished` as each ends.
@@ -254,8 +353,27 @@ int RunTasks(const std::vector<studies::SuiteTask>& tasks, const fs::path& out, 
   struct Running {
     studies::SuiteTask task;
     Clock::time_point start;
+    std::shared_ptr<TaskOutput> output;
   };
   const BlockedSignals signals;
+  // The signals, and the tasks' stderr pipes, in one poll.
+  const int signal_fd = ::signalfd(-1, &signals.set(), SFD_CLOEXEC);
+  if (signal_fd < 0) throw std::system_error(errno, std::generic_category(), "suite: signalfd");
+  struct CloseOnExit {
+    int fd;
+    ~CloseOnExit() { ::close(fd); }
+  } close_signal_fd{signal_fd};
+  // A task whose suite is gone (killed alone) gets EPIPE for its stderr, not SIGPIPE: it runs on
+  // and writes its result (a task inherits this SIG_IGN; its own failure message is then lost).
+  struct sigaction ignore_pipe {
+  }, previous_pipe{};
+  ignore_pipe.sa_handler = SIG_IGN;
+  sigemptyset(&ignore_pipe.sa_mask);
+  sigaction(SIGPIPE, &ignore_pipe, &previous_pipe);
+  struct RestorePipe {
+    struct sigaction previous;
+    ~RestorePipe() { sigaction(SIGPIPE, &previous, nullptr); }
+  } restore_pipe{previous_pipe};
   int stop_signal = 0;  // SIGTERM or SIGINT once one has come
   std::map<pid_t, Running> running;
   std::size_t next = 0;
@@ -263,7 +381,7 @@ int RunTasks(const std::vector<studies::SuiteTask>& tasks, const fs::path& out, 
     while (stop_signal == 0 && running.size() < static_cast<std::size_t>(jobs) &&
            next < tasks.size()) {
       const studies::SuiteTask& task = tasks[next++];
-      FinishedTask skipped{task, 0, 0.0, 0, "", false};
+      FinishedTask skipped{task, 0, 0.0, 0, "", false, nullptr};
       const int lock =
           TryLockTask(studies::LogFolder(out) / (task.run_id + ".lock"), skipped.held_by);
       if (lock < 0) {
@@ -281,22 +399,35 @@ int RunTasks(const std::vector<studies::SuiteTask>& tasks, const fs::path& out, 
       results::hdf5::File::RemoveTemporaries(task.ResultFile(out));
       const Clock::time_point start = Clock::now();
       pid_t pid = 0;
+      std::shared_ptr<TaskOutput> output;
       try {
-        pid = Spawn(exe, task, out, signals.previous(), lock);
+        output = std::make_shared<TaskOutput>(task.StderrLog(out));
+        pid = Spawn(exe, task, out, signals.previous(), lock, output->write_end());
       } catch (...) {
         ::close(lock);
         throw;
       }
+      output->CloseWriteEnd();
       RecordLockHolder(lock, pid);
       ::close(lock);  // the task's process holds it now, until it ends
-      running.emplace(pid, Running{task, start});
+      running.emplace(pid, Running{task, start, std::move(output)});
     }
     if (running.empty()) break;  // stopped before the next task
-    const int signal = sigwaitinfo(&signals.set(), nullptr);
-    if (signal < 0) {
-      if (errno == EINTR) continue;
-      throw std::system_error(errno, std::generic_category(), "suite: sigwaitinfo");
+    std::vector<pollfd> fds{{signal_fd, POLLIN, 0}};
+    for (const auto& entry : running) {
+      if (entry.second.output->read_end() >= 0) {
+        fds.push_back({entry.second.output->read_end(), POLLIN, 0});
+      }
     }
+    if (::poll(fds.data(), fds.size(), -1) < 0) {
+      if (errno == EINTR) continue;
+      throw std::system_error(errno, std::generic_category(), "suite: poll");
+    }
+    for (auto& entry : running) entry.second.output->Read();
+    if ((fds[0].revents & POLLIN) == 0) continue;
+    signalfd_siginfo info{};
+    if (::read(signal_fd, &info, sizeof info) != static_cast<ssize_t>(sizeof info)) continue;
+    const int signal = static_cast<int>(info.ssi_signo);
     if (signal != SIGCHLD) {
       if (stop_signal == 0) {
         stop_signal = signal;
@@ -314,8 +445,10 @@ int RunTasks(const std::vector<studies::SuiteTask>& tasks, const fs::path& out, 
       const auto it = running.find(pid);
       if (it == running.end()) continue;  // not one of ours
       const double seconds = std::chrono::duration<double>(Clock::now() - it->second.start).count();
+      it->second.output->Finish();
       const FinishedTask done{
-          std::move(it->second.task), wait_status, seconds, stop_signal, "", false};
+          std::move(it->second.task),  wait_status, seconds, stop_signal, "", false,
+          std::move(it->second.output)};
       running.erase(it);
       finished(done);
     }
@@ -377,6 +510,7 @@ class SuiteProgress {
                              std::to_string(plan_.pending.size()) + "] " + f.task.run_id +
                              std::string(id_width_ - f.task.run_id.size(), ' ');
     const fs::path stderr_log = f.task.StderrLog(plan_.out);
+    const fs::path stdout_log = f.task.StdoutLog(plan_.out);
     if (const auto run = ReadTaskRun(f.task.ResultFile(plan_.out))) {
       const optimisers::Summary& s = run->summary;
       const std::string status(optimisers::ToString(s.status));
@@ -386,22 +520,39 @@ class SuiteProgress {
                                       : "  f_best " + FormatNumber(s.f_best) + "  evaluations " +
                                             std::to_string(s.n_evaluations);
       std::cerr << line << "  " << status << outcome << "  " << FormatNumber(f.seconds) << " s\n";
-      fs::remove(f.task.StdoutLog(plan_.out));
-      fs::remove(stderr_log);
-    } else if (f.stop_signal != 0 && WIFSIGNALED(f.wait_status) &&
-               WTERMSIG(f.wait_status) == SIGTERM) {
+      std::error_code ignored;
+      fs::remove(stdout_log, ignored);
+      fs::remove(stderr_log, ignored);
+      return;
+    }
+    // Not recorded: the logs stay, except the stdout log when empty and a log that could not be
+    // written whole (its text is the suite's own line below).
+    std::error_code error;
+    if (fs::is_regular_file(stdout_log, error) && fs::file_size(stdout_log, error) == 0) {
+      fs::remove(stdout_log, error);
+    }
+    const TaskOutput* output = f.output.get();
+    std::string kept = " s; its output: " + stderr_log.string();
+    if (output != nullptr && output->log_error() != 0) {
+      fs::remove(stderr_log, error);
+      kept = " s; its output could not be kept in " + stderr_log.string() + " (" +
+             std::strerror(output->log_error()) + "), it was:";
+    }
+    if (f.stop_signal != 0 && WIFSIGNALED(f.wait_status) && WTERMSIG(f.wait_status) == SIGTERM) {
       ++stopped_;
       std::cerr << line << "  stopped after " << FormatNumber(f.seconds)
                 << " s (no run recorded)\n";
-    } else {
-      ++failed_;
-      const std::string why = ExitText(f.wait_status);
-      std::cerr << line << "  FAILED (" << (why.empty() ? "no result file written" : why)
-                << ") after " << FormatNumber(f.seconds)
-                << " s; its output: " << stderr_log.string() << '\n';
-      std::istringstream err(ReadText(stderr_log));
-      for (std::string text; std::getline(err, text);) std::cerr << "    | " << text << '\n';
+      return;
     }
+    ++failed_;
+    const std::string why = ExitText(f.wait_status);
+    std::cerr << line << "  FAILED (" << (why.empty() ? "no result file written" : why)
+              << ") after " << FormatNumber(f.seconds) << kept << '\n';
+    if (output == nullptr) return;
+    if (output->truncated())
+      std::cerr << "    | ... (its last " << output->text().size() << " bytes)\n";
+    std::istringstream err(output->text());
+    for (std::string text; std::getline(err, text);) std::cerr << "    | " << text << '\n';
   }
 
   // The closing line; returns the suite's exit status.

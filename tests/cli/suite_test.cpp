@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -616,6 +617,63 @@ TEST(Suite, ASecondSuiteOnTheSameFolderSkipsATaskThatRunsEvenAfterAKillOfTheFirs
   EXPECT_FALSE(Alive(tasks[0]));
   EXPECT_TRUE(RunIdsIn(out).empty());
   fs::remove_all(dir);
+}
+
+TEST(Suite, OnAFullDiskEachFailedTaskKeepsItsReasonAndNothingHalfWrittenStays) {
+  // A 64 KiB tmpfs filled before the suite starts: no task can write its result or its log.
+  // Each FAILED line must still carry the task's own message (kept by the suite in memory, not
+  // only in the log it could not write), and no temporary or empty log may be left.
+  if (::geteuid() != 0) GTEST_SKIP() << "mounting a tmpfs needs root";
+  const fs::path dir = TempDir();
+  const fs::path disk = dir / "full";
+  fs::create_directories(disk);
+  const std::string mount = "mount -t tmpfs -o size=64k tmpfs " + Quoted(disk) + " 2>/dev/null";
+  if (std::system(mount.c_str()) != 0) {
+    fs::remove_all(dir);
+    GTEST_SKIP() << "mounting a tmpfs is not allowed here";
+  }
+  struct Unmount {  // also when an assertion ends the test early
+    fs::path disk, dir;
+    ~Unmount() {
+      std::system(("umount '" + disk.string() + "'").c_str());
+      fs::remove_all(dir);
+    }
+  } unmount{disk, dir};
+  const fs::path out = disk / "out";
+  fs::create_directories(out / ".logs");
+  {
+    std::ofstream filler(disk / "filler", std::ios::binary);
+    const std::string block(4096, 'x');
+    while (filler.write(block.data(), block.size())) {
+    }
+  }
+  Write(dir / "two.toml",
+        "name = \"two\"\nbudget = 200\nstudies = [\"problem:hs071\", \"problem:rosenbrock2\"]\n"
+        "optimisers = [\"lfopc\"]\n");
+  const Result r = Vsopt("suite --suite " + Quoted(dir / "two.toml") + " --out " + Quoted(out));
+  EXPECT_EQ(r.status, 1) << r.err;
+  for (const std::string id : {"problem:hs071__lfopc__s1", "problem:rosenbrock2__lfopc__s1"}) {
+    const std::string result = (out / (id + ".h5")).string();
+    const auto at = r.err.find("] " + id + " ");
+    ASSERT_NE(at, std::string::npos) << r.err;
+    const std::string line = r.err.substr(at, r.err.find('\n', at) - at);
+    EXPECT_NE(line.find("  FAILED (exit status 1)"), std::string::npos) << line;
+    EXPECT_NE(r.err.find("could not be kept in " + (out / ".logs" / (id + ".stderr")).string() +
+                         " (No space left on device)"),
+              std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("    | vsopt: " + result + ": cannot write"), std::string::npos) << r.err;
+  }
+  EXPECT_NE(r.err.find("0 of 2 tasks recorded, 2 failed"), std::string::npos) << r.err;
+  // Left behind: the folders and the tasks' lock files (empty: the disk took no pid), nothing
+  // else: no temporary, no empty log, no result.
+  std::vector<std::string> left;
+  for (const auto& entry : fs::recursive_directory_iterator(out)) {
+    if (entry.is_regular_file() && entry.path().extension() != ".lock") {
+      left.push_back(entry.path().string());
+    }
+  }
+  EXPECT_TRUE(left.empty()) << left.front();
 }
 
 TEST(Suite, ShippedSuitesAreValid) {
