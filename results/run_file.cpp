@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <variant>
 
+#include "model/format.hpp"
 #include "optimisers/summary_fields.hpp"
 
 namespace vsopt::results {
@@ -255,10 +256,85 @@ void ReadObjectiveNames(const hdf5::Group& g, Summary& s) {
   }
 }
 
+bool SameValue(double a, double b) { return a == b || (std::isnan(a) && std::isnan(b)); }
+
+// The summary is what the harness made of the history (optimisers::FinishSummary): the best point
+// is a successful row, f_best, x_best, max_constraint_violation and criteria_best are that row's,
+// no successful row beats it, and n_failed_evaluations counts the failed rows. "Beats" is the
+// harness's rule (feasible before infeasible, then lower f, else lower violation) without its
+// feasibility tolerance, which the file does not hold: a row with a lower violation and a lower f
+// beats any best row, and a row of no violation and a lower f beats a best row of no violation.
+void ValidateSummaryAgainstHistory(const hdf5::Group& g, const Summary& s,
+                                   const std::vector<double>& f, std::size_t n_f,
+                                   const std::vector<std::int64_t>& ok,
+                                   const std::vector<double>& violation, const hdf5::Matrix& x,
+                                   const hdf5::Matrix& criteria) {
+  const std::string where = g.path();
+  const std::size_t m = ok.size();
+  auto fail = [&](const std::string& key, const std::string& reason) {
+    throw hdf5::Error(g.file_name(), where + key, reason);
+  };
+  auto row_f = [&](std::size_t i) { return f[i * n_f]; };
+  std::size_t failed = 0;
+  for (std::int64_t v : ok) failed += v == 0;
+  if (s.n_failed_evaluations != static_cast<long>(failed)) {
+    fail("@n_failed_evaluations", std::to_string(s.n_failed_evaluations) +
+                                      ", but the history has " + std::to_string(failed) +
+                                      " failed rows (ok = 0)");
+  }
+  if (failed == m) {
+    if (!std::isnan(s.f_best)) {
+      fail("@f_best", model::FormatShortest(s.f_best) +
+                          ", but no history row succeeded (a run without a best point has NaN)");
+    }
+    return;
+  }
+  if (std::isnan(s.f_best)) {
+    fail("@f_best", "NaN, but " + std::to_string(m - failed) + " history rows succeeded");
+  }
+  auto same_row = [&](std::size_t i) {
+    if (ok[i] == 0 || row_f(i) != s.f_best || violation[i] != s.max_constraint_violation) {
+      return false;
+    }
+    for (std::size_t j = 0; j < x.cols; ++j) {
+      if (!SameValue(x(i, j), s.x_best[j])) return false;
+    }
+    return true;
+  };
+  std::size_t best = m;
+  for (std::size_t i = 0; i < m && best == m; ++i) {
+    if (same_row(i)) best = i;
+  }
+  if (best == m) {
+    fail("@f_best", model::FormatShortest(s.f_best) + " with max_constraint_violation " +
+                        model::FormatShortest(s.max_constraint_violation) +
+                        " at x_best is no successful row of the history");
+  }
+  for (std::size_t j = 0; j < criteria.cols && j < s.criteria_best.size(); ++j) {
+    if (!SameValue(criteria(best, j), s.criteria_best[j])) {
+      fail("/criteria_best", "value " + std::to_string(j + 1) + " is " +
+                                 model::FormatShortest(s.criteria_best[j]) + ", the best row's (" +
+                                 std::to_string(best) + ") is " +
+                                 model::FormatShortest(criteria(best, j)));
+    }
+  }
+  const double v_best = violation[best];
+  for (std::size_t i = 0; i < m; ++i) {
+    if (ok[i] == 0 || !(row_f(i) < s.f_best)) continue;
+    if (violation[i] < v_best || (v_best <= 0.0 && violation[i] <= 0.0)) {
+      fail("@f_best", model::FormatShortest(s.f_best) + " (max_constraint_violation " +
+                          model::FormatShortest(v_best) + "), but history row " +
+                          std::to_string(i) + " has f " + model::FormatShortest(row_f(i)) +
+                          " with violation " + model::FormatShortest(violation[i]));
+    }
+  }
+}
+
 // What a run must be beyond the types of its attributes, checked whenever it is read (merge,
 // compare, report), so that a defective file is refused with the first thing wrong and never
 // copied on: one value per variable in every per-variable array, one criterion value per name,
-// n_evaluations rows in every history column, a numeric history/f and known history/kind values.
+// n_evaluations rows in every history column, a numeric history/f, known history/kind values, and
+// a summary that agrees with its history (ValidateSummaryAgainstHistory).
 void ValidateRun(const hdf5::Group& g, const optimisers::Summary& s) {
   const std::string where = g.path();
   // Every array of values one per name (x_best per variable_names, criteria_best per
@@ -300,8 +376,8 @@ void ValidateRun(const hdf5::Group& g, const optimisers::Summary& s) {
     throw hdf5::Error(g.file_name(), where + "/history/x",
                       "not " + std::to_string(m) + " rows of " + std::to_string(n) + " variables");
   }
-  h.OpenDataset("f").ReadDoubles();  // numeric
-  h.OpenDataset("ok").ReadInts();    // integers
+  const std::vector<double> f = h.ReadDoubles("f");  // numeric
+  const std::vector<std::int64_t> ok = h.ReadInts("ok");
   const std::vector<std::string> kind = h.ReadStrings("kind");
   for (std::size_t i = 0; i < m; ++i) {
     if (!optimisers::ParseEvaluationKind(kind[i])) {
@@ -309,6 +385,14 @@ void ValidateRun(const hdf5::Group& g, const optimisers::Summary& s) {
                         "unknown kind '" + kind[i] + "' in row " + std::to_string(i));
     }
   }
+  // One column per objective in a multi-objective run; HistoryRow::f (and f_best) the first.
+  const std::size_t n_f = f.size() == m ? 1 : std::max<std::size_t>(1, s.objective_names.size());
+  if (f.size() != m * n_f) {
+    throw hdf5::Error(g.file_name(), where + "/history/f",
+                      std::to_string(f.size()) + " values for " + std::to_string(m) + " rows");
+  }
+  ValidateSummaryAgainstHistory(g, s, f, n_f, ok, h.ReadDoubles("constraint_violation"),
+                                h.ReadMatrix("x"), h.ReadMatrix("criteria"));
 }
 
 void ReadHistory(const hdf5::Group& g, Summary& s) {

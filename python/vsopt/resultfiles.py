@@ -155,7 +155,7 @@ def _validate_run(file: Path, where: str, run, attrs: dict) -> None:
     """Refuses a run that breaks the layout of docs/results_schema.md, naming the first thing
     wrong, as `vsopt merge`, `compare` and `report` do: the summary attributes, one value per
     variable in x_best (and lower, upper, x_initial), a history with a numeric `f` and a `kind`,
-    and n_evaluations rows in every history column."""
+    n_evaluations rows in every history column, and a summary that agrees with its history."""
     for key in ("study", "optimiser", "status", "f_best", "n_evaluations"):
         if key not in attrs:
             raise ResultFileError(file, where, f"attribute '{key}' missing")
@@ -191,6 +191,55 @@ def _validate_run(file: Path, where: str, run, attrs: dict) -> None:
     f_best = attrs["f_best"]
     if isinstance(f_best, str):
         raise ResultFileError(file, f"{where}@f_best", f"not a number: {f_best!r}")
+    _validate_summary_against_history(file, where, run, h, attrs)
+
+
+def _validate_summary_against_history(file: Path, where: str, run, h, attrs: dict) -> None:
+    """The summary is what the harness made of the history, as the C++ reader checks it
+    (results/run_file.cpp, ValidateSummaryAgainstHistory): f_best, max_constraint_violation and
+    x_best are those of one successful row, no successful row beats it (a lower violation and a
+    lower f; or, for a best of no violation, no violation and a lower f: the harness's rule
+    without its feasibility tolerance, which the file does not hold), and n_failed_evaluations
+    counts the failed rows. A file without the columns it needs is not checked here."""
+    if any(key not in h for key in ("f", "ok", "constraint_violation")):
+        return
+    f = h["f"][()].astype(float)
+    if f.ndim == 2:  # multi-objective: f_best is the first objective's
+        f = f[:, 0]
+    ok = h["ok"][()] != 0
+    violation = h["constraint_violation"][()].astype(float)
+    failed = int((~ok).sum())
+    if "n_failed_evaluations" in attrs and int(attrs["n_failed_evaluations"]) != failed:
+        raise ResultFileError(file, f"{where}@n_failed_evaluations",
+                              f"{int(attrs['n_failed_evaluations'])}, but the history has "
+                              f"{failed} failed rows (ok = 0)")
+    f_best = float(attrs["f_best"])
+    if not ok.any():
+        if not np.isnan(f_best):
+            raise ResultFileError(file, f"{where}@f_best",
+                                  f"{f_best!r}, but no history row succeeded (a run without a "
+                                  "best point has NaN)")
+        return
+    if np.isnan(f_best):
+        raise ResultFileError(file, f"{where}@f_best",
+                              f"NaN, but {int(ok.sum())} history rows succeeded")
+    v_best = float(attrs.get("max_constraint_violation", np.nan))
+    rows = np.flatnonzero(ok & (f == f_best) & (violation == v_best))
+    if "x_best" in run and "x" in h and h["x"].ndim == 2:
+        x_best = run["x_best"][()].astype(float)
+        rows = [i for i in rows
+                if np.array_equal(h["x"][int(i)].astype(float), x_best, equal_nan=True)]
+    if len(rows) == 0:
+        raise ResultFileError(file, f"{where}@f_best",
+                              f"{f_best!r} with max_constraint_violation {v_best!r} at x_best is "
+                              "no successful row of the history")
+    better = np.flatnonzero(ok & (f < f_best) &
+                            ((violation < v_best) | ((v_best <= 0) & (violation <= 0))))
+    if len(better):
+        i = int(better[0])
+        raise ResultFileError(file, f"{where}@f_best",
+                              f"{f_best!r} (max_constraint_violation {v_best!r}), but history row "
+                              f"{i} has f {f[i]!r} with violation {violation[i]!r}")
 
 
 def _read_run(file: Path, run_id: str, run, with_history: bool, with_criteria: bool):

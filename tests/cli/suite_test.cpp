@@ -302,7 +302,10 @@ TEST(Suite, ShardsMergeReportAndCompare) {
   bool edited = false;
   for (auto& run : worse) {
     if (run.run_id == "problem:rosenbrock2__lfopc__s7") {
-      run.summary.f_best = run.summary.f_best + 1.0;  // far beyond 1e-6 relative
+      // Far beyond 1e-6 relative; every row with it, so that the history agrees.
+      run.summary.f_best = run.summary.f_best + 1.0;
+      run.summary.f_initial = run.summary.f_initial + 1.0;
+      for (auto& row : run.summary.history.rows) row.f += 1.0;
       edited = true;
     }
   }

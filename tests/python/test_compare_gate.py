@@ -15,7 +15,8 @@ TEMPLATE = "problem:hs071__lfopc__s1"
 
 def seeded_file(path, groups):
     """A result file with, per optimiser name, one run per seed with the given f_best (copies of
-    a CI run with new ids, seeds and values)."""
+    a CI run with new ids, seeds and values; the history shifted with f_best, so that the two
+    agree as the readers check)."""
     with h5py.File(CI_FILE) as source, h5py.File(path, "w") as f:
         for key, value in source.attrs.items():
             f.attrs[key] = value
@@ -26,7 +27,14 @@ def seeded_file(path, groups):
                 source.copy(source["runs"][TEMPLATE], runs, name=run_id)
                 runs[run_id].attrs["optimiser"] = optimiser
                 runs[run_id].attrs["seed"] = seed
-                runs[run_id].attrs["f_best"] = float(value)
+                run = runs[run_id]
+                old = float(run.attrs["f_best"])
+                f = run["history/f"][()]
+                shifted = f + (float(value) - old)
+                shifted[f == old] = float(value)  # the best row's f is f_best exactly
+                run["history/f"][...] = shifted
+                run.attrs["f_best"] = float(value)
+                run.attrs["f_initial"] = float(run.attrs["f_initial"]) + float(value) - old
     return path
 
 

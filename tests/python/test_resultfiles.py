@@ -134,6 +134,14 @@ def test_refuses_a_run_that_breaks_the_layout_naming_the_object(tmp_path):
             run[path] = value
         return edit
 
+    def best_of_row(k):  # the summary's best point moved to history row k
+        def edit(run):
+            h = run["history"]
+            run.attrs["f_best"] = h["f"][k]
+            run.attrs["max_constraint_violation"] = h["constraint_violation"][k]
+            replace("x_best", h["x"][k])(run)
+        return edit
+
     def extra_row(run):
         replace("history/f", np.append(run["history/f"][()], 1.0))(run)
 
@@ -145,6 +153,18 @@ def test_refuses_a_run_that_breaks_the_layout_naming_the_object(tmp_path):
         ("short_x_best", replace("x_best", np.zeros(3)),
          r"/runs/r/x_best: shape \(3,\) for 4 variables"),
         ("no_kind", lambda run: run.__delitem__("history/kind"), "/runs/r/history/kind: missing"),
+        # The summary against its history (the same rule as the C++ reader's).
+        ("f_best_of_no_row", lambda run: run.attrs.__setitem__("f_best", 70.0),
+         "/runs/r@f_best: 70.0 with max_constraint_violation .* is no successful row"),
+        ("f_best_beaten", best_of_row(15),
+         "/runs/r@f_best: 178.16.*, but history row 0 has f"),
+        ("x_best_elsewhere", replace("x_best", np.array([1.0, 4.0, 4.0, 1.0])),
+         "/runs/r@f_best: .* at x_best is no successful row"),
+        ("n_failed", lambda run: run.attrs.__setitem__("n_failed_evaluations", 3),
+         "/runs/r@n_failed_evaluations: 3, but the history has 0 failed rows"),
+        ("no_success", lambda run: (replace("history/ok", np.zeros(100, np.int64))(run),
+                                    run.attrs.__setitem__("n_failed_evaluations", 100)),
+         "/runs/r@f_best: 76.36.*, but no history row succeeded"),
     ]
     for name, edit, message in cases:
         path = defective(name, edit)

@@ -80,11 +80,29 @@ TEST(CompareTest, EachRegressionFails) {
   EXPECT_TRUE(CompareRuns({MakeRun("lfopc", 17.0, 100)}, {MakeRun("lfopc", 16.0, 20)}).passed);
 }
 
+// The run as a file holds it: a history its summary agrees with (the reader refuses one that
+// does not): the initial design at f_initial = 20, then the best point.
+RunRecord Recorded(RunRecord r) {
+  optimisers::Summary& s = r.summary;
+  s.f_initial = 20.0;
+  for (const double f : {s.f_initial, s.f_best}) {
+    optimisers::HistoryRow row;
+    row.index = static_cast<long>(s.history.rows.size());
+    row.f = f;
+    row.constraint_violation = s.max_constraint_violation;
+    s.history.rows.push_back(row);
+  }
+  s.n_evaluations = 2;
+  s.n_failed_evaluations = 0;
+  return r;
+}
+
 TEST(CompareTest, FromFilesAndReport) {
   const auto dir = FreshDir();
-  WriteRuns(dir / "base.h5", {}, std::vector<RunRecord>{MakeRun("lfopc", 17.0, 0)});
+  WriteRuns(dir / "base.h5", {}, std::vector<RunRecord>{Recorded(MakeRun("lfopc", 17.0, 0))});
   WriteRuns(dir / "cand.h5", {},
-            std::vector<RunRecord>{MakeRun("lfopc", 17.5, 0), MakeRun("ipopt", 17.01, 0)});
+            std::vector<RunRecord>{Recorded(MakeRun("lfopc", 17.5, 0)),
+                                   Recorded(MakeRun("ipopt", 17.01, 0))});
   EXPECT_FALSE(CompareRuns(dir / "base.h5", dir / "cand.h5").passed);
   EXPECT_TRUE(CompareRuns(dir / "base.h5", dir / "base.h5").passed);
 
@@ -92,8 +110,8 @@ TEST(CompareTest, FromFilesAndReport) {
   EXPECT_THAT(report, HasSubstr("## problem:hs071\n"));
   EXPECT_THAT(report, HasSubstr("2 runs"));
   // Sorted by f_best: ipopt (17.01) before lfopc (17.5).
-  const auto ipopt = report.find("| ipopt | 1 | converged | 16 | 17.01 |");
-  const auto lfopc = report.find("| lfopc | 1 | converged | 16 | 17.5 |");
+  const auto ipopt = report.find("| ipopt | 1 | converged | 20 | 17.01 |");
+  const auto lfopc = report.find("| lfopc | 1 | converged | 20 | 17.5 |");
   ASSERT_NE(ipopt, std::string::npos) << report;
   ASSERT_NE(lfopc, std::string::npos) << report;
   EXPECT_LT(ipopt, lfopc);

@@ -54,6 +54,7 @@ TEST(Provenance, TheInputsGroupIsWrittenAndReadBack) {
   run.summary.optimiser = "lfopc";
   run.summary.f_best = std::numeric_limits<double>::quiet_NaN();
   run.summary.n_evaluations = 0;
+  run.summary.n_failed_evaluations = 0;
   run.command_line = "vsopt optimise --problem hs071 --out 'a b.h5'";
   run.inputs = {{"study", "s.toml", Sha256Hex("x"), "x"}, {"road", "r.toml", Sha256Hex(""), ""}};
   WriteRuns(dir / "r.h5", {}, std::vector<RunRecord>{run});

@@ -20,7 +20,9 @@ using testing::FreshDir;
 using ::testing::HasSubstr;
 using testing::RawFile;
 
-// A run of `rows` evaluations on two variables and two criteria, filled by hand.
+// A run of `rows` evaluations on two variables and two criteria, filled by hand; its best point,
+// f_best and counts are those of its history, as optimisers::FinishSummary makes them (the reader
+// refuses a summary that disagrees with its history).
 RunRecord MakeRun(const std::string& study, const std::string& optimiser, std::uint64_t seed,
                   std::size_t rows) {
   RunRecord run;
@@ -39,16 +41,11 @@ RunRecord MakeRun(const std::string& study, const std::string& optimiser, std::u
   s.lower = {0.1, 0.5};
   s.upper = {3.0, std::numeric_limits<double>::infinity()};
   s.x_initial = {1.0, 1.0};
-  s.x_best = {0.7, 1.2};
   s.f_initial = 2.5;
-  s.f_best = 1.25 + 0.001 * static_cast<double>(seed);
-  s.max_constraint_violation = 0.0;
   s.criterion_names = {"wk_rms_driver_acceleration", "max_tyre_force"};
-  s.criteria_best = {1.25, 9.0e4};
   s.n_evaluations = static_cast<long>(rows);
   s.n_gradient_evaluations = 3;
   s.n_iterations = 4;
-  s.n_failed_evaluations = 1;
   s.n_cache_hits = 2;
   s.budget_overshoot = 0;
   s.wall_time_s = 0.75;
@@ -61,7 +58,7 @@ RunRecord MakeRun(const std::string& study, const std::string& optimiser, std::u
     HistoryRow r;
     r.index = static_cast<long>(i);
     r.x = {1.0 - 0.01 * static_cast<double>(i), 1.0 + 0.02 * static_cast<double>(i)};
-    r.f = 2.5 - 0.1 * static_cast<double>(i);
+    r.f = 2.5 - 0.1 * static_cast<double>(i) + 0.001 * static_cast<double>(seed);
     r.constraint_violation = i % 3 == 0 ? 0.0 : 0.5;
     r.criteria = {r.f, 1e5 - static_cast<double>(i)};
     r.kind = kinds[i % 5];
@@ -74,6 +71,19 @@ RunRecord MakeRun(const std::string& study, const std::string& optimiser, std::u
       r.f = 1e10;
     }
     s.history.rows.push_back(r);
+  }
+  // The best: the successful row of no violation with the lowest f (the last with i % 3 == 0).
+  s.n_failed_evaluations = 0;
+  const HistoryRow* best = nullptr;
+  for (const HistoryRow& r : s.history.rows) {
+    if (!r.ok) ++s.n_failed_evaluations;
+    if (r.ok && r.constraint_violation == 0.0 && (best == nullptr || r.f < best->f)) best = &r;
+  }
+  if (best != nullptr) {
+    s.x_best = best->x;
+    s.f_best = best->f;
+    s.max_constraint_violation = best->constraint_violation;
+    s.criteria_best = best->criteria;
   }
   s.iterations = {{0, 1, 2.5, 0.0, 0.0, "start"}, {1, 3, 2.3, 0.0, 0.05, "move limit 0.05"}};
   return run;
@@ -145,7 +155,7 @@ TEST(RunFileTest, LayoutOfInterfaceSection6) {
 TEST(RunFileTest, RoundTripsEveryField) {
   const auto path = FreshDir() / "runs.h5";
   const std::vector<RunRecord> in = {MakeRun("damper-dirt", "lfopc", 1, 7),
-                                     MakeRun("problem:hs071", "nlopt:LN_BOBYQA", 2, 0)};
+                                     MakeRun("problem:hs071", "nlopt:LN_BOBYQA", 2, 1)};
   WriteRuns(path, MakeMetadata(), in);
   const FileMetadata metadata = ReadRunsMetadata(path);
   EXPECT_EQ(metadata.git_commit, "deadbeef");
@@ -428,7 +438,7 @@ with h5py.File(sys.argv[1], "r") as h:
     assert g.attrs["status"] == "x_tolerance"
     assert g.attrs["n_evaluations"] == 7 and g.attrs["seed"] == 1
     assert list(g["variable_names"].asstr()[:]) == ["damper_bump", "spring_scale"]
-    assert g["x_best"][:].tolist() == [0.7, 1.2]
+    assert g["x_best"][:].tolist() == g["history"]["x"][6].tolist()
     assert np.isinf(g["upper"][1])
     hist = g["history"]
     assert hist["x"].shape == (7, 2) and hist["x"].dtype == np.float64

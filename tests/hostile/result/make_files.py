@@ -44,6 +44,27 @@ def extra_history_row(run):
     replace("history/f", np.append(f, f[-1]))(run)
 
 
+def best_of_a_worse_row(run):
+    """The summary's best point moved to a successful row that a row of lower violation and
+    lower f beats (the row of the highest f among those of more violation than the best's)."""
+    h = run["history"]
+    f, violation = h["f"][()], h["constraint_violation"][()]
+    ok = h["ok"][()] != 0
+    best = int(np.flatnonzero(f == run.attrs["f_best"])[0])
+    worse = np.flatnonzero(ok & (violation > violation[best]))
+    k = int(worse[np.argmax(f[worse])])
+    assert f[k] > f[best]
+    run.attrs["f_best"] = f[k]
+    run.attrs["max_constraint_violation"] = violation[k]
+    replace("x_best", h["x"][k])(run)
+
+
+def shift_x_best(run):
+    x = run["x_best"][()]
+    x[0] += 0.5
+    replace("x_best", x)(run)
+
+
 # case folder -> (what, the key the message must name, the defect)
 DEFECTS = {
     "f_best_missing": ("no f_best attribute", "f_best", delete_attribute("f_best")),
@@ -77,6 +98,16 @@ DEFECTS = {
                        set_attribute("status", "finished")),
     "seed_negative": ("a seed of -1", "seed", set_attribute("seed", -1)),
     "study_missing": ("no study attribute", "study", delete_attribute("study")),
+    "f_best_of_no_row": ("an f_best that no history row has", "f_best",
+                         set_attribute("f_best", 70.0)),
+    "f_best_beaten": ("a best point that a history row beats (lower f, lower violation)",
+                      "f_best", best_of_a_worse_row),
+    "x_best_of_no_row": ("an x_best that is not the x of the best row", "x_best", shift_x_best),
+    "f_best_without_success": ("an f_best although every history row failed", "f_best",
+                               lambda run: (replace("history/ok", np.zeros(100, np.int64))(run),
+                                            set_attribute("n_failed_evaluations", 100)(run))),
+    "n_failed_wrong": ("n_failed_evaluations 3 for a history of no failed row",
+                       "n_failed_evaluations", set_attribute("n_failed_evaluations", 3)),
 }
 
 
@@ -85,10 +116,10 @@ DEFECTS = {
 COMMANDS = {
     "merge": (["merge", "run.h5", "--out", "merged.h5"], list(DEFECTS)),
     "report": (["report", "run.h5"], ["f_best_missing", "history_extra_row", "history_f_text",
-                                      "x_best_short", "history_kind_missing"]),
+                                      "x_best_short", "history_kind_missing", "f_best_beaten"]),
     "compare": (["compare", "{root}/results/reference/ci.h5", "run.h5"],
                 ["f_best_missing", "history_extra_row", "history_f_text", "x_best_short",
-                 "history_kind_missing"]),
+                 "history_kind_missing", "f_best_of_no_row"]),
 }
 
 
