@@ -7,6 +7,7 @@
 #include <thread>
 #include <unordered_set>
 
+#include "optimisers/finite_difference.hpp"
 #include "optimisers/parallel_for.hpp"
 
 namespace vsopt::optimisers {
@@ -76,14 +77,6 @@ bool HarnessOptions::IsValid(std::string* why) const {
   if (problem && why != nullptr) *why = *problem;
   return !problem;
 }
-
-// One finite-difference column: d = (c0 v(x) + c1 v(p1) + c2 v(p2)) / h, where p1, p2 are
-// entries of the probe list (-1: unused).
-struct Harness::Probe {
-  double h = 1.0;
-  double c0 = 0.0, c1 = 0.0, c2 = 0.0;
-  int p1 = -1, p2 = -1;
-};
 
 Harness::Harness(const Objective& objective, HarnessOptions options)
     : objective_(objective),
@@ -361,7 +354,33 @@ PointValues Harness::Record(const Eigen::VectorXd& x, std::string key, Evaluatio
     if (better) best_index_ = candidate.index;
   }
   if (options_.cache) cache_.emplace(std::move(key), std::move(e));
+  for (HarnessObserver* observer : observers_) observer->OnEvaluation(*this, history_.rows.back());
   return pv;
+}
+
+void Harness::CheckSize(const Eigen::VectorXd& x, const char* caller) const {
+  if (x.size() != dimension()) {
+    throw std::logic_error(objective_.name() + ": Harness::" + caller + " got " +
+                           std::to_string(x.size()) + " variables, expected " +
+                           std::to_string(dimension()));
+  }
+}
+
+std::vector<std::size_t> Harness::NewDesigns(const std::vector<Eigen::VectorXd>& xs,
+                                             std::vector<std::string>* keys) const {
+  std::vector<std::string> own_keys;
+  if (keys == nullptr) keys = &own_keys;
+  keys->resize(xs.size());
+  std::vector<std::size_t> which;
+  std::unordered_set<std::string> seen;
+  for (std::size_t k = 0; k < xs.size(); ++k) {
+    (*keys)[k] = KeyOf(xs[k]);
+    if (options_.cache && (cache_.count((*keys)[k]) > 0 || !seen.insert((*keys)[k]).second)) {
+      continue;
+    }
+    which.push_back(k);
+  }
+  return which;
 }
 
 PointValues Harness::Evaluate(const Eigen::VectorXd& x, EvaluationKind kind) {
@@ -377,22 +396,9 @@ int Harness::BatchThreads() const {
 std::vector<PointValues> Harness::EvaluateBatch(const std::vector<Eigen::VectorXd>& xs,
                                                 EvaluationKind kind) {
   const std::size_t n = xs.size();
-  for (const Eigen::VectorXd& x : xs) {
-    if (x.size() != dimension()) {
-      throw std::logic_error(objective_.name() + ": Harness::Evaluate got " +
-                             std::to_string(x.size()) + " variables, expected " +
-                             std::to_string(dimension()));
-    }
-  }
-  // The designs the objective must see: neither cached nor repeated earlier in the batch.
-  std::vector<std::string> keys(n);
-  std::vector<std::size_t> to_evaluate;
-  std::unordered_set<std::string> seen;
-  for (std::size_t k = 0; k < n; ++k) {
-    keys[k] = KeyOf(xs[k]);
-    if (options_.cache && (cache_.count(keys[k]) > 0 || !seen.insert(keys[k]).second)) continue;
-    to_evaluate.push_back(k);
-  }
+  for (const Eigen::VectorXd& x : xs) CheckSize(x, "Evaluate");
+  std::vector<std::string> keys;
+  std::vector<std::size_t> to_evaluate = NewDesigns(xs, &keys);
   // kStrict: nothing once the time is up; else as many designs as the budget takes, in order.
   // Those are recorded, then BudgetExhausted says why the rest were not evaluated.
   std::optional<BudgetExhausted> exhausted;
@@ -437,164 +443,66 @@ std::vector<PointValues> Harness::EvaluateBatch(const std::vector<Eigen::VectorX
   return values;
 }
 
+std::optional<Gradient> Harness::ExactGradient(const Eigen::VectorXd& x) {
+  if (!has_exact_gradient()) return std::nullopt;
+  const auto t0 = std::chrono::steady_clock::now();
+  Gradient g = objective_.EvaluateGradient(std::span<const double>(x.data(), x.size()));
+  evaluation_time_s_ +=
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return g;
+}
+
+void Harness::CopyExactGradient(const Gradient& exact, PointGradients* gradients) const {
+  const auto row = [](const std::vector<double>& v) {
+    return Eigen::Map<const Eigen::RowVectorXd>(v.data(), static_cast<Eigen::Index>(v.size()));
+  };
+  gradients->df = row(exact.value).transpose();
+  for (int k = 0; k < n_inequality(); ++k) {
+    gradients->dg.row(k) = row(exact.constraints[static_cast<std::size_t>(inequality_index_[k])]);
+  }
+  for (int k = 0; k < n_equality(); ++k) {
+    gradients->dh.row(k) = row(exact.constraints[static_cast<std::size_t>(equality_index_[k])]);
+  }
+  if (exact.residuals.size() == objective_.n_residuals()) {
+    for (std::size_t k = 0; k < exact.residuals.size(); ++k) {
+      gradients->dr.row(static_cast<Eigen::Index>(k)) = row(exact.residuals[k]);
+    }
+  }
+}
+
+FiniteDifferencePlan Harness::PlanFiniteDifferences(const Eigen::VectorXd& x) const {
+  Eigen::VectorXd steps(x.size());
+  for (int i = 0; i < dimension(); ++i) steps(i) = FiniteDifferenceStep(i, x(i));
+  return FiniteDifferencePlan(x, lower_, upper_, steps, options_.fd_scheme);
+}
+
 PointValues Harness::EvaluateWithGradient(const Eigen::VectorXd& x, PointGradients* gradients) {
   if (gradients == nullptr) throw std::logic_error("EvaluateWithGradient: gradients is null");
-  if (x.size() != dimension()) {
-    throw std::logic_error(objective_.name() + ": EvaluateWithGradient got " +
-                           std::to_string(x.size()) + " variables, expected " +
-                           std::to_string(dimension()));
-  }
-  const int n = dimension();
-  const int n_g = n_inequality(), n_h = n_equality();
-  const auto m = static_cast<int>(objective_.n_residuals());
-  const bool exact = has_exact_gradient();
+  CheckSize(x, "EvaluateWithGradient");
+  // The exact gradient first (it costs no function evaluation): then finite differences are
+  // needed only for a residual Jacobian it lacks.
+  const std::optional<Gradient> exact = ExactGradient(x);
+  const std::size_t m = objective_.n_residuals();
+  const bool fd_values = !exact;
+  const bool fd_residuals = m > 0 && (!exact || exact->residuals.size() != m);
+  const FiniteDifferencePlan plan =
+      fd_values || fd_residuals ? PlanFiniteDifferences(x) : FiniteDifferencePlan();
 
-  // The exact gradient first (it costs no function evaluation), so that we know whether the
-  // residual Jacobian still needs finite differences.
-  Gradient exact_gradient;
-  bool exact_dr = false;
-  if (exact) {
-    const auto t0 = std::chrono::steady_clock::now();
-    exact_gradient = objective_.EvaluateGradient(std::span<const double>(x.data(), x.size()));
-    evaluation_time_s_ +=
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    exact_dr = m > 0 && exact_gradient.residuals.size() == static_cast<std::size_t>(m);
-  }
-  const bool need_fd = !exact || (m > 0 && !exact_dr);
-
-  // Plan the probes: one-sided at a bound so that no probe leaves [lower, upper] (a point
-  // outside the box is probed inward).
-  std::vector<Probe> plan(static_cast<std::size_t>(n));
-  std::vector<Eigen::VectorXd> points;
-  if (need_fd) {
-    const bool central = options_.fd_scheme == FiniteDifferenceScheme::kCentral;
-    auto add = [&](int i, double xi) {
-      Eigen::VectorXd p = x;
-      p(i) = xi;
-      points.push_back(std::move(p));
-      return static_cast<int>(points.size()) - 1;
-    };
-    for (int i = 0; i < n; ++i) {
-      Probe& pr = plan[static_cast<std::size_t>(i)];
-      const double xi = x(i), lo = lower_(i), hi = upper_(i);
-      double h = FiniteDifferenceStep(i, xi);
-      const double up = hi - xi, down = xi - lo;
-      if (!central) {
-        double s = 1.0;
-        if (xi + h <= hi) {
-          s = 1.0;
-        } else if (xi - h >= lo) {
-          s = -1.0;
-        } else if (std::max(up, down) > 0.0) {  // the box is narrower than the step
-          s = up >= down ? 1.0 : -1.0;
-          h = std::max(up, down);
-        } else {
-          continue;  // a fixed variable: zero derivative, no probe
-        }
-        const double xp = xi + s * h;
-        pr.h = s * (xp - xi);  // the step actually taken, in floating point
-        pr.p1 = add(i, xp);
-        pr.c0 = -s;
-        pr.c1 = s;
-      } else if (xi - h >= lo && xi + h <= hi) {
-        const double xp = xi + h, xm = xi - h;
-        pr.h = 0.5 * (xp - xm);
-        pr.p1 = add(i, xp);
-        pr.p2 = add(i, xm);
-        pr.c1 = 0.5;
-        pr.c2 = -0.5;
-      } else {
-        // One-sided second-order formula f' = (-3 f0 + 4 f1 - f2) / (2h), error O(h^2) like
-        // the central difference.
-        double s = 1.0;
-        if (xi + 2.0 * h <= hi) {
-          s = 1.0;
-        } else if (xi - 2.0 * h >= lo) {
-          s = -1.0;
-        } else if (std::max(up, down) > 0.0) {
-          s = up >= down ? 1.0 : -1.0;
-          h = 0.5 * std::max(up, down);
-        } else {
-          continue;
-        }
-        const double x1 = xi + s * h;
-        pr.h = s * (x1 - xi);
-        const double x2 = std::clamp(xi + 2.0 * s * pr.h, std::min(lo, xi), std::max(hi, xi));
-        pr.p1 = add(i, x1);
-        pr.p2 = add(i, x2);
-        pr.c0 = -1.5 * s;
-        pr.c1 = 2.0 * s;
-        pr.c2 = -0.5 * s;
-      }
-    }
-  }
-
-  // Budget: the base point and every probe, or none of them.
-  if (budget_mode_ == BudgetMode::kStrict) {
-    std::unordered_set<std::string> needed;
-    if (!options_.cache || cache_.count(KeyOf(x)) == 0) needed.insert(KeyOf(x));
-    long count = static_cast<long>(needed.size());
-    for (const auto& p : points) {
-      std::string k = KeyOf(p);
-      if (!options_.cache) {
-        ++count;
-      } else if (cache_.count(k) == 0 && needed.insert(std::move(k)).second) {
-        ++count;
-      }
-    }
-    CheckBudget(count);
-  }
-
+  // The base point and every probe within the budget, or none of them.
+  std::vector<Eigen::VectorXd> designs = {x};
+  designs.insert(designs.end(), plan.probes().begin(), plan.probes().end());
+  CheckBudget(static_cast<long>(NewDesigns(designs, nullptr).size()));
   const PointValues base = Evaluate(x, EvaluationKind::kGradientBase);
-  const std::vector<PointValues> probes = EvaluateBatch(points, EvaluationKind::kGradientProbe);
+  const std::vector<PointValues> at_probes =
+      EvaluateBatch(plan.probes(), EvaluationKind::kGradientProbe);
   ++n_gradient_evaluations_;
 
-  gradients->df.setZero(n);
-  gradients->dg.setZero(n_g, n);
-  gradients->dh.setZero(n_h, n);
-  gradients->dr.setZero(m, n);
-  if (exact) {
-    for (int i = 0; i < n; ++i)
-      gradients->df(i) = exact_gradient.value[static_cast<std::size_t>(i)];
-    for (int k = 0; k < n_g; ++k) {
-      const auto& row = exact_gradient.constraints[static_cast<std::size_t>(inequality_index_[k])];
-      for (int i = 0; i < n; ++i) gradients->dg(k, i) = row[static_cast<std::size_t>(i)];
-    }
-    for (int k = 0; k < n_h; ++k) {
-      const auto& row = exact_gradient.constraints[static_cast<std::size_t>(equality_index_[k])];
-      for (int i = 0; i < n; ++i) gradients->dh(k, i) = row[static_cast<std::size_t>(i)];
-    }
-    if (exact_dr) {
-      for (int k = 0; k < m; ++k) {
-        const auto& row = exact_gradient.residuals[static_cast<std::size_t>(k)];
-        for (int i = 0; i < n; ++i) gradients->dr(k, i) = row[static_cast<std::size_t>(i)];
-      }
-    }
-  }
-  if (need_fd) {
-    auto column = [&](const Probe& pr, auto value_of) {
-      double d = pr.c0 * value_of(base);
-      if (pr.p1 >= 0) d += pr.c1 * value_of(probes[static_cast<std::size_t>(pr.p1)]);
-      if (pr.p2 >= 0) d += pr.c2 * value_of(probes[static_cast<std::size_t>(pr.p2)]);
-      return d / pr.h;
-    };
-    for (int i = 0; i < n; ++i) {
-      const Probe& pr = plan[static_cast<std::size_t>(i)];
-      if (pr.p1 < 0) continue;  // fixed variable
-      if (!exact) {
-        gradients->df(i) = column(pr, [](const PointValues& v) { return v.f; });
-        for (int k = 0; k < n_g; ++k) {
-          gradients->dg(k, i) = column(pr, [k](const PointValues& v) { return v.g(k); });
-        }
-        for (int k = 0; k < n_h; ++k) {
-          gradients->dh(k, i) = column(pr, [k](const PointValues& v) { return v.h(k); });
-        }
-      }
-      for (int k = 0; k < m; ++k) {
-        gradients->dr(k, i) = column(pr, [k](const PointValues& v) { return v.residuals(k); });
-      }
-    }
-  }
+  gradients->df.setZero(dimension());
+  gradients->dg.setZero(n_inequality(), dimension());
+  gradients->dh.setZero(n_equality(), dimension());
+  gradients->dr.setZero(static_cast<Eigen::Index>(m), dimension());
+  if (exact) CopyExactGradient(*exact, gradients);
+  plan.Assemble(base, at_probes, fd_values, fd_residuals, gradients);
   return base;
 }
 

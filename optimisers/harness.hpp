@@ -21,6 +21,8 @@
 
 namespace vsopt::optimisers {
 
+class FiniteDifferencePlan;
+
 // Why an evaluation was made; a column of the history.
 enum class EvaluationKind { kValue, kGradientProbe, kGradientBase, kLineSearch, kSubproblem };
 std::string_view ToString(EvaluationKind kind);  // "value", "gradient_probe", ...
@@ -114,6 +116,18 @@ struct PointGradients {
   Eigen::MatrixXd dr;  // n_residuals x n, by finite differences (empty when no residuals)
 };
 
+class Harness;
+
+// Sees every counted evaluation as the harness records it (COCO's observer): progress lines on
+// the command line, the tests' records of what was evaluated. Called on the harness's thread, in
+// the order of the history, once the row and the best point are up to date; an exception from it
+// propagates to the optimiser (rows of the same batch after it are not recorded).
+class HarnessObserver {
+ public:
+  virtual ~HarnessObserver() = default;
+  virtual void OnEvaluation(const Harness& harness, const HistoryRow& row) = 0;
+};
+
 class Harness {
  public:
   // Validates the options (std::invalid_argument naming the option) and the objective's
@@ -157,6 +171,9 @@ class Harness {
   // objective they run in parallel and the results do not depend on the number of threads.
   PointValues EvaluateWithGradient(const Eigen::VectorXd& x, PointGradients* gradients);
 
+  // Not owned: the observer must outlive the harness's evaluations.
+  void AddObserver(HarnessObserver& observer) { observers_.push_back(&observer); }
+
   // Budget and iteration bookkeeping.
   void set_budget_mode(BudgetMode mode) { budget_mode_ = mode; }
   BudgetMode budget_mode() const { return budget_mode_; }
@@ -187,7 +204,6 @@ class Harness {
 
  private:
   // (implementation details: cache, counters, clock)
-  struct Probe;
   // kStrict: BudgetExhausted when n_new more evaluations do not fit, TimeLimitReached when the
   // time limit is reached; nothing in kIterationBoundary mode.
   void CheckBudget(long n_new) const;
@@ -203,6 +219,14 @@ class Harness {
   PointValues Record(const Eigen::VectorXd& x, std::string key, Evaluation e, EvaluationKind kind,
                      double seconds);
   int BatchThreads() const;  // 1 unless the objective is kConcurrent
+  void CheckSize(const Eigen::VectorXd& x, const char* caller) const;  // std::logic_error
+  // The entries of xs the objective must see: neither cached nor repeated earlier in xs (every
+  // entry when the cache is off). keys (when not null): the cache key of each entry.
+  std::vector<std::size_t> NewDesigns(const std::vector<Eigen::VectorXd>& xs,
+                                      std::vector<std::string>* keys) const;
+  std::optional<Gradient> ExactGradient(const Eigen::VectorXd& x);  // timed; none without one
+  void CopyExactGradient(const Gradient& exact, PointGradients* gradients) const;
+  FiniteDifferencePlan PlanFiniteDifferences(const Eigen::VectorXd& x) const;
   const Objective& objective_;
   HarnessOptions options_;
   Eigen::VectorXd lower_, upper_, initial_;
@@ -219,6 +243,7 @@ class Harness {
   History history_;
   std::vector<IterationRecord> iterations_;
   std::unordered_map<std::string, Evaluation> cache_;  // key: the bytes of x
+  std::vector<HarnessObserver*> observers_;
 };
 
 }  // namespace vsopt::optimisers

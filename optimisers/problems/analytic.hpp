@@ -4,8 +4,10 @@
 // derivative is written by hand.
 #include <Eigen/Dense>
 #include <array>
+#include <atomic>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <unsupported/Eigen/AutoDiff>
 #include <vector>
@@ -32,23 +34,50 @@ struct NoResiduals {
   void operator()(const std::vector<T>&, std::vector<T>&) const {}
 };
 
+// The base of every built-in problem: keeps its CallRecord (MakeOptions::record), counting each
+// batch it is given here and each evaluation where the problem calls CountEvaluation.
+class RecordedProblem : public Objective {
+ public:
+  explicit RecordedProblem(CallRecord* record) : record_(record) {}
+
+ protected:
+  void CountEvaluation() const {
+    if (record_ != nullptr) record_->evaluations.fetch_add(1, std::memory_order_relaxed);
+  }
+  std::vector<Evaluation> DoEvaluateBatch(std::span<const std::vector<double>> xs) const override {
+    if (record_ != nullptr) {
+      const std::lock_guard lock(record_->mutex);
+      record_->batch_sizes.push_back(xs.size());
+    }
+    return Objective::DoEvaluateBatch(xs);
+  }
+
+ private:
+  CallRecord* record_;
+};
+
 // Fn: fn(x, f, c) sets f and every c[j] (c arrives sized); Res: res(x, r) sets every r[k].
 template <class Fn, class Res>
-class AnalyticProblem final : public Objective {
+class AnalyticProblem final : public RecordedProblem {
  public:
-  AnalyticProblem(ProblemSpec spec, Fn fn, Res res)
-      : spec_(std::move(spec)), fn_(std::move(fn)), res_(std::move(res)) {}
+  AnalyticProblem(ProblemSpec spec, Fn fn, Res res, const MakeOptions& options)
+      : RecordedProblem(options.record),
+        spec_(std::move(spec)),
+        fn_(std::move(fn)),
+        res_(std::move(res)),
+        exact_gradient_(options.gradients == Gradients::kExact) {}
 
   std::string name() const override { return spec_.name; }
   const std::vector<Variable>& variables() const override { return spec_.variables; }
   const std::vector<ConstraintInfo>& constraints() const override { return spec_.constraints; }
   ThreadSafety thread_safety() const override { return ThreadSafety::kConcurrent; }
-  bool has_gradient() const override { return true; }
+  bool has_gradient() const override { return exact_gradient_; }
   std::optional<KnownOptimum> known_optimum() const override { return spec_.optimum; }
   std::size_t n_residuals() const override { return spec_.n_residuals; }
 
  protected:
   Evaluation DoEvaluate(std::span<const double> x) const override {
+    CountEvaluation();
     const std::vector<double> xv(x.begin(), x.end());
     Evaluation e;
     double f = 0.0;
@@ -96,19 +125,22 @@ class AnalyticProblem final : public Objective {
   ProblemSpec spec_;
   Fn fn_;
   Res res_;
+  bool exact_gradient_;
 };
 
 struct ProblemEntry {
   ProblemInfo info;
-  std::function<std::unique_ptr<Objective>()> make;
+  std::function<std::unique_ptr<Objective>(const MakeOptions&)> make;
 };
 
 template <class Fn, class Res = NoResiduals>
 ProblemEntry Entry(ProblemSpec spec, Fn fn, Res res = {}) {
   ProblemInfo info{spec.name, spec.description};
-  return {std::move(info), [spec = std::move(spec), fn, res]() -> std::unique_ptr<Objective> {
-            return std::make_unique<AnalyticProblem<Fn, Res>>(spec, fn, res);
-          }};
+  return {
+      std::move(info),
+      [spec = std::move(spec), fn, res](const MakeOptions& options) -> std::unique_ptr<Objective> {
+        return std::make_unique<AnalyticProblem<Fn, Res>>(spec, fn, res, options);
+      }};
 }
 
 // Variables x1..xn from {lower, upper, initial} triples.

@@ -34,9 +34,9 @@ std::string Name(char prefix, std::size_t j) {
   return s;
 }
 
-class Cec2006Problem final : public Objective {
+class Cec2006Problem final : public RecordedProblem {
  public:
-  explicit Cec2006Problem(unsigned k) : k_(k), udp_(k) {
+  Cec2006Problem(unsigned k, CallRecord* record) : RecordedProblem(record), k_(k), udp_(k) {
     const auto [lower, upper] = udp_.get_bounds();
     for (std::size_t i = 0; i < lower.size(); ++i) {
       Variable v;
@@ -71,6 +71,7 @@ class Cec2006Problem final : public Objective {
 
  protected:
   Evaluation DoEvaluate(std::span<const double> x) const override {
+    CountEvaluation();
     const pagmo::vector_double f = udp_.fitness(pagmo::vector_double(x.begin(), x.end()));
     Evaluation e;
     e.value = f[0];
@@ -97,9 +98,10 @@ std::vector<ProblemEntry> Cec2006Problems() {
                   "2006)",
                   k, udp.get_bounds().first.size(), static_cast<std::size_t>(udp.get_nec()),
                   static_cast<std::size_t>(udp.get_nic()));
-    out.push_back({{Id(k), description}, [k]() -> std::unique_ptr<Objective> {
-                     return std::make_unique<Cec2006Problem>(k);
-                   }});
+    out.push_back(
+        {{Id(k), description}, [k](const MakeOptions& options) -> std::unique_ptr<Objective> {
+           return std::make_unique<Cec2006Problem>(k, options.record);
+         }});
   }
   return out;
 }

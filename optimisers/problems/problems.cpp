@@ -54,9 +54,9 @@ std::vector<ProblemInfo> ListProblems() {
   return out;
 }
 
-std::unique_ptr<Objective> MakeProblem(std::string_view name) {
+std::unique_ptr<Objective> MakeProblem(std::string_view name, const MakeOptions& options) {
   for (const ProblemEntry& e : All()) {
-    if (e.info.name == name) return e.make();
+    if (e.info.name == name) return e.make(options);
   }
   std::string known;
   for (const ProblemEntry& e : All()) known += (known.empty() ? "" : ", ") + e.info.name;

@@ -38,9 +38,9 @@ double EnvelopeHypervolume(int k, long pieces) {
   return area + (kReference[0] - 1.0) * (kReference[1] - m);
 }
 
-class Zdt final : public Objective {
+class Zdt final : public RecordedProblem {
  public:
-  explicit Zdt(int k) : k_(k) {
+  Zdt(int k, CallRecord* record) : RecordedProblem(record), k_(k) {
     for (int i = 0; i < kVariables; ++i) {
       Variable v;
       v.name = "x";
@@ -80,6 +80,7 @@ class Zdt final : public Objective {
 
  protected:
   Evaluation DoEvaluate(std::span<const double> x) const override {
+    CountEvaluation();
     double sum = 0.0;
     for (std::size_t i = 1; i < x.size(); ++i) sum += x[i];
     const double g = 1.0 + 9.0 * sum / static_cast<double>(x.size() - 1);
@@ -107,7 +108,9 @@ std::vector<ProblemEntry> ZdtProblems() {
     out.push_back({{"zdt" + std::to_string(k),
                     "ZDT" + std::to_string(k) + ": 30 variables, 2 objectives, front " +
                         shape[k - 1] + " (Zitzler, Deb and Thiele 2000)"},
-                   [k]() -> std::unique_ptr<Objective> { return std::make_unique<Zdt>(k); }});
+                   [k](const MakeOptions& options) -> std::unique_ptr<Objective> {
+                     return std::make_unique<Zdt>(k, options.record);
+                   }});
   }
   return out;
 }

@@ -10,7 +10,6 @@
 #include <iostream>
 #include <limits>
 #include <memory>
-#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -63,69 +62,30 @@ struct OptimiseArgs {
   bool mpi = false;             // one optimisation over the MPI ranks mpirun or srun started
 };
 
-// Forwards every evaluation and prints a progress line on stderr at most every two seconds, so
-// that a long study run shows that it is alive and how far it is. Thread-safe like the objective
-// it wraps (the harness runs probes in parallel only for kConcurrent objectives).
-class ProgressObjective final : public Objective {
+// A progress line on stderr at most every two seconds, so that a long study run shows that it is
+// alive and how far it is: an observer of the harness, called as each evaluation is recorded.
+class ProgressObserver final : public optimisers::HarnessObserver {
  public:
-  ProgressObjective(const Objective& inner, long budget, bool enabled)
-      : inner_(inner), budget_(budget), enabled_(enabled), start_(Clock::now()), last_(start_) {}
+  explicit ProgressObserver(long budget) : budget_(budget), start_(Clock::now()), last_(start_) {}
 
-  std::string name() const override { return inner_.name(); }
-  const std::vector<optimisers::Variable>& variables() const override { return inner_.variables(); }
-  const std::vector<optimisers::ConstraintInfo>& constraints() const override {
-    return inner_.constraints();
-  }
-  const std::vector<std::string>& criterion_names() const override {
-    return inner_.criterion_names();
-  }
-  optimisers::ThreadSafety thread_safety() const override { return inner_.thread_safety(); }
-  bool has_gradient() const override { return inner_.has_gradient(); }
-  std::optional<optimisers::KnownOptimum> known_optimum() const override {
-    return inner_.known_optimum();
-  }
-  std::size_t n_residuals() const override { return inner_.n_residuals(); }
-
- protected:
-  optimisers::Evaluation DoEvaluate(std::span<const double> x) const override {
-    optimisers::Evaluation e = inner_.Evaluate(x);
-    if (enabled_) Report(e);
-    return e;
-  }
-  // A batch goes on as one batch (under --mpi the inner objective spreads it over the ranks).
-  std::vector<optimisers::Evaluation> DoEvaluateBatch(
-      std::span<const std::vector<double>> xs) const override {
-    std::vector<optimisers::Evaluation> values = inner_.EvaluateBatch(xs);
-    if (enabled_) {
-      for (const optimisers::Evaluation& e : values) Report(e);
-    }
-    return values;
-  }
-  optimisers::Gradient DoEvaluateGradient(std::span<const double> x) const override {
-    return inner_.EvaluateGradient(x);
-  }
-
- private:
-  using Clock = std::chrono::steady_clock;
-  void Report(const optimisers::Evaluation& e) const {
-    const std::lock_guard lock(mutex_);
-    ++count_;
-    if (e.ok && std::isfinite(e.value) && !(e.value >= best_)) best_ = e.value;
+  void OnEvaluation(const optimisers::Harness& harness,
+                    const optimisers::HistoryRow& row) override {
+    if (row.ok && std::isfinite(row.f) && !(row.f >= lowest_f_)) lowest_f_ = row.f;
     const auto now = Clock::now();
     if (now - last_ < std::chrono::seconds(2)) return;
     last_ = now;
     std::cerr << "  [" << FormatNumber(std::chrono::duration<double>(now - start_).count())
-              << " s] " << count_ << (budget_ > 0 ? " of " + std::to_string(budget_) : "")
-              << " evaluations, lowest f " << FormatNumber(best_) << '\n';
+              << " s] " << harness.n_evaluations()
+              << (budget_ > 0 ? " of " + std::to_string(budget_) : "") << " evaluations, lowest f "
+              << FormatNumber(lowest_f_) << '\n';
   }
-  const Objective& inner_;
+
+ private:
+  using Clock = std::chrono::steady_clock;
   long budget_;
-  bool enabled_;
   Clock::time_point start_;
-  mutable std::mutex mutex_;
-  mutable Clock::time_point last_;
-  mutable long count_ = 0;
-  mutable double best_ = std::numeric_limits<double>::infinity();
+  Clock::time_point last_;
+  double lowest_f_ = std::numeric_limits<double>::infinity();
 };
 
 }  // namespace
@@ -367,8 +327,9 @@ int RunOptimise(const OptimiseArgs& args) {
 #endif
 
   const bool progress = !args.quiet && !args.json && !args.study.empty();
-  const ProgressObjective observed(evaluated, budget, progress);
-  optimisers::Harness harness(observed, harness_options);
+  optimisers::Harness harness(evaluated, harness_options);
+  ProgressObserver progress_observer(budget);
+  if (progress) harness.AddObserver(progress_observer);
   if (const auto refusal = optimiser->Refusal(harness); refusal && !args.record_refusal) {
     std::cerr << "vsopt: " << args.optimiser << " refuses " << source << ": " << *refusal << '\n';
     return 2;

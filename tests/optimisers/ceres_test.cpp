@@ -3,13 +3,14 @@
 
 #include "optimisers/registry.hpp"
 #include "tests/optimisers/library_test_support.hpp"
+#include "tests/optimisers/problem_table.hpp"
 
 namespace vsopt::optimisers {
 namespace {
 
 using problems::MakeProblem;
 using testing::OptionsWithBudget;
-using testing::RecordingObjective;
+using testing::RecordingObserver;
 
 TEST(Ceres, WithoutResidualsAndNegativeFItAsksForALowerBound) {
   const std::unique_ptr<Objective> p = MakeProblem("hs005");  // f(x0) = 1 > 0, f* < 0
@@ -24,9 +25,10 @@ TEST(Ceres, WithoutResidualsAndNegativeFItAsksForALowerBound) {
 TEST(Ceres, StaysInsideTheBoundsWithTheOptimumOnACorner) {
   // hs004: f >= 0 on the box, no residuals (r = sqrt(f)); the optimum is the corner (1, 0).
   for (const char* name : {"ceres:lm", "ceres:dogleg"}) {
-    const std::unique_ptr<Objective> p = MakeProblem("hs004");
-    RecordingObjective recorder(*p, 0, /*hide_gradient=*/true);
-    Harness h(recorder, OptionsWithBudget(1000));
+    const std::unique_ptr<Objective> p = MakeProblem("hs004", problems::Gradients::kNone);
+    RecordingObserver recorder;
+    Harness h(*p, OptionsWithBudget(1000));
+    h.AddObserver(recorder);
     const Summary s = MakeOptimiser(name)->Minimise(h, 1);
     EXPECT_EQ(recorder.MaxBoundViolation(), 0.0) << name;
     EXPECT_LE(testing::ScoreAt(*p, s.x_best).relative_error, 1e-6) << name << " " << s.message;

@@ -41,6 +41,44 @@ TEST(Harness, CountsAgreeWithTheObjectivesOwnCounterAndCacheHitsAreFree) {
   }
 }
 
+// Records what it is told, and what the harness says at that moment.
+class Recorder final : public HarnessObserver {
+ public:
+  void OnEvaluation(const Harness& harness, const HistoryRow& row) override {
+    indices.push_back(row.index);
+    counts.push_back(harness.n_evaluations());
+    best.push_back(harness.best().index);
+  }
+  std::vector<long> indices, counts, best;
+};
+
+TEST(Harness, ObserversSeeEveryCountedEvaluationInHistoryOrder) {
+  TestObjective obj({.n = 3, .concurrent = true});
+  HarnessOptions o;
+  o.threads = 2;
+  Harness h(obj, o);
+  Recorder first, second;
+  h.AddObserver(first);
+  h.AddObserver(second);
+  h.Evaluate(X({1.0, 0.2, 0.3}));
+  h.Evaluate(X({1.0, 0.2, 0.3}));  // a cache hit: not counted, not observed
+  PointGradients g;
+  h.EvaluateWithGradient(X({-1.0, 0.2, 0.3}), &g);  // the base and 3 probes
+  ASSERT_EQ(first.indices, (std::vector<long>{0, 1, 2, 3, 4}));
+  EXPECT_EQ(first.counts, (std::vector<long>{1, 2, 3, 4, 5}));
+  for (std::size_t k = 0; k < first.best.size(); ++k) {
+    // The best point as the history up to row k makes it (lowest f, all feasible).
+    long expected = 0;
+    for (std::size_t j = 0; j <= k; ++j) {
+      if (h.history().rows[j].f < h.history().rows[static_cast<std::size_t>(expected)].f) {
+        expected = static_cast<long>(j);
+      }
+    }
+    EXPECT_EQ(first.best[k], expected) << "row " << k;
+  }
+  EXPECT_EQ(second.indices, first.indices);
+}
+
 TEST(Harness, CacheOffCountsRepeats) {
   TestObjective obj({});
   HarnessOptions o;

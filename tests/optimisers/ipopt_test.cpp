@@ -6,13 +6,14 @@
 
 #include "optimisers/registry.hpp"
 #include "tests/optimisers/library_test_support.hpp"
+#include "tests/optimisers/problem_table.hpp"
 
 namespace vsopt::optimisers {
 namespace {
 
 using problems::MakeProblem;
 using testing::OptionsWithBudget;
-using testing::RecordingObjective;
+using testing::RecordingObserver;
 
 TEST(Ipopt, EveryIpoptOptionIsPassedThroughAndValidatedByIpopt) {
   const std::unique_ptr<Optimiser> o = MakeOptimiser("ipopt");
@@ -41,9 +42,10 @@ TEST(Ipopt, MaxIterOptionStopsIt) {
 TEST(Ipopt, NeverEvaluatesOutsideTheBoundsFromAStartOnThem) {
   // hs071 starts at (1, 5, 5, 1), every coordinate on a bound; hs004's optimum is a corner.
   for (const char* name : {"hs071", "hs004"}) {
-    const std::unique_ptr<Objective> p = MakeProblem(name);
-    RecordingObjective recorder(*p, 0, /*hide_gradient=*/true);
-    Harness h(recorder, OptionsWithBudget(2000));
+    const std::unique_ptr<Objective> p = MakeProblem(name, problems::Gradients::kNone);
+    RecordingObserver recorder;
+    Harness h(*p, OptionsWithBudget(2000));
+    h.AddObserver(recorder);
     const Summary s = MakeOptimiser("ipopt")->Minimise(h, 1);
     EXPECT_TRUE(s.succeeded()) << s.message;
     EXPECT_EQ(recorder.MaxBoundViolation(), 0.0) << name;

@@ -5,6 +5,7 @@
 // problem_table_test.cpp.)
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cctype>
 
 #include "optimisers/library_adapters.hpp"
@@ -17,7 +18,7 @@ namespace {
 
 using problems::MakeProblem;
 using testing::OptionsWithBudget;
-using testing::RecordingObjective;
+using testing::RecordingObserver;
 
 // One problem per adapter that it takes: bound-only for the bound-only methods, hs071 otherwise.
 std::string ProblemFor(const Optimiser& optimiser) {
@@ -31,16 +32,21 @@ class EveryAdapter : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(EveryAdapter, HarnessCountEqualsObjectiveCountAndNoPointLeavesTheBounds) {
   const std::unique_ptr<Optimiser> optimiser = MakeOptimiser(GetParam());
-  const std::unique_ptr<Objective> problem = MakeProblem(ProblemFor(*optimiser));
-  // No exact gradient: every finite-difference probe is an evaluation of the objective.
-  RecordingObjective recorder(*problem, 0, /*hide_gradient=*/true);
-  Harness harness(recorder, OptionsWithBudget(400));
+  // No exact gradient: every finite-difference probe is an evaluation of the objective, which
+  // counts them itself (record.evaluations), independently of the harness.
+  problems::CallRecord record;
+  const std::unique_ptr<Objective> problem = MakeProblem(
+      ProblemFor(*optimiser), {.gradients = problems::Gradients::kNone, .record = &record});
+  RecordingObserver recorder;
+  Harness harness(*problem, OptionsWithBudget(400));
+  harness.AddObserver(recorder);
   const Summary s = optimiser->Minimise(harness, 7);
   ASSERT_NE(s.status, Termination::kRefused) << s.message;
-  EXPECT_GT(recorder.calls(), 1);
-  EXPECT_EQ(harness.n_evaluations(), recorder.calls());
-  EXPECT_EQ(s.n_evaluations, recorder.calls());
-  EXPECT_EQ(static_cast<long>(s.history.rows.size()), recorder.calls());
+  EXPECT_GT(record.evaluations.load(), 1);
+  EXPECT_EQ(harness.n_evaluations(), record.evaluations.load());
+  EXPECT_EQ(s.n_evaluations, record.evaluations.load());
+  EXPECT_EQ(static_cast<long>(s.history.rows.size()), record.evaluations.load());
+  EXPECT_EQ(recorder.calls(), record.evaluations.load());
   if (optimiser->capabilities().respects_bounds) {
     EXPECT_EQ(recorder.MaxBoundViolation(), 0.0) << "evaluated outside the bounds";
   }
@@ -48,12 +54,13 @@ TEST_P(EveryAdapter, HarnessCountEqualsObjectiveCountAndNoPointLeavesTheBounds) 
 
 TEST_P(EveryAdapter, BudgetHoldsOrOvershootIsRecorded) {
   const std::unique_ptr<Optimiser> optimiser = MakeOptimiser(GetParam());
-  const std::unique_ptr<Objective> problem = MakeProblem(ProblemFor(*optimiser));
-  RecordingObjective recorder(*problem, 0, /*hide_gradient=*/true);
+  problems::CallRecord record;
+  const std::unique_ptr<Objective> problem = MakeProblem(
+      ProblemFor(*optimiser), {.gradients = problems::Gradients::kNone, .record = &record});
   constexpr long kBudget = 23;  // far too few for any of them to converge
-  Harness harness(recorder, OptionsWithBudget(kBudget));
+  Harness harness(*problem, OptionsWithBudget(kBudget));
   const Summary s = optimiser->Minimise(harness, 3);
-  EXPECT_EQ(s.n_evaluations, recorder.calls());
+  EXPECT_EQ(s.n_evaluations, record.evaluations.load());
   EXPECT_EQ(s.status, Termination::kMaxEvaluations) << s.message;
   const std::string name = GetParam();
   if (name.starts_with("nlopt:")) {
@@ -69,19 +76,27 @@ TEST_P(EveryAdapter, BudgetHoldsOrOvershootIsRecorded) {
   }
 }
 
-TEST_P(EveryAdapter, ExceptionInTheObjectivePropagatesWithItsMessage) {
+// An exception thrown inside an adapter's callback (here by the observer, at the 6th counted
+// evaluation, as a failing objective or a full disk would) reaches the caller with its message.
+TEST_P(EveryAdapter, ExceptionInAnEvaluationPropagatesWithItsMessage) {
   const std::unique_ptr<Optimiser> optimiser = MakeOptimiser(GetParam());
-  const std::unique_ptr<Objective> problem = MakeProblem(ProblemFor(*optimiser));
-  RecordingObjective recorder(*problem, /*throw_at=*/6, /*hide_gradient=*/true);
-  Harness harness(recorder, OptionsWithBudget(1000));
+  problems::CallRecord record;
+  const std::unique_ptr<Objective> problem = MakeProblem(
+      ProblemFor(*optimiser), {.gradients = problems::Gradients::kNone, .record = &record});
+  RecordingObserver recorder(/*throw_at=*/6);
+  Harness harness(*problem, OptionsWithBudget(1000));
+  harness.AddObserver(recorder);
   try {
     optimiser->Minimise(harness, 1);
     ADD_FAILURE() << GetParam() << ": no exception";
   } catch (const std::runtime_error& e) {
     EXPECT_STREQ(e.what(), "objective exploded at call 6");
   }
-  // Nothing was evaluated after the exception.
+  // Nothing was evaluated after the exception (a batch evaluates whole, one thread here: the
+  // objective's own count may include the rest of the 6th evaluation's batch).
   EXPECT_EQ(recorder.calls(), 6);
+  EXPECT_GE(record.evaluations.load(), 6);
+  EXPECT_LE(record.evaluations.load(), 6 + 2 * harness.dimension());
 }
 
 TEST_P(EveryAdapter, DescribesItselfAndListsItsOptions) {
@@ -110,14 +125,14 @@ INSTANTIATE_TEST_SUITE_P(Adapters, EveryAdapter, ::testing::ValuesIn(LibraryOpti
 
 TEST(LibraryAdapters, RefuseConstrainedProblemsTheyCannotTake) {
   for (const char* name : {"ceres", "ceres:dogleg", "nlopt:LN_BOBYQA", "nlopt:LD_LBFGS"}) {
-    const std::unique_ptr<Objective> problem = MakeProblem("hs071");
-    RecordingObjective recorder(*problem);
-    Harness harness(recorder, OptionsWithBudget(100));
+    problems::CallRecord record;
+    const std::unique_ptr<Objective> problem = MakeProblem("hs071", {.record = &record});
+    Harness harness(*problem, OptionsWithBudget(100));
     const Summary s = MakeOptimiser(name)->Minimise(harness, 1);
     EXPECT_EQ(s.status, Termination::kRefused) << name;
     EXPECT_NE(s.message.find("constraints"), std::string::npos) << s.message;
     EXPECT_EQ(s.n_evaluations, 0) << name;
-    EXPECT_EQ(recorder.calls(), 0) << name;
+    EXPECT_EQ(record.evaluations.load(), 0) << name;
   }
   // MMA takes inequalities only: hs071 has an equality.
   const std::unique_ptr<Objective> problem = MakeProblem("hs071");

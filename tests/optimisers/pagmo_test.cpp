@@ -6,6 +6,7 @@
 // constrained rows through pagmo's constraint handling.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cctype>
 #include <cstdio>
 
@@ -19,7 +20,7 @@ namespace {
 
 using problems::MakeProblem;
 using testing::OptionsWithBudget;
-using testing::RecordingObjective;
+using testing::RecordingObserver;
 using testing::ScoreAt;
 
 bool IsWholeRun(const std::string& name) {
@@ -157,17 +158,20 @@ void SetShortLength(Optimiser& o) {
 TEST_P(EveryPagmoMethod, HarnessCountEqualsPagmosFevalsAndNoPointLeavesTheBounds) {
   auto optimiser = std::make_unique<PagmoOptimiser>(GetParam().substr(6));
   SetShortLength(*optimiser);
-  const std::unique_ptr<Objective> problem = MakeProblem("hs038");
-  RecordingObjective recorder(*problem);
+  problems::CallRecord record;  // the problem's own count
+  const std::unique_ptr<Objective> problem = MakeProblem("hs038", {.record = &record});
+  RecordingObserver recorder;
   HarnessOptions options = OptionsWithBudget(100000);
   options.cache = false;  // every fitness call pagmo makes is then one objective call
-  Harness harness(recorder, options);
+  Harness harness(*problem, options);
+  harness.AddObserver(recorder);
   const Summary s = optimiser->Minimise(harness, 11);
   ASSERT_NE(s.status, Termination::kRefused) << s.message;
   ASSERT_NE(s.status, Termination::kFailure) << s.message;
   ASSERT_GT(optimiser->pagmo_fevals(), 10);
   // Minimise evaluates the start point once before the method does.
   EXPECT_EQ(harness.n_evaluations(), optimiser->pagmo_fevals() + 1);
+  EXPECT_EQ(record.evaluations.load(), harness.n_evaluations());
   EXPECT_EQ(recorder.calls(), harness.n_evaluations());
   EXPECT_EQ(recorder.MaxBoundViolation(), 0.0) << "evaluated outside the bounds";
 }
@@ -200,13 +204,13 @@ TEST_P(EveryPagmoMethod, StopsWithinOneGenerationOfTheBudgetWithTheOvershootReco
     optimiser->SetOption("ftol", "0");
     optimiser->SetOption("xtol", "0");
   }
-  const std::unique_ptr<Objective> problem = MakeProblem("hs038");
-  RecordingObjective recorder(*problem);
+  problems::CallRecord record;
+  const std::unique_ptr<Objective> problem = MakeProblem("hs038", {.record = &record});
   constexpr long kBudget = 250;
-  Harness harness(recorder, OptionsWithBudget(kBudget));
+  Harness harness(*problem, OptionsWithBudget(kBudget));
   const Summary s = optimiser->Minimise(harness, 3);
   EXPECT_EQ(s.status, Termination::kMaxEvaluations) << s.message;
-  EXPECT_EQ(s.n_evaluations, recorder.calls());
+  EXPECT_EQ(s.n_evaluations, record.evaluations.load());
   EXPECT_EQ(s.budget_overshoot, std::max(0L, s.n_evaluations - kBudget));
   if (IsWholeRun(GetParam())) {
     EXPECT_EQ(s.n_evaluations, kBudget);  // under the strict budget
@@ -236,17 +240,17 @@ INSTANTIATE_TEST_SUITE_P(Pagmo, EveryPagmoMethod, ::testing::ValuesIn(AllPagmo()
 TEST(Pagmo, PopulationsAreEvaluatedAsOneBatchEach) {
   for (const std::string name : {"pagmo:pso_gen", "pagmo:gaco", "pagmo:de"}) {
     SCOPED_TRACE(name);
-    const std::unique_ptr<Objective> problem = MakeProblem("hs038");
-    RecordingObjective recorder(*problem);
+    problems::CallRecord record;
+    const std::unique_ptr<Objective> problem = MakeProblem("hs038", {.record = &record});
     HarnessOptions options = OptionsWithBudget(100000);
     options.cache = false;
-    Harness harness(recorder, options);
+    Harness harness(*problem, options);
     const std::unique_ptr<Optimiser> o = MakeOptimiser(name);
     o->SetOption("population", "10");
     o->SetOption("generations", "4");
     const Summary s = o->Minimise(harness, 2);
     ASSERT_NE(s.status, Termination::kFailure) << s.message;
-    const std::vector<std::size_t>& sizes = recorder.batch_sizes();
+    const std::vector<std::size_t>& sizes = record.batch_sizes;
     ASSERT_GE(sizes.size(), 2u);
     EXPECT_EQ(sizes[0], 1u);   // Minimise's start point
     EXPECT_EQ(sizes[1], 10u);  // the first population, the start point again (no cache)

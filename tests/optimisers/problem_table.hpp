@@ -29,24 +29,6 @@
 
 namespace vsopt::optimisers::testing {
 
-// The same problem without its exact gradient, so that the harness differentiates it.
-class WithoutGradient final : public Objective {
- public:
-  explicit WithoutGradient(std::unique_ptr<Objective> inner) : inner_(std::move(inner)) {}
-  std::string name() const override { return inner_->name(); }
-  const std::vector<Variable>& variables() const override { return inner_->variables(); }
-  const std::vector<ConstraintInfo>& constraints() const override { return inner_->constraints(); }
-  bool has_gradient() const override { return false; }
-  std::size_t n_residuals() const override { return inner_->n_residuals(); }
-  std::optional<KnownOptimum> known_optimum() const override { return inner_->known_optimum(); }
-
- protected:
-  Evaluation DoEvaluate(std::span<const double> x) const override { return inner_->Evaluate(x); }
-
- private:
-  std::unique_ptr<Objective> inner_;
-};
-
 struct TableCase {
   std::string optimiser;
   std::string problem;
@@ -110,8 +92,8 @@ struct CaseResult {
 
 // The one runner: the harness with the case's budget and threads, the optimiser with its options.
 inline CaseResult RunCase(const TableCase& c) {
-  std::unique_ptr<Objective> objective = problems::MakeProblem(c.problem);
-  if (!c.exact) objective = std::make_unique<WithoutGradient>(std::move(objective));
+  const std::unique_ptr<Objective> objective = problems::MakeProblem(
+      c.problem, c.exact ? problems::Gradients::kExact : problems::Gradients::kNone);
   HarnessOptions options;
   options.stopping.max_evaluations = c.budget;
   options.threads = c.threads;
