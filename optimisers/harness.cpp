@@ -232,37 +232,25 @@ std::vector<Evaluation> Harness::Call(const std::vector<Eigen::VectorXd>& xs,
   // does not depend on the chunk it falls in (Objective::DoEvaluateBatch), so neither the
   // results nor their order depend on the number of threads.
   const std::size_t n = which.size();
-  const std::size_t n_chunks = std::min<std::size_t>(n, static_cast<std::size_t>(BatchThreads()));
   std::vector<Evaluation> results(n);
   seconds->assign(n, 0.0);
-  std::vector<std::exception_ptr> errors(n_chunks);
-  auto run_chunk = [&](std::size_t c) {
-    const std::size_t begin = c * n / n_chunks, end = (c + 1) * n / n_chunks;
+  ParallelParts(n, BatchThreads(), [&](std::size_t begin, std::size_t end) {
     std::vector<std::vector<double>> designs;
     designs.reserve(end - begin);
     for (std::size_t j = begin; j < end; ++j) {
       const Eigen::VectorXd& x = xs[which[j]];
       designs.emplace_back(x.data(), x.data() + x.size());
     }
-    try {
-      const auto t0 = std::chrono::steady_clock::now();
-      std::vector<Evaluation> chunk = objective_.EvaluateBatch(designs);
-      const double each =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
-          static_cast<double>(end - begin);
-      for (std::size_t j = begin; j < end; ++j) {
-        results[j] = std::move(chunk[j - begin]);
-        (*seconds)[j] = each;
-      }
-    } catch (...) {
-      errors[c] = std::current_exception();
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<Evaluation> part = objective_.EvaluateBatch(designs);
+    const double each =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() /
+        static_cast<double>(end - begin);
+    for (std::size_t j = begin; j < end; ++j) {
+      results[j] = std::move(part[j - begin]);
+      (*seconds)[j] = each;
     }
-  };
-  ParallelFor(n_chunks, static_cast<int>(n_chunks), run_chunk);
-  // The first chunk's exception in batch order, whichever thread was first.
-  for (const std::exception_ptr& error : errors) {
-    if (error) std::rethrow_exception(error);
-  }
+  });
   for (Evaluation& e : results) Sanitise(e);
   return results;
 }

@@ -325,9 +325,7 @@ std::vector<StudyEvaluation> StudyObjective::EvaluateStudies(
     }
   }
   std::vector<StudyEvaluation> out(xs.size());
-  const std::size_t parts = std::min<std::size_t>(std::max(threads, 1), xs.size());
-  optimisers::ParallelFor(parts, threads, [&](std::size_t p) {
-    const std::size_t begin = xs.size() * p / parts, end = xs.size() * (p + 1) / parts;
+  optimisers::ParallelParts(xs.size(), threads, [&](std::size_t begin, std::size_t end) {
     std::vector<Outcome> runs = RunBatch(xs.subspan(begin, end - begin));
     for (std::size_t k = 0; k < runs.size(); ++k) out[begin + k] = Account(std::move(runs[k]));
   });

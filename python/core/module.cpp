@@ -162,8 +162,13 @@ std::vector<EvaluationResult> EvaluateAll(const std::shared_ptr<const Problem>& 
   std::vector<EvaluationResult> results(designs.size());
   {
     py::gil_scoped_release release;
-    optimisers::ParallelFor(designs.size(), threads,
-                            [&](std::size_t k) { results[k].e = objective.Evaluate(designs[k]); });
+    // As the harness calls it: contiguous parts, one Objective::EvaluateBatch each (a study runs
+    // a part's designs in lockstep), so a design's values do not depend on `threads`.
+    const std::span<const std::vector<double>> all(designs);
+    optimisers::ParallelParts(designs.size(), threads, [&](std::size_t begin, std::size_t end) {
+      std::vector<Evaluation> part = objective.EvaluateBatch(all.subspan(begin, end - begin));
+      for (std::size_t k = begin; k < end; ++k) results[k].e = std::move(part[k - begin]);
+    });
   }
   for (std::size_t k = 0; k < designs.size(); ++k) {
     results[k].problem = p;

@@ -77,6 +77,20 @@ def test_batch_is_the_evaluations_in_order():
         p.evaluate_batch(np.ones((3, 3)))
 
 
+def test_batch_runs_in_lockstep_and_equals_one_by_one_bit_for_bit():
+    # One thread: the five designs are one Objective::EvaluateBatch, which a study runs in lockstep
+    # (3 designs or more); two threads: parts of 2 (scalar) and 3 (lockstep). Either way each
+    # design's values are those of evaluating it alone (docs/interface.md §9).
+    p = vsopt.load_study(DITCH)
+    X = np.array([[1.0, 1.0], [0.5, 2.0], [2.5, 0.3], [1.7, 0.9], [0.8, 1.4]])
+    alone = [p.evaluate(x) for x in X]
+    for threads in (1, 2):
+        batch = p.evaluate_batch(X, threads=threads)
+        for a, b in zip(alone, batch):
+            assert b.f == a.f and list(b.constraints) == list(a.constraints)
+            assert b.criteria == a.criteria
+
+
 def test_simulation_equals_the_command_line():
     vehicle = SOURCE_DIR / "model" / "vehicles" / "apc6x6.toml"
     road = SOURCE_DIR / "model" / "roads" / "ditch_bump.toml"
