@@ -15,17 +15,30 @@ target_link_libraries(vsopt_model_fuzz PUBLIC Eigen3::Eigen tomlplusplus::tomlpl
 target_compile_options(vsopt_model_fuzz PRIVATE ${VSOPT_MODEL_OPTIONS} ${fuzz_flags}
                        -fsanitize=fuzzer-no-link)
 
-foreach(target toml_reader vehicle_file)
-  add_executable(fuzz_${target} ${target}_fuzzer.cpp)
-  target_link_libraries(fuzz_${target} PRIVATE vsopt_model_fuzz)
-  target_compile_options(fuzz_${target} PRIVATE ${fuzz_flags} -fsanitize=fuzzer)
-  target_link_options(fuzz_${target} PRIVATE ${fuzz_flags} -fsanitize=fuzzer)
-endforeach()
+# The study and suite readers (studies/, without the command line), instrumented the same way;
+# the optimisers and results they call are the plain libraries of this build.
+set(studies_readers design_rules study study_objective suite targets)
+list(TRANSFORM studies_readers PREPEND ${PROJECT_SOURCE_DIR}/studies/)
+list(TRANSFORM studies_readers APPEND .cpp)
+add_library(vsopt_studies_fuzz STATIC ${studies_readers})
+target_link_libraries(vsopt_studies_fuzz PUBLIC vsopt_model_fuzz vsopt_optimisers vsopt_results)
+target_compile_options(vsopt_studies_fuzz PRIVATE ${fuzz_flags} -fsanitize=fuzzer-no-link)
 
-# A bounded run on a copy of the seed corpus (new inputs go to the copy, not the repository).
-foreach(target toml_reader vehicle_file)
-  string(REPLACE "_file" "" corpus ${target})
-  string(REPLACE "_reader" "" corpus ${corpus})
+# target -> the library it reads with and its seed corpus (fuzz/corpus/<corpus>)
+set(fuzz_targets toml_reader:vsopt_model_fuzz:toml vehicle_file:vsopt_model_fuzz:vehicle
+                 road_table:vsopt_model_fuzz:road_table study_file:vsopt_studies_fuzz:study
+                 suite_file:vsopt_studies_fuzz:suite)
+foreach(entry ${fuzz_targets})
+  string(REPLACE ":" ";" parts ${entry})
+  list(GET parts 0 target)
+  list(GET parts 1 library)
+  list(GET parts 2 corpus)
+  add_executable(fuzz_${target} ${target}_fuzzer.cpp)
+  target_link_libraries(fuzz_${target} PRIVATE ${library})
+  target_compile_options(fuzz_${target} PRIVATE ${fuzz_flags} -fsanitize=fuzzer)
+  target_compile_definitions(fuzz_${target} PRIVATE VSOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  target_link_options(fuzz_${target} PRIVATE ${fuzz_flags} -fsanitize=fuzzer)
+  # A bounded run on a copy of the seed corpus (new inputs go to the copy, not the repository).
   set(work ${CMAKE_CURRENT_BINARY_DIR}/corpus_${target})
   add_test(NAME fuzz.${target}
            COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=1

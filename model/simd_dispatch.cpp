@@ -1,9 +1,26 @@
 #include "model/simd_dispatch.hpp"
 
 #include <atomic>
+#if defined(__clang__)
+#include <cpuid.h>
+#endif
 
 namespace vsopt::model::internal {
 namespace {
+
+// F16C and LZCNT: clang (14) has no __builtin_cpu_supports names for them (the fuzz build,
+// fuzz/README.md), so there they are read from CPUID: leaf 1 ECX bit 29 (F16C), leaf 0x80000001
+// ECX bit 5 (ABM, which is LZCNT) (Intel SDM vol. 2A, CPUID).
+bool HasF16cAndLzcnt() {
+#if defined(__clang__)
+  unsigned a = 0, b = 0, c = 0, d = 0;
+  if (__get_cpuid(1, &a, &b, &c, &d) == 0 || (c & (1u << 29)) == 0) return false;
+  if (__get_cpuid(0x80000001u, &a, &b, &c, &d) == 0) return false;
+  return (c & (1u << 5)) != 0;
+#else
+  return __builtin_cpu_supports("f16c") && __builtin_cpu_supports("lzcnt");
+#endif
+}
 
 // What Highway's targets require (hwy/targets.cc of Highway 1.0): SSE4 = SSSE3, SSE4.1/4.2,
 // CLMUL, AES; AVX2 = that and AVX, AVX2, BMI, BMI2, FMA, F16C, LZCNT; AVX3 = that and AVX-512
@@ -15,8 +32,7 @@ SimdTarget Detect() {
                     __builtin_cpu_supports("aes");
   const bool avx2 = sse4 && __builtin_cpu_supports("avx") && __builtin_cpu_supports("avx2") &&
                     __builtin_cpu_supports("bmi") && __builtin_cpu_supports("bmi2") &&
-                    __builtin_cpu_supports("fma") && __builtin_cpu_supports("f16c") &&
-                    __builtin_cpu_supports("lzcnt");
+                    __builtin_cpu_supports("fma") && HasF16cAndLzcnt();
   const bool avx3 = avx2 && __builtin_cpu_supports("avx512f") &&
                     __builtin_cpu_supports("avx512vl") && __builtin_cpu_supports("avx512dq") &&
                     __builtin_cpu_supports("avx512bw");

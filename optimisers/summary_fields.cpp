@@ -38,6 +38,9 @@ template <class... F>
 struct Overloaded : F... {
   using F::operator()...;
 };
+// Spelled out for clang 14 (the fuzz build), which lacks C++20's deduction for aggregates.
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
 
 std::string Join(const std::vector<std::string>& values) {
   std::string out;

@@ -89,6 +89,9 @@ template <class... F>
 struct Overloaded : F... {
   using F::operator()...;
 };
+// Spelled out for clang 14 (the fuzz build), which lacks C++20's deduction for aggregates.
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
 
 // A scalar field is an attribute of the run's group, a vector one a dataset (docs/interface.md §6).
 void WriteField(hdf5::Group& g, const Summary& s, const optimisers::SummaryField& field) {
