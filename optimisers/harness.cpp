@@ -73,9 +73,27 @@ const OptionTable<HarnessOptions>& HarnessTable() {
 
 bool HarnessOptions::IsValid(std::string* why) const {
   if (!stopping.IsValid(why)) return false;
-  const std::optional<std::string> problem = HarnessTable().Check(*this);
+  std::optional<std::string> problem = HarnessTable().Check(*this);
+  if (!problem && !weights.empty()) {
+    const bool all_zero =
+        std::all_of(weights.begin(), weights.end(), [](double w) { return w == 0.0; });
+    for (const double w : weights) {
+      if (!std::isfinite(w) || w < 0.0) problem = "weights: each must be finite and >= 0";
+    }
+    if (!problem && all_zero) problem = "weights: not all 0";
+  }
   if (problem && why != nullptr) *why = *problem;
   return !problem;
+}
+
+double WeightedSum(std::span<const double> objectives, std::span<const double> weights) {
+  if (objectives.size() != weights.size()) {
+    throw std::logic_error("WeightedSum: " + std::to_string(objectives.size()) +
+                           " objectives for " + std::to_string(weights.size()) + " weights");
+  }
+  double sum = 0.0;
+  for (std::size_t i = 0; i < objectives.size(); ++i) sum += weights[i] * objectives[i];
+  return sum;
 }
 
 Harness::Harness(const Objective& objective, HarnessOptions options)
@@ -87,6 +105,14 @@ Harness::Harness(const Objective& objective, HarnessOptions options)
   const auto& vars = objective_.variables();
   const int n = static_cast<int>(vars.size());
   if (n == 0) throw std::invalid_argument(objective_.name() + ": has no variables");
+  if (!options_.weights.empty() &&
+      options_.weights.size() !=
+          (objective_.multi_objective() ? objective_.objective_names().size() : 0)) {
+    throw std::invalid_argument(objective_.name() + ": " + std::to_string(options_.weights.size()) +
+                                " weights for " +
+                                std::to_string(objective_.objective_names().size()) +
+                                " objectives (weights scalarise a multi-objective problem)");
+  }
   lower_.resize(n);
   upper_.resize(n);
   initial_.resize(n);
@@ -262,7 +288,7 @@ PointValues Harness::ToPointValues(const Evaluation& e) const {
   pv.ok = e.ok;
   const double penalty = options_.failure_penalty;
   if (e.ok) {
-    pv.f = e.value;
+    pv.f = options_.weights.empty() ? e.value : WeightedSum(e.objectives, options_.weights);
     pv.objectives = Eigen::Map<const Eigen::VectorXd>(
         e.objectives.data(), static_cast<Eigen::Index>(e.objectives.size()));
     for (int k = 0; k < n_inequality(); ++k) {

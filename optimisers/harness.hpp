@@ -8,6 +8,7 @@
 #include <chrono>
 #include <cstdint>
 #include <optional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -53,11 +54,17 @@ struct HarnessOptions {
   double feasibility_tolerance = 1e-6;  // largest constraint value that counts as feasible
   int threads = 0;                      // for parallel probes; 0: the hardware's cores
   bool cache = true;                    // repeated points are not evaluated (nor counted) again
+  // scalarisation = "weighted_sum" (docs/interface.md §11): f is the weighted sum of a
+  // multi-objective problem's objectives (WeightedSum), so that single-objective methods take it;
+  // one weight per objective, finite, >= 0, not all 0. Empty: f is the first objective.
+  std::vector<double> weights;
   // stopping.IsValid and every option of HarnessTable() valid; `why` says which is not.
   bool IsValid(std::string* why) const;
 };
-// The harness's options but the stopping criteria, by key: "harness.threads=1".
+// The harness's options but the stopping criteria and the weights, by key: "harness.threads=1".
 const OptionTable<HarnessOptions>& HarnessTable();
+// sum_i w_i f_i in index order: the one summation of HarnessOptions::weights.
+double WeightedSum(std::span<const double> objectives, std::span<const double> weights);
 
 // Thrown by the harness in kStrict mode when the budget (or the time limit) is used up; the
 // Optimiser base class catches it and reports kMaxEvaluations / kMaxTime.

@@ -38,7 +38,7 @@ struct Evaluation {
   bool ok = true;              // false: the evaluation failed (a diverged simulation, ...)
   std::string failure_reason;  // set when !ok
   // What a single-objective method minimises; of a multi-objective problem, its first objective
-  // (or the weighted sum, scalarisation.hpp).
+  // (the harness's f is the weighted sum under HarnessOptions::weights).
   double value = std::numeric_limits<double>::quiet_NaN();
   // Every objective of a multi-objective problem (docs/interface.md §11), in the order of
   // Objective::objective_names(); empty for a single-objective one.
@@ -109,9 +109,6 @@ class Objective {
   // (the objectives at the initial design are then the reference, front.hpp).
   virtual std::vector<double> reference_point() const { return {}; }
   virtual std::optional<KnownFront> known_front() const { return std::nullopt; }
-  // Non-empty: `value` is the weighted sum of the objectives with these weights
-  // (scalarisation = "weighted_sum", §11), which single-objective methods may minimise.
-  virtual std::vector<double> scalarisation_weights() const { return {}; }
 
   std::size_t dimension() const { return variables().size(); }
   bool multi_objective() const { return objective_names().size() >= 2; }

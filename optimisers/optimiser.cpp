@@ -26,6 +26,7 @@ std::string Describe(const Capabilities& c) {
   if (c.respects_bounds) out += ", bounds";
   if (c.needs_finite_bounds) out += ", finite bounds";
   if (c.stochastic) out += ", seeded";
+  if (c.multi_objective) out += ", multi-objective";
   return out;
 }
 
@@ -33,6 +34,19 @@ std::optional<std::string> Optimiser::DoRefusal(const Harness&) const { return s
 
 std::optional<std::string> Optimiser::Refusal(const Harness& problem) const {
   const Capabilities c = capabilities();
+  const Objective& objective = problem.objective();
+  if (objective.multi_objective() && !c.multi_objective && problem.options().weights.empty()) {
+    std::string names;
+    for (const std::string& n : objective.objective_names())
+      names += (names.empty() ? "" : ", ") + n;
+    return name() + " minimises one objective and " + objective.name() + " has " +
+           std::to_string(objective.objective_names().size()) + " (" + names +
+           "): use a multi-objective method (pagmo:nsga2, pagmo:moead, pagmo:nspso, pagmo:maco) "
+           "or scalarisation = \"weighted_sum\" with weights (docs/interface.md §11)";
+  }
+  if (!objective.multi_objective() && c.multi_objective) {
+    return name() + " is multi-objective and " + objective.name() + " has one objective";
+  }
   if (problem.n_inequality() > 0 && !c.inequality_constraints) {
     return name() + " does not take inequality constraints (the problem has " +
            std::to_string(problem.n_inequality()) + ")";
@@ -65,6 +79,7 @@ Summary NewSummary(const Harness& problem, std::string optimiser, std::uint64_t 
   s.x_initial.assign(problem.initial().data(), problem.initial().data() + problem.dimension());
   s.criterion_names = objective.criterion_names();
   if (objective.multi_objective()) s.objective_names = objective.objective_names();
+  s.weights = problem.options().weights;
   return s;
 }
 
@@ -93,6 +108,10 @@ void FinishSummary(const Harness& problem, Summary* summary) {
   s.evaluation_time_s = problem.evaluation_time_s();
   s.iterations = problem.iterations();
   s.history = problem.history();
+  if (problem.objective().multi_objective()) {
+    s.front = FrontOf(s.history, problem.options().feasibility_tolerance,
+                      problem.objective().reference_point(), s.x_initial);
+  }
 }
 
 Summary Optimiser::Minimise(Harness& problem, std::uint64_t seed) {

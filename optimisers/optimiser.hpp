@@ -11,6 +11,7 @@
 #include <string_view>
 #include <vector>
 
+#include "optimisers/front.hpp"
 #include "optimisers/harness.hpp"
 #include "optimisers/options.hpp"
 
@@ -23,6 +24,9 @@ struct Capabilities {
   bool respects_bounds = true;          // never evaluates outside [lower, upper]
   bool needs_finite_bounds = false;     // global methods: every variable must have both bounds
   bool stochastic = false;              // results depend on the seed
+  // Takes two or more objectives, and only those (docs/interface.md §11); the others take one,
+  // or a multi-objective problem scalarised by weights (HarnessOptions::weights).
+  bool multi_objective = false;
 };
 std::string Describe(const Capabilities& capabilities);  // "gradient, ineq, eq, bounds, seeded"
 
@@ -44,6 +48,11 @@ struct Summary {
   // A multi-objective run (docs/interface.md §11): the objectives' names, two or more (empty for
   // a single objective); f_initial and f_best are then the first objective's (HistoryRow::f).
   std::vector<std::string> objective_names;
+  // HarnessOptions::weights of a scalarised multi-objective run (empty otherwise).
+  std::vector<double> weights;
+  // A multi-objective run's non-dominated feasible evaluations and their hypervolume (empty
+  // otherwise).
+  Front front;
 
   long n_evaluations = -1;           // every objective evaluation, probes included
   long n_gradient_evaluations = -1;  // gradients asked for (exact or finite-difference)

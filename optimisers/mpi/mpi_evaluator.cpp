@@ -80,6 +80,7 @@ void Pack(Writer& w, const Evaluation& e) {
   w.Put(Outcome::kEvaluation);
   w.Put(static_cast<std::uint8_t>(e.ok));
   w.Put(e.value);
+  w.Put(e.objectives);
   w.Put(e.constraints);
   w.Put(e.criteria);
   w.Put(e.residuals);
@@ -94,6 +95,7 @@ Evaluation Unpack(Reader& r, int rank) {
   Evaluation e;
   e.ok = r.Get<std::uint8_t>() != 0;
   e.value = r.Get<double>();
+  e.objectives = r.GetVector();
   e.constraints = r.GetVector();
   e.criteria = r.GetVector();
   e.residuals = r.GetVector();

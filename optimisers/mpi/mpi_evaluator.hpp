@@ -58,6 +58,11 @@ class DistributedObjective final : public Objective {
   bool has_gradient() const override { return local_.has_gradient(); }
   std::optional<KnownOptimum> known_optimum() const override { return local_.known_optimum(); }
   std::size_t n_residuals() const override { return local_.n_residuals(); }
+  const std::vector<std::string>& objective_names() const override {
+    return local_.objective_names();
+  }
+  std::vector<double> reference_point() const override { return local_.reference_point(); }
+  std::optional<KnownFront> known_front() const override { return local_.known_front(); }
   int ranks() const { return size_; }
 
  protected:

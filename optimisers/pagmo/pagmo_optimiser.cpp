@@ -13,6 +13,10 @@
 #include <pagmo/algorithms/de1220.hpp>
 #include <pagmo/algorithms/gaco.hpp>
 #include <pagmo/algorithms/ihs.hpp>
+#include <pagmo/algorithms/maco.hpp>
+#include <pagmo/algorithms/moead.hpp>
+#include <pagmo/algorithms/nsga2.hpp>
+#include <pagmo/algorithms/nspso.hpp>
 #include <pagmo/algorithms/pso.hpp>
 #include <pagmo/algorithms/pso_gen.hpp>
 #include <pagmo/algorithms/sade.hpp>
@@ -33,8 +37,9 @@ namespace vsopt::optimisers {
 namespace {
 
 // The harness as a pagmo user-defined problem: every fitness call is one harness evaluation
-// (counted, logged, budgeted there). pagmo's fitness vector is [f, equalities, inequalities], an
-// inequality feasible when <= 0: the harness's convention. pagmo copies problems freely, so the
+// (counted, logged, budgeted there). pagmo's fitness vector is [f, equalities, inequalities] (f:
+// every objective of a multi-objective problem), an inequality feasible when <= 0: the harness's
+// convention. pagmo copies problems freely, so the
 // harness is held by pointer (default-constructible, as pagmo requires of a problem).
 class HarnessProblem {
  public:
@@ -74,6 +79,10 @@ class HarnessProblem {
   pagmo::vector_double::size_type get_nic() const {
     return static_cast<pagmo::vector_double::size_type>(harness_->n_inequality());
   }
+  pagmo::vector_double::size_type get_nobj() const {
+    const Objective& o = harness_->objective();
+    return o.multi_objective() ? o.objective_names().size() : 1u;
+  }
   std::string get_name() const { return harness_->objective().name(); }
   // The harness is not thread-safe (it parallelises inside EvaluateBatch itself).
   pagmo::thread_safety get_thread_safety() const { return pagmo::thread_safety::none; }
@@ -81,8 +90,12 @@ class HarnessProblem {
  private:
   static pagmo::vector_double ToFitness(const PointValues& v) {
     pagmo::vector_double f;
-    f.reserve(static_cast<std::size_t>(1 + v.h.size() + v.g.size()));
-    f.push_back(v.f);
+    f.reserve(static_cast<std::size_t>(1 + v.objectives.size() + v.h.size() + v.g.size()));
+    if (v.objectives.size() > 0) {
+      f.insert(f.end(), v.objectives.data(), v.objectives.data() + v.objectives.size());
+    } else {
+      f.push_back(v.f);
+    }
     f.insert(f.end(), v.h.data(), v.h.data() + v.h.size());
     f.insert(f.end(), v.g.data(), v.g.data() + v.g.size());
     return f;
@@ -96,13 +109,16 @@ class HarnessProblem {
 // (cmaes, xnes, de, sade, de1220, sga and gaco run so give the same result as one evolve of as
 // many generations.) kWholeRun: the method's state does not survive between evolve calls (the
 // personal bests of pso and pso_gen, bee_colony's trial counters, the cooling schedule of
-// simulated_annealing, ihs's parameter schedule, compass search's range), so it runs once, long
-// enough for the budget, the harness in kStrict mode: stopped exactly at the budget.
+// simulated_annealing, ihs's parameter schedule, compass search's range; nsga2's pairing
+// permutations and moead's ideal point, which restart from the population at each call), so it
+// runs once, long enough for the budget, the harness in kStrict mode: stopped exactly at the
+// budget. The multi-objective methods run so (the same run as one plain pagmo evolve, tested).
 enum class Kind { kGenerational, kWholeRun };
 
 struct Algorithm {
   std::string_view name;
   Kind kind;
+  bool multi_objective;     // takes two or more objectives, and only those (nsga2, ...)
   bool native_constraints;  // pagmo's own constraint handling (gaco, ihs, compass_search)
   bool stochastic;
   int min_population;
@@ -111,30 +127,38 @@ struct Algorithm {
 
 // clang-format off
 constexpr Algorithm kAlgorithms[] = {
-  {"cmaes", Kind::kGenerational, false, true, 5,
+  {"cmaes", Kind::kGenerational, false, false, true, 5,
    "Hansen's covariance matrix adaptation evolution strategy (CMA-ES)"},
-  {"xnes", Kind::kGenerational, false, true, 5,
+  {"xnes", Kind::kGenerational, false, false, true, 5,
    "Glasmachers et al.'s exponential natural evolution strategy (xNES)"},
-  {"de", Kind::kGenerational, false, true, 7, "Storn and Price's differential evolution"},
-  {"sade", Kind::kGenerational, false, true, 7,
+  {"de", Kind::kGenerational, false, false, true, 7, "Storn and Price's differential evolution"},
+  {"sade", Kind::kGenerational, false, false, true, 7,
    "self-adaptive differential evolution (jDE / iDE adaptation of F and CR)"},
-  {"de1220", Kind::kGenerational, false, true, 7,
+  {"de1220", Kind::kGenerational, false, false, true, 7,
    "self-adaptive DE choosing among 18 mutation variants (pagmo's de1220)"},
-  {"pso", Kind::kWholeRun, false, true, 1, "Kennedy and Eberhart's particle swarm optimisation"},
-  {"pso_gen", Kind::kWholeRun, false, true, 1,
+  {"pso", Kind::kWholeRun, false, false, true, 1, "Kennedy and Eberhart's particle swarm optimisation"},
+  {"pso_gen", Kind::kWholeRun, false, false, true, 1,
    "particle swarm, generational (the swarm moves as a batch)"},
-  {"sga", Kind::kGenerational, false, true, 2,
+  {"sga", Kind::kGenerational, false, false, true, 2,
    "simple genetic algorithm (crossover, mutation, selection)"},
-  {"gaco", Kind::kGenerational, true, true, 1,
+  {"gaco", Kind::kGenerational, false, true, true, 1,
    "Schlueter's extended ant colony optimisation, constraints by its oracle penalty"},
-  {"bee_colony", Kind::kWholeRun, false, true, 2,
+  {"bee_colony", Kind::kWholeRun, false, false, true, 2,
    "Karaboga and Basturk's artificial bee colony"},
-  {"simulated_annealing", Kind::kWholeRun, false, true, 1,
+  {"simulated_annealing", Kind::kWholeRun, false, false, true, 1,
    "Corana et al.'s simulated annealing with adaptive steps, from the start point"},
-  {"ihs", Kind::kWholeRun, true, true, 1,
+  {"ihs", Kind::kWholeRun, false, true, true, 1,
    "Mahdavi et al.'s improved harmony search, constraints natively"},
-  {"compass_search", Kind::kWholeRun, true, false, 1,
+  {"compass_search", Kind::kWholeRun, false, true, false, 1,
    "compass (pattern) search from the start point, constraints natively, deterministic"},
+  {"nsga2", Kind::kWholeRun, true, false, true, 8,
+   "Deb et al.'s non-dominated sorting genetic algorithm (NSGA-II), multi-objective"},
+  {"moead", Kind::kWholeRun, true, false, true, 2,
+   "Li and Zhang's evolutionary algorithm by decomposition (MOEA/D-DE), multi-objective"},
+  {"nspso", Kind::kWholeRun, true, false, true, 2,
+   "non-dominated sorting particle swarm (NSPSO), multi-objective"},
+  {"maco", Kind::kWholeRun, true, false, true, 1,
+   "hypervolume-based extended ant colony optimisation (MHACO), multi-objective"},
 };
 // clang-format on
 
@@ -152,6 +176,8 @@ std::string KnownNames() {
 }
 
 std::vector<std::string> ConstraintChoices(const Algorithm& a) {
+  // kuri and cstrs_self_adaptive rank by one objective; the death penalty works with several.
+  if (a.multi_objective) return {"refuse", "death_penalty"};
   std::vector<std::string> c = {a.native_constraints ? "native" : "refuse", "death_penalty",
                                 "kuri"};
   if (a.kind == Kind::kGenerational) c.push_back("self_adaptive");
@@ -238,16 +264,53 @@ Table MakeTable(const Algorithm& a) {
     t.Add("mutation", &O::sga_mutation, "mutation", {"polynomial", "gaussian", "uniform"});
     t.Add("selection", &O::sga_selection, "selection", {"tournament", "truncated"});
   }
-  if (n == "gaco") {
+  if (n == "gaco" || n == "maco") {
     t.Add("ker", &O::ker, "solutions kept in the archive (0: the population, at most 63)",
           Range::AtLeast(0));
     t.Add("q", &O::q, "convergence speed parameter", Range::NonNegative());
-    t.Add("oracle", &O::oracle, "oracle parameter of the penalty (0: pagmo's adaptive choice)");
-    t.Add("acc", &O::acc, "accuracy parameter of the penalty", Range::NonNegative());
     t.Add("threshold", &O::threshold, "generation from which q is 0.01", Range::AtLeast(1));
     t.Add("n_gen_mark", &O::n_gen_mark, "the standard deviations' convergence speed",
           Range::AtLeast(1));
     t.Add("focus", &O::focus, "focus on the best solution", Range::NonNegative());
+  }
+  if (n == "gaco") {
+    t.Add("oracle", &O::oracle, "oracle parameter of the penalty (0: pagmo's adaptive choice)");
+    t.Add("acc", &O::acc, "accuracy parameter of the penalty", Range::NonNegative());
+  }
+  if (n == "nsga2") {
+    t.Add("cr", &O::nsga2_cr, "crossover probability (sbx)", Range::Closed(0.0, 0.999999));
+    t.Add("eta_c", &O::nsga2_eta_c, "distribution index of the crossover",
+          Range::Closed(1.0, 99.999));
+    t.Add("m", &O::nsga2_m, "mutation probability per variable", Range::Closed(0.0, 1.0));
+    t.Add("eta_m", &O::nsga2_eta_m, "distribution index of the polynomial mutation",
+          Range::Closed(1.0, 99.999));
+  }
+  if (n == "moead") {
+    t.Add("weight_generation", &O::weight_generation, "how the decomposition's weights are made",
+          {"grid", "low_discrepancy", "random"});
+    t.Add("decomposition", &O::decomposition, "the scalarisation of each subproblem",
+          {"tchebycheff", "weighted", "bi"});
+    t.Add("neighbours", &O::neighbours, "weight vectors in a neighbourhood (below the population)",
+          Range::AtLeast(2));
+    t.Add("CR", &O::moead_cr, "crossover probability of the DE operator", Range::Closed(0.0, 1.0));
+    t.Add("F", &O::moead_f, "weight of the DE operator's difference", Range::Closed(0.0, 1.0));
+    t.Add("eta_m", &O::moead_eta_m, "distribution index of the polynomial mutation",
+          Range::NonNegative());
+    t.Add("realb", &O::realb, "chance of mating within the neighbourhood", Range::Closed(0.0, 1.0));
+    t.Add("limit", &O::moead_limit, "most solutions one child replaces", Range::AtLeast(1));
+    t.Add("preserve_diversity", &O::preserve_diversity, "MOEA/D-DE's diversity preservation");
+  }
+  if (n == "nspso") {
+    t.Add("omega", &O::nspso_omega, "particles' inertia weight", Range::Closed(0.0, 1.0));
+    t.Add("c1", &O::c1_nspso, "magnitude of the pull to the particle's best", Range::NonNegative());
+    t.Add("c2", &O::c2_nspso, "magnitude of the pull to the leader", Range::NonNegative());
+    t.Add("chi", &O::chi, "velocity scaling", Range::Positive());
+    t.Add("v_coeff", &O::v_coeff, "largest velocity, a fraction of the bounds' width",
+          Range::Closed(0.0, 1.0));
+    t.Add("leader_selection_range", &O::leader_selection_range,
+          "percentage of the front the leaders are drawn from", Range::Closed(1, 100));
+    t.Add("diversity_mechanism", &O::diversity_mechanism, "how leaders are chosen",
+          {"crowding_distance", "niche_count", "max_min"});
   }
   if (n == "bee_colony") {
     t.Add("limit", &O::limit, "trials before a food source is abandoned", Range::AtLeast(1));
@@ -347,6 +410,35 @@ pagmo::algorithm MakeAlgorithm(const Algorithm& a, const PagmoOptions& o, unsign
     g.set_bfe(pagmo::bfe(pagmo::member_bfe{}));
     return pagmo::algorithm(std::move(g));
   }
+  if (n == "nsga2") {
+    pagmo::nsga2 g(gen, o.nsga2_cr, o.nsga2_eta_c, o.nsga2_m, o.nsga2_eta_m, seed);
+    g.set_bfe(pagmo::bfe(pagmo::member_bfe{}));
+    return pagmo::algorithm(std::move(g));
+  }
+  if (n == "moead") {
+    // pagmo's names have spaces ("low discrepancy"); ours take underscores, as option values.
+    std::string weights = o.weight_generation;
+    std::replace(weights.begin(), weights.end(), '_', ' ');
+    return pagmo::algorithm(pagmo::moead(gen, weights, o.decomposition, U(o.neighbours), o.moead_cr,
+                                         o.moead_f, o.moead_eta_m, o.realb, U(o.moead_limit),
+                                         o.preserve_diversity, seed));
+  }
+  if (n == "nspso") {
+    std::string diversity = o.diversity_mechanism;
+    std::replace(diversity.begin(), diversity.end(), '_', ' ');
+    pagmo::nspso p(gen, o.nspso_omega, o.c1_nspso, o.c2_nspso, o.chi, o.v_coeff,
+                   U(o.leader_selection_range), diversity, /*memory=*/false, seed);
+    p.set_bfe(pagmo::bfe(pagmo::member_bfe{}));
+    return pagmo::algorithm(std::move(p));
+  }
+  if (n == "maco") {
+    const unsigned ker = o.ker > 0 ? U(o.ker) : U(std::min(population, 63));
+    // evalstop (a stop on no improvement) off, as gaco's: the budget stops the run.
+    pagmo::maco m(gen, ker, o.q, U(o.threshold), U(o.n_gen_mark),
+                  std::numeric_limits<unsigned>::max(), o.focus, /*memory=*/false, seed);
+    m.set_bfe(pagmo::bfe(pagmo::member_bfe{}));
+    return pagmo::algorithm(std::move(m));
+  }
   if (n == "bee_colony") return pagmo::algorithm(pagmo::bee_colony(length, U(o.limit), seed));
   if (n == "simulated_annealing") {
     return pagmo::algorithm(pagmo::simulated_annealing(o.ts, o.tf, U(o.n_t_adj), U(o.n_range_adj),
@@ -396,6 +488,7 @@ Capabilities PagmoOptimiser::capabilities() const {
   c.respects_bounds = (algorithm_ != "cmaes" && algorithm_ != "xnes") || options_.force_bounds;
   c.needs_finite_bounds = true;  // every method samples or scales steps within the box
   c.stochastic = a.stochastic;
+  c.multi_objective = a.multi_objective;
   return c;
 }
 
@@ -407,6 +500,9 @@ std::vector<OptionInfo> PagmoOptimiser::Options() const {
   return TableFor(*Find(algorithm_)).List(options_);
 }
 
+unsigned PagmoOptimiser::PopulationSeed(std::uint64_t seed) { return Seed32(seed, 0); }
+unsigned PagmoOptimiser::AlgorithmSeed(std::uint64_t seed) { return Seed32(seed, 1); }
+
 int PagmoOptimiser::DefaultPopulation(int dimension) const {
   const Algorithm& a = *Find(algorithm_);
   if (options_.population > 0) return options_.population;
@@ -416,6 +512,8 @@ int PagmoOptimiser::DefaultPopulation(int dimension) const {
                     4 + static_cast<int>(std::floor(3.0 * std::log(std::max(dimension, 1)))));
   }
   if (a.name == "simulated_annealing" || a.name == "compass_search") return 1;  // the start
+  // A front needs more points than a single optimum: 100, as Deb et al. (2002) ran NSGA-II.
+  if (a.multi_objective) return 100;
   return std::max(a.min_population, 20);
 }
 
@@ -441,7 +539,15 @@ std::optional<std::string> PagmoOptimiser::DoRefusal(const Harness& problem) con
     return name() + " needs a population of at least " + std::to_string(a.min_population) +
            ", got " + std::to_string(population);
   }
-  if (algorithm_ == "gaco" && options_.ker > population) {
+  if (algorithm_ == "nsga2" && population % 4 != 0) {
+    return name() + " needs a population that is a multiple of 4, got " +
+           std::to_string(population);
+  }
+  if (algorithm_ == "moead" && options_.neighbours >= population) {
+    return name() + ": neighbours (" + std::to_string(options_.neighbours) +
+           ") must be below the population (" + std::to_string(population) + ")";
+  }
+  if ((algorithm_ == "gaco" || algorithm_ == "maco") && options_.ker > population) {
     return name() + ": ker (" + std::to_string(options_.ker) +
            ") must not exceed the population (" + std::to_string(population) + ")";
   }
@@ -473,7 +579,7 @@ Optimiser::Outcome PagmoOptimiser::DoMinimise(Harness& harness, std::uint64_t se
 
   // The initial population: the start point, then uniform random points in the box, evaluated as
   // one batch. (The start point was evaluated by Minimise: a harness cache hit, not counted.)
-  pagmo::population pop(prob, 0u, Seed32(seed, 0));
+  pagmo::population pop(prob, 0u, PopulationSeed(seed));
   std::vector<pagmo::vector_double> xs;
   xs.emplace_back(harness.initial().data(), harness.initial().data() + n);
   for (int i = 1; i < population; ++i) xs.push_back(pop.random_decision_vector());
@@ -502,7 +608,7 @@ Optimiser::Outcome PagmoOptimiser::DoMinimise(Harness& harness, std::uint64_t se
   record_fevals();
 
   const StoppingCriteria& s = harness.stopping();
-  const unsigned algorithm_seed = Seed32(seed, 1);
+  const unsigned algorithm_seed = AlgorithmSeed(seed);
   try {
     if (a.kind == Kind::kWholeRun) {
       // Sized so that the method runs at least to the budget (the harness stops it exactly there).
@@ -514,7 +620,8 @@ Optimiser::Outcome PagmoOptimiser::DoMinimise(Harness& harness, std::uint64_t se
         const long per_bin = static_cast<long>(options_.n_t_adj) * options_.n_range_adj * n;
         length = U(options_.bin_size > 0 ? options_.bin_size : (left + per_bin - 1) / per_bin);
       } else {
-        // Generations of ihs cost one evaluation, of pso and pso_gen `population`, of bee_colony
+        // Generations of ihs cost one evaluation, of pso, pso_gen and the multi-objective methods
+        // `population`, of bee_colony
         // 2 * population (+ a scout); repeated points are harness cache hits, not evaluations, so
         // twice as many generations as the budget would need: the harness stops the run.
         const long per_generation = algorithm_ == "ihs"          ? 1L

@@ -53,6 +53,18 @@ struct PagmoOptions {
   // compass_search (its start_range is cs_start_range; max_fevals 0: the budget).
   double cs_start_range = 0.1, stop_range = 0.01, reduction_coeff = 0.5;
   long max_fevals = 0;
+  // nsga2 (cr, eta_c, m, eta_m).
+  double nsga2_cr = 0.95, nsga2_eta_c = 10.0, nsga2_m = 0.01, nsga2_eta_m = 50.0;
+  // moead (weight_generation "low_discrepancy" is pagmo's "low discrepancy").
+  std::string weight_generation = "grid", decomposition = "tchebycheff";
+  int neighbours = 20, moead_limit = 2;
+  double moead_cr = 1.0, moead_f = 0.5, moead_eta_m = 20.0, realb = 0.9;
+  bool preserve_diversity = true;
+  // nspso (diversity_mechanism with underscores for pagmo's spaces); maco shares gaco's ker, q,
+  // threshold, n_gen_mark and focus.
+  double nspso_omega = 0.6, c1_nspso = 2.0, c2_nspso = 2.0, chi = 1.0, v_coeff = 0.5;
+  int leader_selection_range = 60;
+  std::string diversity_mechanism = "crowding_distance";
 };
 
 class PagmoOptimiser final : public Optimiser {
@@ -70,6 +82,10 @@ class PagmoOptimiser final : public Optimiser {
   // population's problem), for the tests that check the harness against it; -1 before a run.
   long pagmo_fevals() const { return pagmo_fevals_; }
   int DefaultPopulation(int dimension) const;
+  // The seeds pagmo gets from a run's seed: the first population's sampler and the algorithm's
+  // (the tests repeat a run in plain pagmo with them).
+  static unsigned PopulationSeed(std::uint64_t seed);
+  static unsigned AlgorithmSeed(std::uint64_t seed);
 
  protected:
   std::optional<std::string> DoRefusal(const Harness& problem) const override;

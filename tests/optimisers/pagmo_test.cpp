@@ -225,7 +225,10 @@ TEST_P(EveryPagmoMethod, StopsWithinOneGenerationOfTheBudgetWithTheOvershootReco
 
 std::vector<std::string> AllPagmo() {
   std::vector<std::string> names;
-  for (const std::string& n : PagmoOptimiserNames()) names.push_back(n);
+  for (const std::string& n : PagmoOptimiserNames()) {
+    // The multi-objective methods: pagmo_multi_objective_test.cpp, on zdt1-3.
+    if (!MakeOptimiser(n)->capabilities().multi_objective) names.push_back(n);
+  }
   return names;
 }
 

@@ -65,8 +65,12 @@ TEST(Zdt, KnownFrontsAndTheirHypervolumes) {
       x[0] = point[0];
       const Evaluation e = p->Evaluate(x);
       EXPECT_NEAR(e.objectives[1], point[1], 1e-15);
-      if (k == 1) EXPECT_NEAR(point[1], 1.0 - std::sqrt(point[0]), 1e-15);
-      if (k == 2) EXPECT_NEAR(point[1], 1.0 - point[0] * point[0], 1e-15);
+      if (k == 1) {
+        EXPECT_NEAR(point[1], 1.0 - std::sqrt(point[0]), 1e-15);
+      }
+      if (k == 2) {
+        EXPECT_NEAR(point[1], 1.0 - point[0] * point[0], 1e-15);
+      }
     }
     // Non-dominated: each point's f2 below every point's to its left.
     for (std::size_t i = 1; i < front->points.size(); ++i) {
@@ -78,6 +82,7 @@ TEST(Zdt, KnownFrontsAndTheirHypervolumes) {
       EXPECT_NEAR(problems::ZdtEnvelopeHypervolume(k, 2'000'000), closed[k - 1], 1e-6);
     } else {
       EXPECT_NEAR(front->hypervolume, problems::ZdtEnvelopeHypervolume(k, 4'000'000), 1e-6);
+      EXPECT_NEAR(front->hypervolume, 1.331763, 1e-6);  // docs/test_problems.md
     }
     // The 1001-point sample's hypervolume (pagmo's) is below the front's, by less than 2e-3.
     const double sampled = pagmo::hypervolume(front->points).compute({1.1, 1.1});
