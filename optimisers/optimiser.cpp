@@ -170,6 +170,23 @@ std::string Summary::FullReport() const {
     out << f.name << ":" << std::string(f.name.size() < 25 ? 25 - f.name.size() : 1, ' ')
         << FieldText(*this, f, [](double v) { return Num(v); }) << "\n";
   }
+  if (!objective_names.empty()) {
+    out << "objectives:               ";
+    for (std::size_t i = 0; i < objective_names.size(); ++i) {
+      out << (i > 0 ? ", " : "") << objective_names[i];
+    }
+    if (!weights.empty()) {
+      out << " (weighted sum, weights";
+      for (const double w : weights) out << " " << Num(w);
+      out << ")";
+    }
+    out << "\nfront:                    " << front.f.size() << " points, hypervolume "
+        << Num(front.hypervolume) << " from (";
+    for (std::size_t i = 0; i < front.reference_point.size(); ++i) {
+      out << (i > 0 ? ", " : "") << Num(front.reference_point[i]);
+    }
+    out << ")\n";
+  }
   if (!options.empty()) {
     out << "options:                 ";
     for (const auto& [key, value] : options) out << " " << key << "=" << value;

@@ -263,6 +263,31 @@ std::string Comparison::Table() const {
   return out.str();
 }
 
+// The table of a multi-objective study's runs (docs/interface.md §11), the largest hypervolume
+// first: each run's front and the weights of a scalarised run.
+void ReportFronts(std::ostream& out, std::vector<const RunRecord*> members) {
+  std::stable_sort(members.begin(), members.end(), [](const RunRecord* a, const RunRecord* b) {
+    const double ha = a->summary.front.hypervolume, hb = b->summary.front.hypervolume;
+    if (std::isnan(ha) || std::isnan(hb)) return !std::isnan(ha) && std::isnan(hb);
+    return ha > hb;
+  });
+  auto join = [](const std::vector<double>& values) {
+    std::string s;
+    for (const double v : values) s += (s.empty() ? "" : ", ") + Number(v);
+    return s;
+  };
+  out << "\n| optimiser | seed | status | hypervolume | front points | reference point | weights "
+         "| n_evaluations | wall_time_s |\n|---|---|---|---|---|---|---|---|---|\n";
+  for (const RunRecord* r : members) {
+    const optimisers::Summary& s = r->summary;
+    out << "| " << Cell(r->optimiser) << " | " << r->seed << " | " << optimisers::ToString(s.status)
+        << " | " << Number(s.front.hypervolume) << " | " << s.front.f.size() << " | ("
+        << join(s.front.reference_point) << ") | "
+        << (s.weights.empty() ? std::string("-") : join(s.weights)) << " | " << s.n_evaluations
+        << " | " << Number(s.wall_time_s) << " |\n";
+  }
+}
+
 std::string ReportRuns(const std::filesystem::path& path) {
   std::vector<const optimisers::SummaryField*> columns;
   for (const char* name :
@@ -285,7 +310,17 @@ std::string ReportRuns(const std::filesystem::path& path) {
       return fa < fb;
     });
     out << "\n## " << Cell(key.first) << (key.second.empty() ? "" : " / " + Cell(key.second))
-        << "\n\n| optimiser | seed |";
+        << "\n";
+    if (!members.front()->summary.objective_names.empty()) {
+      std::string names;
+      for (const std::string& n : members.front()->summary.objective_names) {
+        names += (names.empty() ? "" : ", ") + Cell(n);
+      }
+      out << "\nobjectives: " << names << " (the front: the non-dominated feasible evaluations)\n";
+      ReportFronts(out, members);
+      continue;
+    }
+    out << "\n| optimiser | seed |";
     for (const optimisers::SummaryField* f : columns) out << " " << f->name << " |";
     out << "\n|---|---|";
     for (std::size_t i = 0; i < columns.size(); ++i) out << "---|";

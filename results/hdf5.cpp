@@ -271,6 +271,33 @@ void Object::SetStrings(std::string_view name, const std::vector<std::string>& v
   }
 }
 
+void Object::SetDoubles(std::string_view name, std::span<const double> values) {
+  const std::string n(name);
+  hsize_t dims[1] = {values.size()};
+  Temp space(H5Screate_simple(1, dims, nullptr), H5Sclose);
+  if (WriteAttribute(id_, n, H5T_NATIVE_DOUBLE, space.get(),
+                     values.empty() ? nullptr : values.data()) < 0) {
+    Fail(path_ + "@" + n, "cannot write the float64-array attribute");
+  }
+}
+
+std::vector<double> Object::GetDoubles(std::string_view name) const {
+  const std::string n(name);
+  Temp attribute(H5Aopen(id_, n.c_str(), H5P_DEFAULT), H5Aclose);
+  if (!attribute.ok()) Fail(path_ + "@" + n, "missing attribute");
+  Temp type(H5Aget_type(attribute.get()), H5Tclose);
+  Temp space(H5Aget_space(attribute.get()), H5Sclose);
+  const H5T_class_t c = H5Tget_class(type.get());
+  if ((c != H5T_FLOAT && c != H5T_INTEGER) || H5Sget_simple_extent_ndims(space.get()) > 1) {
+    Fail(path_ + "@" + n, "not a scalar or 1-D array of numbers");
+  }
+  std::vector<double> values(SpaceSize(space.get(), nullptr));
+  if (!values.empty() && H5Aread(attribute.get(), H5T_NATIVE_DOUBLE, values.data()) < 0) {
+    Fail(path_ + "@" + n, "cannot read as float64");
+  }
+  return values;
+}
+
 double Object::GetDouble(std::string_view name) const {
   const std::string n(name);
   Temp attribute(H5Aopen(id_, n.c_str(), H5P_DEFAULT), H5Aclose);

@@ -57,10 +57,12 @@ class Object {
   void SetInt(std::string_view name, std::int64_t value);
   void SetString(std::string_view name, std::string_view value);
   void SetStrings(std::string_view name, const std::vector<std::string>& values);  // 1-D
+  void SetDoubles(std::string_view name, std::span<const double> values);          // 1-D
   double GetDouble(std::string_view name) const;
   std::int64_t GetInt(std::string_view name) const;  // an integer attribute only
   std::string GetString(std::string_view name) const;
   std::vector<std::string> GetStrings(std::string_view name) const;  // scalar or 1-D
+  std::vector<double> GetDoubles(std::string_view name) const;       // numbers, scalar or 1-D
 
  protected:
   Object(std::int64_t id, HandleKind kind, std::shared_ptr<const std::string> file,

@@ -68,6 +68,26 @@ void CheckRun(const RunRecord& run) {
                            "one objective name: a multi-objective run has two or "
                            "more, a single-objective run none");
   }
+  if (!s.weights.empty() && s.weights.size() != n_objectives) {
+    throw std::logic_error(RunWhere(run) + std::to_string(s.weights.size()) + " weights for " +
+                           std::to_string(n_objectives) + " objectives");
+  }
+  const optimisers::Front& front = s.front;
+  if (front.x.size() != front.f.size() ||
+      (!front.reference_point.empty() && front.reference_point.size() != n_objectives)) {
+    throw std::logic_error(RunWhere(run) + "front of " + std::to_string(front.f.size()) +
+                           " points, " + std::to_string(front.x.size()) + " designs and a " +
+                           std::to_string(front.reference_point.size()) +
+                           "-value reference point for " + std::to_string(n_objectives) +
+                           " objectives");
+  }
+  for (std::size_t i = 0; i < front.f.size(); ++i) {
+    CheckSize(run, "front design " + std::to_string(i), front.x[i].size(), n);
+    if (front.f[i].size() != n_objectives) {
+      throw std::logic_error(RunWhere(run) + "front point " + std::to_string(i) + " has " +
+                             std::to_string(front.f[i].size()) + " objective values");
+    }
+  }
   for (const optimisers::HistoryRow& row : s.history.rows) {
     const std::string where = "history row " + std::to_string(&row - s.history.rows.data());
     CheckSize(run, where + " x", row.x.size(), n);
@@ -172,6 +192,12 @@ void WriteHistory(hdf5::Group& g, const Summary& s) {
   } else {
     h.WriteMatrix("f", m, n_f, f).SetStrings("names", s.objective_names);
   }
+  if (!s.weights.empty()) {
+    // What the single-objective method minimised (HarnessOptions::weights), row by row.
+    std::vector<double> scalar(m);
+    for (std::size_t i = 0; i < m; ++i) scalar[i] = rows[i].f;
+    h.WriteDoubles("weighted_sum", scalar);
+  }
   h.WriteMatrix("x", m, n, x);
   h.WriteInts("iteration", iteration);
   h.WriteStrings("kind", kind);
@@ -203,6 +229,25 @@ void WriteIterations(hdf5::Group& g, const std::vector<optimisers::IterationReco
   it.WriteStrings("note", it_note);
 }
 
+// A multi-objective run's front (docs/interface.md §11): f (points x objectives, `names`), x
+// (points x variables), attributes hypervolume and reference_point.
+void WriteFront(hdf5::Group& g, const Summary& s) {
+  const optimisers::Front& front = s.front;
+  const std::size_t p = front.f.size(), k = s.objective_names.size(), n = s.variable_names.size();
+  std::vector<double> f, x;
+  f.reserve(p * k);
+  x.reserve(p * n);
+  for (std::size_t i = 0; i < p; ++i) {
+    f.insert(f.end(), front.f[i].begin(), front.f[i].end());
+    x.insert(x.end(), front.x[i].begin(), front.x[i].end());
+  }
+  hdf5::Group fg = g.CreateGroup("front");
+  fg.WriteMatrix("f", p, k, f).SetStrings("names", s.objective_names);
+  fg.WriteMatrix("x", p, n, x);
+  fg.SetDouble("hypervolume", front.hypervolume);
+  fg.SetDoubles("reference_point", front.reference_point);
+}
+
 void WriteRun(hdf5::Group& runs, const RunRecord& run, const FileMetadata& provenance) {
   const optimisers::Summary& s = run.summary;
   hdf5::Group g = runs.CreateGroup(run.run_id);
@@ -232,8 +277,13 @@ void WriteRun(hdf5::Group& runs, const RunRecord& run, const FileMetadata& prove
   for (const optimisers::SummaryField& field : optimisers::SummaryFields()) WriteField(g, s, field);
   hdf5::Group options = g.CreateGroup("options");
   for (const auto& [key, value] : s.options) options.SetString(key, value);
+  if (!s.weights.empty()) {
+    g.SetString("scalarisation", "weighted_sum");
+    g.SetDoubles("weights", s.weights);
+  }
   WriteHistory(g, s);
   WriteIterations(g, s.iterations);
+  if (!s.objective_names.empty()) WriteFront(g, s);
 }
 
 // The rows of a history column, checked against the expected count.
@@ -333,6 +383,15 @@ void ValidateSummaryAgainstHistory(const hdf5::Group& g, const Summary& s,
   }
 }
 
+void ReadFront(const hdf5::Group& g, Summary& s);
+// The front is checked as it is read.
+void ValidateFront(const hdf5::Group& g, const Summary& s) {
+  Summary copy;
+  copy.objective_names = s.objective_names;
+  copy.variable_names = s.variable_names;
+  ReadFront(g, copy);
+}
+
 // What a run must be beyond the types of its attributes, checked whenever it is read (merge,
 // compare, report), so that a defective file is refused with the first thing wrong and never
 // copied on: one value per variable in every per-variable array, one criterion value per name,
@@ -394,8 +453,62 @@ void ValidateRun(const hdf5::Group& g, const optimisers::Summary& s) {
     throw hdf5::Error(g.file_name(), where + "/history/f",
                       std::to_string(f.size()) + " values for " + std::to_string(m) + " rows");
   }
-  ValidateSummaryAgainstHistory(g, s, f, n_f, ok, h.ReadDoubles("constraint_violation"),
-                                h.ReadMatrix("x"), h.ReadMatrix("criteria"));
+  if (h.Has("weighted_sum")) {
+    // A scalarised run: f_best is the weighted sum's, row by row in weighted_sum.
+    CheckRows(h.OpenDataset("weighted_sum"), m);
+    ValidateSummaryAgainstHistory(g, s, h.ReadDoubles("weighted_sum"), 1, ok,
+                                  h.ReadDoubles("constraint_violation"), h.ReadMatrix("x"),
+                                  h.ReadMatrix("criteria"));
+  } else {
+    ValidateSummaryAgainstHistory(g, s, f, n_f, ok, h.ReadDoubles("constraint_violation"),
+                                  h.ReadMatrix("x"), h.ReadMatrix("criteria"));
+  }
+  if (!s.objective_names.empty()) ValidateFront(g, s);
+}
+
+// A multi-objective run's front and scalarisation, read and checked: one column per objective,
+// one design per point, a reference point per objective, a hypervolume >= 0; weights one per
+// objective.
+void ReadFront(const hdf5::Group& g, Summary& s) {
+  const std::size_t k = s.objective_names.size(), n = s.variable_names.size();
+  auto fail = [&](const std::string& key, const std::string& reason) {
+    throw hdf5::Error(g.file_name(), g.path() + key, reason);
+  };
+  if (g.HasAttribute("weights")) {
+    s.weights = g.GetDoubles("weights");
+    if (s.weights.size() != k) {
+      fail("@weights",
+           std::to_string(s.weights.size()) + " weights for " + std::to_string(k) + " objectives");
+    }
+  }
+  if (!g.Has("front")) fail("/front", "missing (a multi-objective run has one)");
+  const hdf5::Group fg = g.OpenGroup("front");
+  const std::vector<std::size_t> f_shape = fg.OpenDataset("f").shape();
+  const std::vector<std::size_t> x_shape = fg.OpenDataset("x").shape();
+  if (f_shape.size() != 2 || f_shape[1] != k) {
+    fail("/front/f", "not points x " + std::to_string(k) + " objectives");
+  }
+  if (x_shape.size() != 2 || x_shape[0] != f_shape[0] || x_shape[1] != n) {
+    fail("/front/x",
+         "not " + std::to_string(f_shape[0]) + " points x " + std::to_string(n) + " variables");
+  }
+  const hdf5::Matrix f = fg.ReadMatrix("f"), x = fg.ReadMatrix("x");
+  s.front = {};
+  for (std::size_t i = 0; i < f.rows; ++i) {
+    s.front.f.emplace_back(f.data.begin() + static_cast<std::ptrdiff_t>(i * k),
+                           f.data.begin() + static_cast<std::ptrdiff_t>((i + 1) * k));
+    s.front.x.emplace_back(x.data.begin() + static_cast<std::ptrdiff_t>(i * n),
+                           x.data.begin() + static_cast<std::ptrdiff_t>((i + 1) * n));
+  }
+  s.front.hypervolume = fg.GetDouble("hypervolume");
+  s.front.reference_point = fg.GetDoubles("reference_point");
+  if (!(s.front.hypervolume >= 0.0) || !std::isfinite(s.front.hypervolume)) {
+    fail("/front@hypervolume", "not a finite number >= 0");
+  }
+  if (!s.front.reference_point.empty() && s.front.reference_point.size() != k) {
+    fail("/front@reference_point", std::to_string(s.front.reference_point.size()) + " values for " +
+                                       std::to_string(k) + " objectives");
+  }
 }
 
 void ReadHistory(const hdf5::Group& g, Summary& s) {
@@ -414,6 +527,9 @@ void ReadHistory(const hdf5::Group& g, Summary& s) {
                       std::to_string(f.size()) + " values for " + std::to_string(m) + " rows of " +
                           std::to_string(n_f) + " objectives");
   }
+  // A scalarised run's f as its optimiser saw it (ValidateRun checked its rows).
+  const std::vector<double> weighted_sum =
+      h.Has("weighted_sum") ? h.ReadDoubles("weighted_sum") : std::vector<double>{};
   const hdf5::Matrix x = h.ReadMatrix("x");
   const hdf5::Matrix criteria = h.ReadMatrix("criteria");
   if (x.cols != n) {
@@ -430,7 +546,7 @@ void ReadHistory(const hdf5::Group& g, Summary& s) {
   for (std::size_t i = 0; i < m; ++i) {
     optimisers::HistoryRow& r = s.history.rows[i];
     r.index = static_cast<long>(i);
-    r.f = f[i * n_f];
+    r.f = weighted_sum.empty() ? f[i * n_f] : weighted_sum[i];
     if (!s.objective_names.empty()) {
       r.objectives.assign(f.begin() + static_cast<std::ptrdiff_t>(i * n_f),
                           f.begin() + static_cast<std::ptrdiff_t>((i + 1) * n_f));
@@ -517,6 +633,7 @@ RunRecord ReadRun(const hdf5::Group& runs, const std::string& id, bool with_hist
   }
   ReadObjectiveNames(g, s);
   ValidateRun(g, s);
+  if (!s.objective_names.empty()) ReadFront(g, s);
   if (!with_history) return run;
   ReadHistory(g, s);
   ReadIterations(g, s);

@@ -8,7 +8,7 @@
 A run's problem is its (study, case, instance): `instance` is 1 when the run does not record it
 (docs/interface.md §10). In a multi-objective run (§11) `history/f` has one column per
 objective: the history has them as f1..fk (names in the run's `objective_names`) and `f` is the
-first, as `f_best` is.
+first, as `f_best` is (a run scalarised by `weights`: their weighted sum, history/weighted_sum).
 Nothing here computes a result; vsopt.stats does.
 """
 
@@ -148,7 +148,7 @@ def _read_provenance(group, run_path: str, known=None) -> dict[str, dict]:
 
 # The history columns of a run (docs/results_schema.md): one row per counted evaluation.
 HISTORY_COLUMNS = ["f", "x", "iteration", "kind", "constraint_violation", "ok", "failure_reason",
-                   "time_s", "criteria"]
+                   "time_s", "criteria", "weighted_sum"]
 
 
 def _validate_run(file: Path, where: str, run, attrs: dict) -> None:
@@ -204,7 +204,9 @@ def _validate_summary_against_history(file: Path, where: str, run, h, attrs: dic
     if any(key not in h for key in ("f", "ok", "constraint_violation")):
         return
     f = h["f"][()].astype(float)
-    if f.ndim == 2:  # multi-objective: f_best is the first objective's
+    if "weighted_sum" in h:  # scalarised (§11): f_best is the weighted sum's
+        f = h["weighted_sum"][()].astype(float)
+    elif f.ndim == 2:  # multi-objective: f_best is the first objective's
         f = f[:, 0]
     ok = h["ok"][()] != 0
     violation = h["constraint_violation"][()].astype(float)
@@ -280,6 +282,8 @@ def _read_run(file: Path, run_id: str, run, with_history: bool, with_criteria: b
                    "evaluation": np.arange(1, rows + 1)}
         if f.ndim == 2:
             columns["f"] = f[:, 0] if f.shape[1] else np.full(rows, np.nan)
+            if "weighted_sum" in history_members:  # what a scalarised run minimised
+                columns["f"] = h["weighted_sum"][()].astype(float)
             for i in range(f.shape[1]):
                 columns[f"f{i + 1}"] = f[:, i]
         else:

@@ -157,6 +157,13 @@ nlohmann::ordered_json SummaryJson(const optimisers::Summary& s, const std::stri
         },
         field.member);
   }
+  if (!s.objective_names.empty()) {  // docs/interface.md §11
+    j["objectives"] = s.objective_names;
+    if (!s.weights.empty()) j["weights"] = s.weights;
+    j["hypervolume"] = s.front.hypervolume;
+    j["reference_point"] = s.front.reference_point;
+    j["front_points"] = s.front.f.size();
+  }
   if (known) {
     j["f_known_optimum"] = known->f;
     j["relative_error"] = RelativeError(s.f_best, known->f);

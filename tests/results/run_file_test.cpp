@@ -7,6 +7,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include "results/compare.hpp"
 #include "tests/results/raw_hdf5.hpp"
 
 namespace vsopt::results {
@@ -245,6 +246,7 @@ TEST(RunFileTest, MultiObjectiveHistoryHasOneColumnPerObjective) {
   optimisers::Summary& s = run.summary;
   s.objective_names = {"f1", "f2"};
   for (HistoryRow& r : s.history.rows) r.objectives = {r.f, r.ok ? 3.0 - r.f : r.f};
+  s.front = optimisers::FrontOf(s.history, 0.0, {4.0, 4.0}, s.x_initial);
   WriteRuns(path, MakeMetadata(), std::vector<RunRecord>{run});
 
   {  // closed before ReadRuns opens the file
@@ -278,6 +280,98 @@ TEST(RunFileTest, MultiObjectiveHistoryHasOneColumnPerObjective) {
   s.history.rows[4].objectives.pop_back();
   EXPECT_THROW(WriteRuns(dir / "bad.h5", MakeMetadata(), std::vector<RunRecord>{run}),
                std::logic_error);
+}
+
+// The front group of docs/interface.md §11, checked against a front worked by hand: MakeRun's
+// feasible rows are 0, 3 and 6 (i % 3 == 0), with objectives (f, 3 - f) for f = 2.501, 2.201,
+// 1.901; none dominates another, and from (4, 4) their hypervolume is the sum of three slabs,
+// 2.099 * 2.901 + 1.799 * 0.3 + 1.499 * 0.3 = 7.078599.
+TEST(RunFileTest, MultiObjectiveFrontIsWrittenReadAndChecked) {
+  const auto dir = FreshDir();
+  const auto path = dir / "front.h5";
+  RunRecord run = MakeRun("problem:zdt1", "pagmo:nsga2", 1, 7);
+  optimisers::Summary& s = run.summary;
+  s.objective_names = {"f1", "f2"};
+  for (HistoryRow& r : s.history.rows) r.objectives = {r.f, r.ok ? 3.0 - r.f : r.f};
+  s.front = optimisers::FrontOf(s.history, 0.0, {4.0, 4.0}, s.x_initial);
+  ASSERT_EQ(s.front.f.size(), 3u);
+  EXPECT_NEAR(s.front.hypervolume, 7.078599, 1e-12);
+  WriteRuns(path, MakeMetadata(), std::vector<RunRecord>{run});
+  const std::string g = "/runs/" + run.run_id + "/front/";
+  {
+    RawFile raw(path);
+    EXPECT_THAT(raw.Shape(g + "f"), ElementsAre(3, 2));
+    EXPECT_THAT(raw.Shape(g + "x"), ElementsAre(3, 2));
+    const std::vector<double> f = raw.Doubles(g + "f");
+    // Sorted by the first objective: row 6 first, its objectives as written.
+    EXPECT_NEAR(f[0], 1.901, 1e-12);
+    EXPECT_EQ(f[0], s.history.rows[6].objectives[0]);
+    EXPECT_EQ(f[1], s.history.rows[6].objectives[1]);
+  }
+  for (const bool with_history : {true, false}) {
+    const optimisers::Summary back = ReadRuns(path, with_history).at(0).summary;
+    EXPECT_EQ(back.front.f, s.front.f);
+    EXPECT_EQ(back.front.x, s.front.x);
+    EXPECT_EQ(back.front.hypervolume, s.front.hypervolume);
+    EXPECT_THAT(back.front.reference_point, ElementsAre(4.0, 4.0));
+    EXPECT_TRUE(back.weights.empty());
+  }
+  EXPECT_THAT(ReportRuns(path),
+              HasSubstr("| pagmo:nsga2 | 1 | x_tolerance | 7.0786 | 3 | (4, 4) |"));
+
+  // A hypervolume changed after writing is refused on reading, naming it.
+  {
+    hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    hid_t front = H5Oopen(file, g.c_str(), H5P_DEFAULT);
+    hid_t a = H5Aopen(front, "hypervolume", H5P_DEFAULT);
+    const double negative = -1.0;
+    ASSERT_GE(H5Awrite(a, H5T_NATIVE_DOUBLE, &negative), 0);
+    H5Aclose(a);
+    H5Oclose(front);
+    H5Fclose(file);
+  }
+  try {
+    ReadRuns(path, false);
+    FAIL() << "no exception";
+  } catch (const hdf5::Error& e) {
+    EXPECT_THAT(e.what(), HasSubstr("front@hypervolume"));
+  }
+}
+
+// A multi-objective run scalarised by weights (docs/interface.md §11): the optimiser minimised
+// the weighted sum, which history/weighted_sum keeps row by row; f_best is its best, and the
+// reader gives it back as each row's f, the objectives beside it.
+TEST(RunFileTest, ScalarisedRunKeepsItsWeightsAndWeightedSum) {
+  const auto path = FreshDir() / "ws.h5";
+  RunRecord run = MakeRun("problem:zdt1", "lfopc", 1, 7);
+  optimisers::Summary& s = run.summary;
+  s.objective_names = {"f1", "f2"};
+  s.weights = {0.25, 0.75};
+  for (HistoryRow& r : s.history.rows) {
+    r.objectives = {r.f, 2.0 * r.f};  // so the weighted sum is 1.75 f: the same best row
+    if (r.ok) r.f = 0.25 * r.objectives[0] + 0.75 * r.objectives[1];
+  }
+  s.f_best = s.history.rows[6].f;  // the best feasible row, as in MakeRun
+  s.front = optimisers::FrontOf(s.history, 0.0, {}, s.x_initial);
+  WriteRuns(path, MakeMetadata(), std::vector<RunRecord>{run});
+  {
+    RawFile raw(path);
+    EXPECT_THAT(raw.Shape("/runs/" + run.run_id + "/history/weighted_sum"), ElementsAre(7));
+  }
+  const optimisers::Summary back = ReadRuns(path).at(0).summary;
+  EXPECT_THAT(back.weights, ElementsAre(0.25, 0.75));
+  EXPECT_EQ(back.f_best, s.f_best);
+  for (std::size_t i = 0; i < 7; ++i) {
+    EXPECT_EQ(back.history.rows[i].f, s.history.rows[i].f) << i;
+    EXPECT_EQ(back.history.rows[i].objectives, s.history.rows[i].objectives) << i;
+  }
+  // One front point: the objectives (f, 2 f) of the feasible rows lie on a line, so the lowest
+  // dominates the others.
+  EXPECT_EQ(back.front.f.size(), 1u);
+  s.weights = {1.0};
+  EXPECT_THROW(
+      WriteRuns(path.parent_path() / "bad.h5", MakeMetadata(), std::vector<RunRecord>{run}),
+      std::logic_error);
 }
 
 TEST(RunFileTest, HistoryRowsMustEqualNEvaluations) {
