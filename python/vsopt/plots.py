@@ -308,16 +308,75 @@ def objective_map(fig, ax, x, y, values, label: str, vmax: float | None = None,
     return filled, bar
 
 
-def fronts(ax, points: dict, styles: dict, xlabel: str, ylabel: str):
-    """Non-dominated fronts, one per method (points: method -> array of (f1, f2) rows)."""
-    for name, p in points.items():
+def _projection(ax, fronts: list, styles: dict, i: int, j: int, reference=None,
+                known=None, size: float = 9):
+    """Objective j (x) against objective i (y) of every run's front (fronts: (method, points)
+    pairs), a marker per method, the reference point and the known front."""
+    labelled = set()
+    for name, p in fronts:
         p = np.asarray(p, float)
         if not p.size:
             continue
-        order = np.argsort(p[:, 0])
         style = styles[name]
-        ax.plot(p[order, 0], p[order, 1], marker=style["marker"], ms=3.5, label=name,
-                **_line(style))
-    ax.set_xlabel(xlabel)
+        ax.scatter(p[:, j], p[:, i], s=size, marker=style["marker"], color=style["color"],
+                   alpha=0.7, linewidths=0, label=None if name in labelled else name, zorder=3)
+        labelled.add(name)
+    if known is not None:
+        ax.plot(known[:, j], known[:, i], color="k", linewidth=1.0, zorder=2,
+                label="known front")
+    if reference is not None:
+        ax.plot([reference[j]], [reference[i]], "x", color="k", ms=8, mew=1.8, zorder=4,
+                label="reference point " + "(" + ", ".join(f"{v:g}" for v in reference) + ")")
+    ax.grid(alpha=0.3)
+
+
+def front_scatter(ax, fronts: list, styles: dict, names, reference=None, known=None):
+    """The fronts of two-objective runs in objective space (fronts: (method, points) pairs, one
+    per run, every run of a method in its colour and marker), the reference point (×) and the
+    known front (black line; NaN rows break it)."""
+    _projection(ax, fronts, styles, 1, 0, reference, known)
+    ax.set_xlabel(names[0])
+    ax.set_ylabel(names[1])
+
+
+def front_matrix(fig, fronts: list, styles: dict, names, reference=None):
+    """The fronts of runs of three or more objectives as a scatter matrix of the pairwise
+    projections: objective j (column j) against objective i (row i - 1) for j < i, the reference
+    point (×) in each, the legend in the empty corner above the diagonal. Returns the axes."""
+    k = len(names)
+    grid = fig.subplots(k - 1, k - 1, squeeze=False)
+    axes = []
+    for i in range(1, k):
+        for j in range(k - 1):
+            ax = grid[i - 1][j]
+            if j >= i:
+                ax.set_axis_off()
+                continue
+            _projection(ax, fronts, styles, i, j, reference, size=6)
+            ax.set_xlabel(names[j])
+            ax.set_ylabel(names[i])
+            axes.append(ax)
+    corner = grid[0][k - 2]
+    corner.legend(*axes[0].get_legend_handles_labels(), fontsize=8, loc="upper left",
+                  frameon=False, markerscale=2)
+    return axes
+
+
+def hypervolume_curves(ax, curves: dict, styles: dict, ylabel: str = "hypervolume",
+                       band: bool = True, known: float | None = None):
+    """Median (line) and quartiles (band) of the hypervolume against evaluations, per method
+    (curves: method -> (evaluations, q1, median, q3) at the steps); `known`: the known front's
+    hypervolume as a dashed line."""
+    for name, (x, q1, q2, q3) in curves.items():
+        x, q1, q2, q3 = changes(np.asarray(x), q1, q2, q3)
+        style = styles[name]
+        ax.step(x, q2, where="post", label=name, **_line(style))
+        if band and np.any(q3 > q1):
+            ax.fill_between(x, q1, q3, step="post", color=style["color"], alpha=0.15,
+                            linewidth=0)
+    if known is not None:
+        ax.axhline(known, color="k", linestyle="--", linewidth=1.0,
+                   label=f"the known front's hypervolume {known:.6g}")
+    ax.set_xlabel(EVALUATIONS_LABEL)
     ax.set_ylabel(ylabel)
     ax.grid(alpha=0.3)

@@ -38,8 +38,15 @@ def toy_file(tmp_path):
         {"run_id": "mo__n__s1", "attrs": {"study": "mo", "optimiser": "n", "f_initial": np.nan},
          "variable_names": ["a"], "objective_names": ["comfort", "force"],
          "history": {"f": [[3.0, 1.0], [2.0, 2.0], [1.0, 4.0]]},
-         "front": {"f": [[3.0, 1.0], [2.0, 2.0], [1.0, 4.0]], "hypervolume": 6.0,
+         "front": {"f": [[3.0, 1.0], [2.0, 2.0], [1.0, 4.0]], "hypervolume": 8.0,
                    "reference_point": [4.0, 5.0]}},
+        # Three objectives: (1, 1, 1), then the three points one unit in from the corner of
+        # (2, 2, 2), which dominate it: 1, 2, 2 + 2 - 1, 4 (inclusion-exclusion by hand).
+        {"run_id": "mo3__n__s1", "attrs": {"study": "mo3", "optimiser": "n", "f_initial": np.nan},
+         "variable_names": ["a"], "objective_names": ["comfort", "force", "travel"],
+         "history": {"f": [[1.0, 1.0, 1.0], [0.0, 1.0, 1.0], [1.0, 0.0, 1.0], [1.0, 1.0, 0.0]]},
+         "front": {"f": [[0.0, 1.0, 1.0], [1.0, 0.0, 1.0], [1.0, 1.0, 0.0]], "hypervolume": 4.0,
+                   "reference_point": [2.0, 2.0, 2.0]}},
     ]
     return write_result_file(tmp_path / "toy.h5", runs)
 
@@ -87,14 +94,23 @@ def test_page_numbers_tables_and_figures(toy_file, tmp_path):
     assert at("r", 1) == 0 and at("r", 2) == pytest.approx(1 / 3)
     # The optimiser that refused the study solved none of its cases.
     assert max(profile["columns"]["x"]) == 0
-    # Fronts: the hypervolume the file records.
-    assert numbers["groups"]["mo"]["hypervolume"]["n"] == [6.0, 6.0, 6.0]
+    # Fronts: the hypervolume the file records; the history's after its last evaluation, by
+    # the sweep: (1, 4), (2, 2), (3, 1) from (4, 5): 1 x 1 + 1 x 3 + 1 x 4 = 8.
+    mo, mo3 = numbers["groups"]["mo"], numbers["groups"]["mo3"]
+    assert mo["hypervolume"]["n"] == [8.0, 8.0, 8.0]
+    assert mo["hypervolume_ends"] == {"mo__n__s1": [8.0, 8.0]}
+    assert mo["reference_point"] == [4.0, 5.0] and mo["known_hypervolume"] is None
+    assert mo3["hypervolume_ends"] == {"mo3__n__s1": [4.0, 4.0]}
+    for title in ("mo: fronts and hypervolume", "mo3: fronts", "mo3: hypervolume"):
+        assert f'alt="{title}"' in page
+    hypervolume_tables = re.findall(r'<table class="hypervolume">(.*?)</table>', page)
+    assert len(hypervolume_tables) == 2 and all(t.count("<tr") == 2 for t in hypervolume_tables)
 
     # One table per (study, case) holding every run of it, refused ones included.
     tables = re.findall(r'<table class="runs" data-study="([^"]*)" data-case="([^"]*)" '
                         r'data-runs="(\d+)">(.*?)</table>', page)
     counts = {study: (int(n), body.count("<tr") - 1) for study, _, n, body in tables}
-    assert counts == {"s": (6, 6), "mo": (1, 1)}
+    assert counts == {"s": (6, 6), "mo": (1, 1), "mo3": (1, 1)}
     # Every figure an embedded PNG of the size the page gives it.
     images = re.findall(r'<img src="data:image/png;base64,([^"]+)" width="(\d+)" '
                         r'height="(\d+)"', page)

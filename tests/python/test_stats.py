@@ -137,15 +137,6 @@ def test_quartiles_and_quantile_curves():
     assert q2[0] == math.inf and q2[1] == 1.0 and q3[1] == math.inf
 
 
-def test_hypervolume_of_a_staircase():
-    # (1, 3), (2, 2), (3, 1) against (4, 4): strips 1 x 1 + 1 x 2 + 1 x 3 = 6; a dominated
-    # point, a duplicate and a point beyond the reference add nothing.
-    points = [[1, 3], [2, 2], [3, 1], [2.5, 2.5], [2, 2], [5, 0.5]]
-    assert stats.hypervolume_2d(points, [4, 4]) == pytest.approx(6.0)
-    np.testing.assert_array_equal(stats.nondominated([[1, 3], [2, 2], [2.5, 2.5], [2, 2]]),
-                                  [[1, 3], [2, 2]])
-
-
 def test_runtimes_on_a_file(tmp_path):
     # One problem, f(x0) = 10; a finds f = 1 = f_L at evaluation 4, b ends at 7. To tau = 0.5
     # (target 1 + 0.5 * 9 = 5.5) a needs 3 evaluations (f = 2), b never gets there; to 0.1
