@@ -570,66 +570,35 @@ class Page:
         the fronts the file records (with the reference point, and the known front of ZDT1-3),
         and the hypervolume of the history so far against evaluations (vsopt.fronts)."""
         title = group_title(study, case)
-        ran = runs[runs.status != "refused"]
         out = ["<h3>Fronts and hypervolume</h3>"]
-        if ran.empty:
+        s = fronts.study_fronts(self.results, runs)
+        if s.runs.empty:
             return "".join(out) + '<p class="note">No run of this study ran.</p>'
-        names = list(ran.objective_names.dropna().iloc[0])
-        references = [tuple(r) for r in ran.get("reference_point", pd.Series(dtype=object))
-                      if isinstance(r, (list, tuple, np.ndarray))]
-        reference = np.array(references[0], float) if references and \
-            len(set(references)) == 1 and len(references) == len(ran) else None
-        problems = ran.problem.dropna().unique() if "problem" in ran else []
-        problem = problems[0] if len(problems) == 1 else None
-        known_hv = fronts.known_hypervolume(problem, reference) \
-            if problem and reference is not None and len(names) == 2 else None
-        out.append(self.hypervolume_table(ran, reference, problem, known_hv, numbers))
-        points = self.results.fronts
-        ordered = ran.sort_values(["optimiser", "instance", "seed"])
-        per_run = [(r.optimiser, points[points.run_id == r.run_id][
-            fronts.objective_columns(len(names))].to_numpy(float))
-            for r in ordered.itertuples(index=False)]
-        steps = self.hypervolume_steps(ordered, numbers)
-        if len(names) == 2:
+        out.append(self.hypervolume_table(s, numbers))
+        numbers["hypervolume_ends"] = s.ends  # [the history's, the file's] per run
+        if len(s.names) == 2:
             fig = figure(14, 5.4, legend=True, wspace=0.28, top=0.7)
-            axes = fig.subplots(1, 2)
-            known = fronts.known_front(problem) if problem else None
-            plots.front_scatter(axes[0], per_run, self.styles, names, reference, known)
-            axes[0].set_title("the front of every run as the file records it"
-                              + (f"\n(black: the known front of {problem})"
-                                 if known is not None else ""), fontsize=10)
-            self.hypervolume_figure(axes[1], ordered, steps, names, known_hv)
-            handles, labels = axes[0].get_legend_handles_labels()
-            more = axes[1].get_legend_handles_labels()
-            for h, label in zip(*more):
-                if label not in labels:
-                    handles.append(h)
-                    labels.append(label)
-            axes[1].legend(handles, labels, fontsize=7, bbox_to_anchor=(1.01, 1.0),
-                           loc="upper left", borderaxespad=0.0, frameon=False, markerscale=2)
-            fig.suptitle(title, fontsize=11)
+            plots.study_fronts(fig, s, self.styles, title)
             out.append(image(fig, f"{title}: fronts and hypervolume"))
-        else:
-            k = len(names)
-            fig = figure(3.4 * (k - 1) + 1.0, 3.0 * (k - 1) + 1.0, wspace=0.3, hspace=0.35,
-                         top=0.5)
-            plots.front_matrix(fig, per_run, self.styles, names, reference)
-            fig.suptitle(f"{title}: the front of every run as the file records it, objectives "
-                         f"in pairs", fontsize=10)
-            out.append(image(fig, f"{title}: fronts"))
-            if steps:
-                fig = figure(9, 4.6, legend=True)
-                ax = fig.subplots()
-                self.hypervolume_figure(ax, ordered, steps, names, None)
-                plots.legend_outside(ax)
-                out.append(image(fig, f"{title}: hypervolume"))
+            return "".join(out)
+        k = len(s.names)
+        fig = figure(3.4 * (k - 1) + 1.0, 3.0 * (k - 1) + 1.0, wspace=0.3, hspace=0.35, top=0.5)
+        plots.study_fronts(fig, s, self.styles, title)
+        out.append(image(fig, f"{title}: fronts"))
+        if s.steps:
+            fig = figure(9, 4.6, legend=True)
+            ax = fig.subplots()
+            plots.study_hypervolume(ax, s, self.styles)
+            plots.legend_outside(ax)
+            out.append(image(fig, f"{title}: hypervolume"))
         return "".join(out)
 
-    def hypervolume_table(self, ran, reference, problem, known_hv, numbers) -> str:
+    def hypervolume_table(self, s, numbers) -> str:
         """Each optimiser's hypervolume as the file records it: median [q1, q3] over its runs,
         the points of its fronts, and the fraction of the known front's hypervolume."""
         hv, rows = {}, []
-        for name, group in ran.groupby("optimiser", sort=True):
+        known_hv = s.known_hypervolume
+        for name, group in s.runs.groupby("optimiser", sort=True):
             values = group.get("hypervolume", pd.Series(np.nan, index=group.index)).astype(float)
             size = self.results.fronts[self.results.fronts.run_id.isin(group.run_id)] \
                 .groupby("run_id").size().reindex(group.run_id, fill_value=0)
@@ -643,57 +612,21 @@ class Page:
             rows.append(row)
         numbers["hypervolume"] = hv
         numbers["hypervolume_runs"] = {r.run_id: getattr(r, "hypervolume", np.nan)
-                                       for r in ran.itertuples(index=False)}
-        numbers["reference_point"] = reference
+                                       for r in s.runs.itertuples(index=False)}
+        numbers["reference_point"] = s.reference
         numbers["known_hypervolume"] = known_hv
         header = ["optimiser", "runs", "hypervolume median [q1, q3]", "front points"]
         if known_hv:
             header.append("of the known front's")
-        where = f"from the reference point ({', '.join(f'{v:g}' for v in reference)})" \
-            if reference is not None else "each from its own run's reference point (they differ)"
-        known = (f"; the known front of {esc(problem)} has {number(known_hv, 7)} "
+        where = f"from the reference point ({', '.join(f'{v:g}' for v in s.reference)})" \
+            if s.reference is not None else \
+            "each from its own run's reference point (they differ)"
+        known = (f"; the known front of {esc(s.problem)} has {number(known_hv, 7)} "
                  f"(docs/test_problems.md)") if known_hv else ""
         return (f'<p class="note">The hypervolume of each run\'s front as the file records it '
                 f"(pagmo's exact hypervolume) {where}: median and quartiles over seeds and "
                 f"instances{known}.</p>" +
                 table(header, rows, 'class="hypervolume"'))
-
-    def hypervolume_steps(self, ordered, numbers) -> dict:
-        """Each run's hypervolume after each evaluation (vsopt.fronts.hypervolume_steps) from its
-        own reference point, for two or three objectives; the last value against the file's."""
-        histories = self.results.histories()
-        steps, ends = {}, {}
-        for r in ordered.itertuples(index=False):
-            reference = getattr(r, "reference_point", None)
-            if not isinstance(reference, (list, tuple, np.ndarray)) or \
-                    not 2 <= len(reference) <= 3 or r.run_id not in histories:
-                continue
-            steps[r.run_id] = fronts.hypervolume_steps(histories[r.run_id], reference)
-            ends[r.run_id] = [float(steps[r.run_id][1][-1]), float(getattr(r, "hypervolume",
-                                                                           np.nan))]
-        numbers["hypervolume_ends"] = ends  # [the history's, the file's] per run
-        return steps
-
-    def hypervolume_figure(self, ax, ordered, steps, names, known_hv):
-        """Median and quartiles over each optimiser's runs of the hypervolume so far."""
-        curves = {}
-        for name, group in ordered.groupby("optimiser", sort=True):
-            ids = [i for i in group.run_id if i in steps]
-            if not ids:
-                continue
-            grid = np.unique(np.concatenate([steps[i][0] for i in ids] +
-                                            [group.n_evaluations.to_numpy(int).clip(1)]))
-            values = np.array([fronts.at_evaluations(steps[i], grid) for i in ids])
-            q1, q2, q3 = np.quantile(values, [0.25, 0.5, 0.75], axis=0)
-            curves[name] = (grid, q1, q2, q3)
-        plots.hypervolume_curves(ax, curves, self.styles, known=known_hv,
-                                 ylabel="hypervolume of " + " × ".join(names))
-        ends = [(steps[r.run_id][1][-1], r.hypervolume) for r in ordered.itertuples(index=False)
-                if r.run_id in steps and np.isfinite(getattr(r, "hypervolume", np.nan))]
-        worst = max((abs(a - b) / max(abs(b), 1e-300) for a, b in ends), default=0.0)
-        ax.set_title("median (line) and quartiles (band) over seeds: hypervolume of the feasible\n"
-                     "evaluations so far; each run ends at the file's value (largest relative "
-                     f"difference {worst:.1g})", fontsize=9)
 
     # -- provenance ----------------------------------------------------------------------------
 

@@ -14,6 +14,8 @@ beyond numpy for this.
 
 from __future__ import annotations
 
+from dataclasses import dataclass, field
+
 import numpy as np
 import pandas as pd
 
@@ -123,6 +125,71 @@ def at_evaluations(steps: tuple[np.ndarray, np.ndarray], evaluations) -> np.ndar
     """A step function from hypervolume_steps read at the given evaluations."""
     x, y = steps
     return y[np.searchsorted(x, np.asarray(evaluations), side="right") - 1]
+
+
+@dataclass
+class StudyFronts:
+    """One multi-objective study of a result file as the report and the notebooks draw it."""
+    runs: pd.DataFrame  # the runs that ran, by optimiser, instance and seed
+    names: list  # the objectives'
+    reference: np.ndarray | None  # the reference point when every run has the same one
+    problem: str | None  # the runs' analytic problem (run attribute `problem`), if one
+    points: list  # (optimiser, the front the file records as rows of objectives), per run
+    steps: dict  # run id -> hypervolume_steps of its history (two or three objectives)
+    known: np.ndarray | None = None  # known_front(problem) for two objectives
+    known_hypervolume: float | None = None  # known_hypervolume(problem, reference)
+    ends: dict = field(default_factory=dict)  # run id -> [the history's last, the file's]
+
+    def largest_end_difference(self) -> float:
+        """The largest relative difference between a run's hypervolume after its last
+        evaluation and the one the file records (they are the same front's)."""
+        return max((abs(a - b) / max(abs(b), 1e-300) for a, b in self.ends.values()
+                    if np.isfinite(b)), default=0.0)
+
+    def quantiles(self) -> dict:
+        """Per optimiser: (evaluations, q1, median, q3) of its runs' hypervolume so far, at
+        every evaluation where one of them changed (numpy's linear rule)."""
+        curves = {}
+        for name, group in self.runs.groupby("optimiser", sort=True):
+            ids = [i for i in group.run_id if i in self.steps]
+            if not ids:
+                continue
+            grid = np.unique(np.concatenate([self.steps[i][0] for i in ids] +
+                                            [group.n_evaluations.to_numpy(int).clip(1)]))
+            values = np.array([at_evaluations(self.steps[i], grid) for i in ids])
+            curves[name] = (grid, *np.quantile(values, [0.25, 0.5, 0.75], axis=0))
+        return curves
+
+
+def study_fronts(results, runs: pd.DataFrame,
+                 tolerance: float = FEASIBILITY_TOLERANCE) -> StudyFronts:
+    """The fronts of the runs (of one study) that ran, as the file records them, and the
+    hypervolume of each one's history so far from its own reference point."""
+    ran = runs[runs.status != "refused"].sort_values(["optimiser", "instance", "seed"])
+    names = list(ran.objective_names.dropna().iloc[0]) if len(ran) else []
+    references = [tuple(r) for r in ran.get("reference_point", pd.Series(dtype=object))
+                  if isinstance(r, (list, tuple, np.ndarray))]
+    reference = np.array(references[0], float) if references and len(set(references)) == 1 \
+        and len(references) == len(ran) else None
+    problems = ran.problem.dropna().unique() if "problem" in ran else []
+    problem = str(problems[0]) if len(problems) == 1 else None
+    table = results.fronts
+    points = [(r.optimiser, table[table.run_id == r.run_id][objective_columns(len(names))]
+               .to_numpy(float)) for r in ran.itertuples(index=False)]
+    histories = results.histories()
+    steps, ends = {}, {}
+    for r in ran.itertuples(index=False):
+        ref = getattr(r, "reference_point", None)
+        if isinstance(ref, (list, tuple, np.ndarray)) and 2 <= len(ref) <= 3 and \
+                r.run_id in histories:
+            steps[r.run_id] = hypervolume_steps(histories[r.run_id], ref, tolerance)
+            ends[r.run_id] = [float(steps[r.run_id][1][-1]),
+                              float(getattr(r, "hypervolume", np.nan))]
+    two = len(names) == 2 and problem is not None
+    return StudyFronts(ran, names, reference, problem, points, steps,
+                       known=known_front(problem) if two else None,
+                       known_hypervolume=known_hypervolume(problem, reference)
+                       if two and reference is not None else None, ends=ends)
 
 
 # ----------------------------------------------------------------------------------------------

@@ -380,3 +380,45 @@ def hypervolume_curves(ax, curves: dict, styles: dict, ylabel: str = "hypervolum
     ax.set_xlabel(EVALUATIONS_LABEL)
     ax.set_ylabel(ylabel)
     ax.grid(alpha=0.3)
+
+
+def merged_legend(ax, *sources, fontsize=7):
+    """One legend right of `ax` with the entries of every axes in `sources`, each label once."""
+    handles, labels = [], []
+    for source in sources:
+        for h, label in zip(*source.get_legend_handles_labels()):
+            if label not in labels:
+                handles.append(h)
+                labels.append(label)
+    ax.legend(handles, labels, fontsize=fontsize, bbox_to_anchor=(1.01, 1.0), loc="upper left",
+              borderaxespad=0.0, frameon=False, markerscale=2)
+
+
+def study_hypervolume(ax, study, styles: dict):
+    """The hypervolume so far of a vsopt.fronts.StudyFronts, per optimiser."""
+    hv_label = "hypervolume of " + " × ".join(study.names)
+    hypervolume_curves(ax, study.quantiles(), styles, ylabel=hv_label,
+                       known=study.known_hypervolume)
+    ax.set_title("median (line) and quartiles (band) over seeds: hypervolume of the feasible\n"
+                 "evaluations so far; each run ends at the file's value (largest relative "
+                 f"difference {study.largest_end_difference():.1g})", fontsize=9)
+
+
+def study_fronts(fig, study, styles: dict, title: str = ""):
+    """The figure of a vsopt.fronts.StudyFronts: two objectives, the fronts (with the reference
+    point and the known front) beside the hypervolume so far; three or more, the scatter matrix
+    of the fronts (its hypervolume: study_hypervolume on axes of its own)."""
+    if len(study.names) == 2:
+        axes = fig.subplots(1, 2)
+        front_scatter(axes[0], study.points, styles, study.names, study.reference, study.known)
+        axes[0].set_title("the front of every run as the file records it" +
+                          (f"\n(black: the known front of {study.problem})"
+                           if study.known is not None else ""), fontsize=10)
+        study_hypervolume(axes[1], study, styles)
+        merged_legend(axes[1], axes[0], axes[1])
+        fig.suptitle(title, fontsize=11)
+        return axes
+    axes = front_matrix(fig, study.points, styles, study.names, study.reference)
+    fig.suptitle((f"{title}: " if title else "") + "the front of every run as the file records "
+                 "it, objectives in pairs", fontsize=10)
+    return axes
