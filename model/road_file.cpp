@@ -306,4 +306,12 @@ std::optional<std::uint64_t> RoadSeed(const std::filesystem::path& file) {
   return static_cast<std::uint64_t>(keys.Integer("seed", 1, IntegerRange::AtLeast(0)));
 }
 
+std::optional<std::filesystem::path> RoadTableFile(const std::filesystem::path& file) {
+  const std::string text = ReadInputFile(file, "road");
+  const toml::table table = ParseToml(text, file.string());
+  const TableReader keys(table, file.string(), "");
+  if (TypeOf(keys).read != ReadTableRoad) return std::nullopt;
+  return file.parent_path() / keys.String("file");
+}
+
 }  // namespace vsopt::model

@@ -25,5 +25,9 @@ RoadProfile ParseRoad(std::string_view toml_text, const std::string& file,
 // The seed a random road file is generated from (its `seed`, 1 when absent); nullopt for a road
 // that is not random. Throws InputError for a file that is not a road.
 std::optional<std::uint64_t> RoadSeed(const std::filesystem::path& file);
+// The CSV file a table road reads (its `file`, relative to the road file's folder); nullopt for
+// the other types (a run's provenance records it). Throws InputError for a file that is not a
+// road.
+std::optional<std::filesystem::path> RoadTableFile(const std::filesystem::path& file);
 
 }  // namespace vsopt::model

@@ -80,7 +80,20 @@ Summary NewSummary(const Harness& problem, std::string optimiser, std::uint64_t 
   s.criterion_names = objective.criterion_names();
   if (objective.multi_objective()) s.objective_names = objective.objective_names();
   s.weights = problem.options().weights;
+  s.budget = problem.options().stopping.max_evaluations;
+  s.settings = HarnessSettings(problem.options());
   return s;
+}
+
+std::vector<std::pair<std::string, std::string>> HarnessSettings(const HarnessOptions& options) {
+  std::vector<std::pair<std::string, std::string>> settings;
+  for (OptionInfo& o : HarnessTable().List(options)) {
+    settings.emplace_back("harness." + o.key, std::move(o.value));
+  }
+  for (OptionInfo& o : StoppingTable().List(options.stopping)) {
+    settings.emplace_back("stop." + o.key, std::move(o.value));
+  }
+  return settings;
 }
 
 void FinishSummary(const Harness& problem, Summary* summary) {

@@ -64,6 +64,12 @@ struct Summary {
   double evaluation_time_s = -1.0;  // of which inside the objective
 
   std::vector<std::pair<std::string, std::string>> options;  // every option as used
+  // The harness's budget (StoppingCriteria::max_evaluations; 0: none; -1: not recorded, a file
+  // written before it was) and every other harness and stopping setting as the run resolved it,
+  // defaults included: "harness.<key>" and "stop.<key>" -> value (HarnessTable, StoppingTable),
+  // so that a result says exactly what it was run with (docs/results_schema.md, "Provenance").
+  long budget = -1;
+  std::vector<std::pair<std::string, std::string>> settings;
   std::vector<IterationRecord> iterations;
   History history;  // one row per counted evaluation
 
@@ -72,12 +78,16 @@ struct Summary {
   std::string FullReport() const;   // several lines, for people: every field of SummaryFields()
 };
 
-// A summary of a run on `problem` by `optimiser` before it starts: the names, the box, the start.
+// A summary of a run on `problem` by `optimiser` before it starts: the names, the box, the start,
+// the budget and the harness's settings (HarnessSettings).
 Summary NewSummary(const Harness& problem, std::string optimiser, std::uint64_t seed);
 // What the harness knows after the run into `summary`: f_initial, the best point, the counts, the
 // times, the iterations and the history (not wall_time_s). Optimiser::Minimise calls it, and so
 // do runs driven from outside an Optimiser (the Python module's vsopt.Run, docs/interface.md §13).
 void FinishSummary(const Harness& problem, Summary* summary);
+// Every harness and stopping setting of `options` but the budget and the weights, as
+// "harness.<key>" / "stop.<key>" -> value in table order: what `--set` would set them with.
+std::vector<std::pair<std::string, std::string>> HarnessSettings(const HarnessOptions& options);
 
 class Optimiser {
  public:

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "optimisers/summary_fields.hpp"
@@ -20,31 +21,214 @@ std::string Number(double v) {
   return text;
 }
 
+// Success before a limit before a failure (refusals apart): a lower rank is a worse status.
+int StatusRank(optimisers::Termination t) {
+  using optimisers::Termination;
+  if (optimisers::IsSuccess(t)) return 2;
+  if (t == Termination::kMaxEvaluations || t == Termination::kMaxIterations ||
+      t == Termination::kMaxTime) {
+    return 1;
+  }
+  return 0;  // failure, evaluation_failed, not_run
+}
+
+std::string ShortSha(const std::string& sha) { return sha.substr(0, 12); }
+
+std::string Join(const std::vector<std::string>& items, const std::string& separator = "; ") {
+  std::string out;
+  for (const std::string& item : items) out += (out.empty() ? "" : separator) + item;
+  return out;
+}
+
+// The input files of a run by role and file name (paths differ between checkouts and machines),
+// each name's SHA-256s sorted; the suite file apart: it lists every task, and what of it applies
+// to a run is in the run's settings.
+std::map<std::string, std::vector<std::string>> InputsByName(const RunRecord& r,
+                                                             std::set<std::string>& roles) {
+  std::map<std::string, std::vector<std::string>> by_name;
+  for (const InputFile& f : r.inputs) {
+    if (f.role == "suite") continue;
+    roles.insert(f.role);
+    by_name[f.role + " " + std::filesystem::path(f.path).filename().string()].push_back(f.sha256);
+  }
+  for (auto& [name, shas] : by_name) std::sort(shas.begin(), shas.end());
+  return by_name;
+}
+
+void CompareInputs(const RunRecord& b, const RunRecord& c, RunComparison& r) {
+  const bool in_b = !b.inputs.empty() || !b.command_line.empty();
+  const bool in_c = !c.inputs.empty() || !c.command_line.empty();
+  if (!in_b || !in_c) {
+    r.unknown.push_back(std::string("input files (not recorded in the ") +
+                        (in_b ? "candidate" : "baseline") + ")");
+    return;
+  }
+  std::set<std::string> roles_b, roles_c;
+  const auto fb = InputsByName(b, roles_b), fc = InputsByName(c, roles_c);
+  std::set<std::string> unknown_roles;
+  for (const auto& [name, shas] : fb) {
+    const auto it = fc.find(name);
+    if (it == fc.end()) {
+      r.differences.push_back(name + ": read by the baseline, not by the candidate");
+    } else if (it->second != shas) {
+      r.differences.push_back(name + ": sha256 " + ShortSha(shas.front()) +
+                              "... in the baseline, " + ShortSha(it->second.front()) +
+                              "... in the candidate");
+    }
+  }
+  for (const auto& [name, shas] : fc) {
+    if (fb.count(name) != 0) continue;
+    const std::string role = name.substr(0, name.find(' '));
+    // A kind of input the baseline records none of may predate its recording (road_table).
+    if (roles_b.count(role) == 0) {
+      unknown_roles.insert(role);
+    } else {
+      r.differences.push_back(name + ": read by the candidate, not by the baseline");
+    }
+  }
+  for (const std::string& role : unknown_roles) {
+    r.unknown.push_back(role + " files (not recorded in the baseline)");
+  }
+}
+
+// key -> value on both sides: a key on both with other values differs, a key of the baseline's
+// alone differs (gone from the candidate), a key of the candidate's alone is unknown (a setting
+// that is newer than the baseline).
+void CompareKeyValues(const std::string& what,
+                      const std::vector<std::pair<std::string, std::string>>& b,
+                      const std::vector<std::pair<std::string, std::string>>& c,
+                      const std::set<std::string>& ignored, RunComparison& r) {
+  if (b.empty() || c.empty()) {
+    if (!b.empty() || !c.empty()) {
+      r.unknown.push_back(what + " (not recorded in the " + (b.empty() ? "baseline" : "candidate") +
+                          ")");
+    }
+    return;
+  }
+  const std::map<std::string, std::string> mb(b.begin(), b.end()), mc(c.begin(), c.end());
+  std::vector<std::string> newer;
+  for (const auto& [key, value] : mb) {
+    if (ignored.count(key) != 0) continue;
+    const auto it = mc.find(key);
+    if (it == mc.end()) {
+      r.differences.push_back(key + ": " + value + " in the baseline, not set in the candidate");
+    } else if (it->second != value) {
+      r.differences.push_back(key + ": " + value + " -> " + it->second);
+    }
+  }
+  for (const auto& [key, value] : mc) {
+    if (mb.count(key) == 0 && ignored.count(key) == 0) newer.push_back(key);
+  }
+  if (!newer.empty()) r.unknown.push_back(Join(newer, ", ") + " (not in the baseline)");
+}
+
+void CompareSettings(const RunRecord& b, const RunRecord& c, RunComparison& r) {
+  const long budget_b = b.summary.budget, budget_c = c.summary.budget;
+  if (budget_b < 0 || budget_c < 0) {
+    r.unknown.push_back(std::string("budget (not recorded in the ") +
+                        (budget_b < 0 ? "baseline" : "candidate") + ")");
+  } else if (budget_b != budget_c) {
+    r.differences.push_back("budget: " + std::to_string(budget_b) + " -> " +
+                            std::to_string(budget_c));
+  }
+  std::vector<std::pair<std::string, std::string>> options_b, options_c;
+  for (const auto& [key, value] : b.summary.options) options_b.emplace_back("option " + key, value);
+  for (const auto& [key, value] : c.summary.options) options_c.emplace_back("option " + key, value);
+  CompareKeyValues("options", options_b, options_c, {}, r);
+  // The thread count does not change a run (the harness's batches are in order), and a suite
+  // sets it by its --jobs.
+  CompareKeyValues("harness and stop settings", b.summary.settings, c.summary.settings,
+                   {"harness.threads"}, r);
+}
+
 // One run against its baseline.
 RunComparison Compare(const RunRecord& b, const RunRecord& c, const CompareTolerances& tol) {
+  using optimisers::Termination;
   RunComparison r;
   r.run_id = b.run_id;
   r.f_baseline = b.summary.f_best;
   r.f_candidate = c.summary.f_best;
   r.n_baseline = b.summary.n_evaluations;
   r.n_candidate = c.summary.n_evaluations;
-  const double allowed = r.f_baseline + tol.f_relative * std::abs(r.f_baseline) + tol.f_absolute;
+  r.status_baseline = optimisers::ToString(b.summary.status);
+  r.status_candidate = optimisers::ToString(c.summary.status);
+  CompareInputs(b, c, r);
+  const bool inputs_differ = !r.differences.empty();
+  CompareSettings(b, c, r);
+  if (!r.differences.empty()) {
+    r.verdict = inputs_differ ? Verdict::kDifferentInputs : Verdict::kDifferentSettings;
+    r.detail = "not compared: " + Join(r.differences);
+    return r;
+  }
+  const bool refused_b = b.summary.status == Termination::kRefused;
+  const bool refused_c = c.summary.status == Termination::kRefused;
+  const double slack = tol.f_relative * std::abs(r.f_baseline) + tol.f_absolute;
+  const double allowed = r.f_baseline + slack;
   const bool baseline_feasible =
       !(b.summary.max_constraint_violation > tol.feasibility_tolerance);  // NaN: no constraints
   const bool candidate_feasible = !(c.summary.max_constraint_violation > tol.feasibility_tolerance);
-  if (!std::isnan(r.f_baseline) && (std::isnan(r.f_candidate) || r.f_candidate > allowed)) {
+  const int rank_b = StatusRank(b.summary.status), rank_c = StatusRank(c.summary.status);
+  const std::string status_change = "status " + r.status_baseline + " -> " + r.status_candidate;
+  if (refused_b) {
+    // Nothing to compare with: refused again is the same run, running now is better.
+    if (!refused_c) {
+      r.verdict = Verdict::kImproved;
+      r.improvements.push_back("no longer refused");
+      r.detail = r.improvements.front();
+    }
+    return r;
+  }
+  if (refused_c) {
+    r.verdict = Verdict::kRefused;
+    r.detail = "refused: " + c.summary.message;
+  } else if (!std::isnan(r.f_baseline) && (std::isnan(r.f_candidate) || r.f_candidate > allowed)) {
     r.verdict = Verdict::kWorseF;
     r.detail = "f_best " + Number(r.f_candidate) + " > allowed " + Number(allowed);
   } else if (baseline_feasible && !candidate_feasible) {
     r.verdict = Verdict::kInfeasible;
     r.detail = "constraint violation " + Number(c.summary.max_constraint_violation);
+  } else if (rank_c < rank_b) {
+    r.verdict = Verdict::kWorseStatus;
+    r.detail = status_change;
   } else if (static_cast<double>(r.n_candidate) >
              tol.evaluations_factor * static_cast<double>(r.n_baseline)) {
     r.verdict = Verdict::kMoreEvaluations;
     r.detail = std::to_string(r.n_candidate) + " evaluations > " + Number(tol.evaluations_factor) +
                " x " + std::to_string(r.n_baseline);
   }
+  if (r.verdict != Verdict::kOk) return r;
+  if (!std::isnan(r.f_candidate) &&
+      (std::isnan(r.f_baseline) || r.f_candidate < r.f_baseline - slack)) {
+    r.improvements.push_back("f_best " + Number(r.f_candidate) + " < " + Number(r.f_baseline));
+  }
+  if (!baseline_feasible && candidate_feasible) r.improvements.push_back("feasible");
+  if (rank_c > rank_b) r.improvements.push_back(status_change);
+  if (tol.evaluations_factor * static_cast<double>(r.n_candidate) <
+      static_cast<double>(r.n_baseline)) {
+    r.improvements.push_back(std::to_string(r.n_candidate) + " evaluations < " +
+                             std::to_string(r.n_baseline) + " / " + Number(tol.evaluations_factor));
+  }
+  if (!r.improvements.empty()) {
+    r.verdict = Verdict::kImproved;
+    r.detail = Join(r.improvements);
+  }
   return r;
+}
+
+// "converged", or "converged -> max_evaluations" when it changed.
+std::string StatusCell(const RunComparison& r) {
+  if (r.status_baseline.empty()) return r.status_candidate;
+  if (r.status_candidate.empty() || r.status_candidate == r.status_baseline) {
+    return r.status_baseline;
+  }
+  return r.status_baseline + " -> " + r.status_candidate;
+}
+
+bool Passes(Verdict v) {
+  return v == Verdict::kOk || v == Verdict::kNew || v == Verdict::kImproved;
+}
+bool NotCompared(Verdict v) {
+  return v == Verdict::kDifferentInputs || v == Verdict::kDifferentSettings;
 }
 
 // The group of a run for the stochastic gate: its id without the seed segment "__s<seed>", so
@@ -140,10 +324,15 @@ void StochasticGate(const std::vector<RunRecord>& baseline, const std::vector<Ru
           "f_best larger: Holm-adjusted p " + Number(g.p_holm) + " < " + Number(tol.rank_sum_level);
     }
   }
+  // Missing, refused and not comparable runs keep their verdict: the samples do not judge them.
   for (RunComparison& r : out.runs) {
     const auto it = group_of.find(r.run_id);
-    if (it == group_of.end() || r.verdict == Verdict::kMissing) continue;
+    if (it == group_of.end() || r.verdict == Verdict::kMissing || r.verdict == Verdict::kRefused ||
+        NotCompared(r.verdict)) {
+      continue;
+    }
     r.verdict = r.verdict == Verdict::kNew ? Verdict::kNew : Verdict::kOk;
+    r.improvements.clear();
     r.detail = "judged with its seeds: " + it->second;
   }
 }
@@ -171,6 +360,16 @@ std::string_view VerdictName(Verdict verdict) {
       return "MORE_EVALUATIONS";
     case Verdict::kInfeasible:
       return "INFEASIBLE";
+    case Verdict::kWorseStatus:
+      return "WORSE_STATUS";
+    case Verdict::kRefused:
+      return "REFUSED";
+    case Verdict::kDifferentInputs:
+      return "DIFFERENT_INPUTS";
+    case Verdict::kDifferentSettings:
+      return "DIFFERENT_SETTINGS";
+    case Verdict::kImproved:
+      return "improved";
   }
   return "?";
 }
@@ -191,6 +390,7 @@ Comparison CompareRuns(const std::vector<RunRecord>& baseline,
       r.f_baseline = b->summary.f_best;
       r.f_candidate = std::nan("");
       r.n_baseline = b->summary.n_evaluations;
+      r.status_baseline = optimisers::ToString(b->summary.status);
       r.detail = "not in the candidate";
       out.runs.push_back(r);
     } else {
@@ -205,6 +405,7 @@ Comparison CompareRuns(const std::vector<RunRecord>& baseline,
     r.f_baseline = std::nan("");
     r.f_candidate = c->summary.f_best;
     r.n_candidate = c->summary.n_evaluations;
+    r.status_candidate = optimisers::ToString(c->summary.status);
     r.detail = "not in the baseline";
     out.runs.push_back(r);
   }
@@ -214,9 +415,7 @@ Comparison CompareRuns(const std::vector<RunRecord>& baseline,
     out.rank_sum_level = tolerances.rank_sum_level;
     StochasticGate(baseline, candidate, tolerances, out);
   }
-  for (const RunComparison& r : out.runs) {
-    out.passed = out.passed && (r.verdict == Verdict::kOk || r.verdict == Verdict::kNew);
-  }
+  for (const RunComparison& r : out.runs) out.passed = out.passed && Passes(r.verdict);
   for (const GroupComparison& g : out.groups) out.passed = out.passed && g.verdict == Verdict::kOk;
   return out;
 }
@@ -224,21 +423,31 @@ Comparison CompareRuns(const std::vector<RunRecord>& baseline,
 Comparison CompareRuns(const std::filesystem::path& baseline,
                        const std::filesystem::path& candidate,
                        const CompareTolerances& tolerances) {
-  return CompareRuns(ReadRuns(baseline, false), ReadRuns(candidate, false), tolerances);
+  Comparison c = CompareRuns(ReadRuns(baseline, false), ReadRuns(candidate, false), tolerances);
+  c.baseline_name = baseline.string();
+  c.candidate_name = candidate.string();
+  return c;
 }
 
 std::string Comparison::Table() const {
   std::ostringstream out;
-  out << "| run | verdict | f_best baseline | f_best candidate | n_eval baseline | "
-         "n_eval candidate | detail |\n|---|---|---|---|---|---|---|\n";
-  int regressions = 0;
+  out << "| run | verdict | status | f_best baseline | f_best candidate | n_eval baseline | "
+         "n_eval candidate | detail |\n|---|---|---|---|---|---|---|---|\n";
+  int regressions = 0, not_compared = 0, improved = 0;
+  std::map<std::string, int> unknown;  // what one side does not record -> runs
   for (const RunComparison& r : runs) {
-    out << "| " << Cell(r.run_id) << " | " << VerdictName(r.verdict) << " | "
-        << Number(r.f_baseline) << " | " << Number(r.f_candidate) << " | "
+    for (const std::string& u : r.unknown) ++unknown[u];
+    if (NotCompared(r.verdict)) {
+      ++not_compared;
+      continue;
+    }
+    out << "| " << Cell(r.run_id) << " | " << VerdictName(r.verdict) << " | " << StatusCell(r)
+        << " | " << Number(r.f_baseline) << " | " << Number(r.f_candidate) << " | "
         << (r.n_baseline < 0 ? "-" : std::to_string(r.n_baseline)) << " | "
         << (r.n_candidate < 0 ? "-" : std::to_string(r.n_candidate)) << " | " << Cell(r.detail)
         << " |\n";
-    regressions += (r.verdict != Verdict::kOk && r.verdict != Verdict::kNew) ? 1 : 0;
+    regressions += Passes(r.verdict) ? 0 : 1;
+    improved += r.verdict == Verdict::kImproved ? 1 : 0;
   }
   if (rank_sum_level > 0.0) {
     out << "\nStochastic gate: the runs of each (study, case, optimiser, instance) with enough "
@@ -257,9 +466,47 @@ std::string Comparison::Table() const {
       regressions += g.verdict != Verdict::kOk ? 1 : 0;
     }
   }
+  const std::string baseline = baseline_name.empty() ? "BASELINE" : baseline_name;
+  const std::string candidate = candidate_name.empty() ? "CANDIDATE" : candidate_name;
+  if (not_compared > 0) {
+    out << "\nNot compared: " << not_compared << " run" << (not_compared == 1 ? "" : "s")
+        << " whose inputs or settings differ from the baseline's (they did not run the same "
+           "thing; a failure of the gate). When the change is meant, refresh the baseline (below)."
+           "\n\n| run | verdict | what differs |\n|---|---|---|\n";
+    for (const RunComparison& r : runs) {
+      if (!NotCompared(r.verdict)) continue;
+      out << "| " << Cell(r.run_id) << " | " << VerdictName(r.verdict) << " | "
+          << Cell(Join(r.differences)) << " |\n";
+    }
+  }
+  if (improved > 0) {
+    out << "\nImprovements: " << improved << " run" << (improved == 1 ? "" : "s")
+        << " better than the baseline (not a regression).\n\n| run | what improved |\n|---|---|\n";
+    for (const RunComparison& r : runs) {
+      if (r.verdict != Verdict::kImproved) continue;
+      out << "| " << Cell(r.run_id) << " | " << Cell(Join(r.improvements)) << " |\n";
+    }
+  }
+  if (improved > 0 || not_compared > 0) {
+    out << "\nTo make the candidate the baseline, write it over the baseline in the commit that "
+           "changes the numbers and say why there (results/reference/README.md): `vsopt merge "
+        << candidate << " --out " << baseline << "`\n";
+  }
+  if (!unknown.empty()) {
+    out << "\nUnknown, not differing (one side does not record it, e.g. a baseline written before "
+           "vsopt recorded it; regenerate the baseline to compare it too): ";
+    std::vector<std::string> items;
+    for (const auto& [what, n] : unknown) {
+      items.push_back(what + ", " + std::to_string(n) + " run" + (n == 1 ? "" : "s"));
+    }
+    out << Join(items) << ".\n";
+  }
   out << "\n" << (passed ? "PASS" : "FAIL") << ": " << runs.size() << " runs";
   if (rank_sum_level > 0.0) out << " (" << groups.size() << " groups of seeds)";
-  out << ", " << regressions << " regressions\n";
+  out << ", " << regressions << " regressions";
+  if (not_compared > 0) out << ", " << not_compared << " not compared (inputs or settings differ)";
+  if (improved > 0) out << ", " << improved << " improved";
+  out << "\n";
   return out.str();
 }
 

@@ -37,6 +37,14 @@ enum class Verdict {
   kWorseF,           // f_best worse than the tolerance allows (or NaN where the baseline had one)
   kMoreEvaluations,  // n_evaluations above the factor
   kInfeasible,       // the best point became infeasible
+  kWorseStatus,      // the status got worse: a success became a limit (converged ->
+                     // max_evaluations), a success or a limit a failure (failure,
+                     // evaluation_failed)
+  kRefused,          // the candidate refused the run, the baseline did not: a regression
+  // Not compared, and a failure of the gate: the runs did not run the same thing.
+  kDifferentInputs,    // an input file differs (its SHA-256), or only one side read it
+  kDifferentSettings,  // the budget, an optimiser option or a harness/stop setting differs
+  kImproved,           // better f_best, status or feasibility, or fewer evaluations: passes
 };
 std::string_view VerdictName(Verdict verdict);
 
@@ -45,7 +53,12 @@ struct RunComparison {
   Verdict verdict = Verdict::kOk;
   double f_baseline = 0.0, f_candidate = 0.0;
   long n_baseline = -1, n_candidate = -1;
-  std::string detail;  // why, for people
+  std::string status_baseline, status_candidate;  // termination names ("" when absent)
+  std::string detail;                             // why, for people
+  // What differs (kDifferentInputs, kDifferentSettings: "budget: 100 -> 200"), what improved
+  // (kImproved), and what one side does not record, so was not compared (a baseline written
+  // before the provenance existed: "input files (not recorded in the baseline)").
+  std::vector<std::string> differences, improvements, unknown;
 };
 
 // One group of the stochastic gate: a (study, case, optimiser, instance) over seeds.
@@ -62,10 +75,19 @@ struct Comparison {
   std::vector<RunComparison> runs;      // in run-id order
   std::vector<GroupComparison> groups;  // the stochastic gate's groups, in key order
   double rank_sum_level = 0.0;          // 0: no stochastic gate
-  bool passed = true;                   // no regression
-  std::string Table() const;            // markdown, one row per run (and group), then the verdict
+  bool passed = true;  // no regression and every run compared (ok, new or improved)
+  // The files or folders compared, for the line on refreshing the baseline ("" : not known).
+  std::string baseline_name, candidate_name;
+  // Markdown: one row per compared run (and group); the runs not compared (inputs or settings
+  // differ), each with what differs; the improvements with how to refresh the baseline; what was
+  // not recorded on one side (unknown, not differing); then the verdict.
+  std::string Table() const;
 };
 
+// Runs are matched by run id. A pair whose inputs (role and file name, SHA-256; the suite file
+// aside: it lists every task) or settings (budget, options, harness./stop. settings but
+// harness.threads, which does not change a run) differ is not compared; what one side does not
+// record is unknown, not a difference.
 Comparison CompareRuns(const std::vector<RunRecord>& baseline,
                        const std::vector<RunRecord>& candidate,
                        const CompareTolerances& tolerances = {});

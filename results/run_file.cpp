@@ -259,21 +259,6 @@ void WriteRun(hdf5::Group& runs, const RunRecord& run, const FileMetadata& prove
   g.SetString("vsopt_version", provenance.vsopt_version);
   g.SetString("git_commit", provenance.git_commit);
   g.SetString("created_utc", provenance.created_utc);
-  if (!run.command_line.empty() || !run.inputs.empty()) {
-    hdf5::Group inputs = g.CreateGroup("inputs");
-    inputs.SetString("command_line", run.command_line);
-    std::vector<std::string> role, path, sha256, text;
-    for (const InputFile& f : run.inputs) {
-      role.push_back(f.role);
-      path.push_back(f.path);
-      sha256.push_back(f.sha256);
-      text.push_back(f.text);
-    }
-    inputs.WriteStrings("role", role);
-    inputs.WriteStrings("path", path);
-    inputs.WriteStrings("sha256", sha256);
-    inputs.WriteStrings("text", text);
-  }
   for (const optimisers::SummaryField& field : optimisers::SummaryFields()) WriteField(g, s, field);
   hdf5::Group options = g.CreateGroup("options");
   for (const auto& [key, value] : s.options) options.SetString(key, value);
@@ -281,6 +266,7 @@ void WriteRun(hdf5::Group& runs, const RunRecord& run, const FileMetadata& prove
     g.SetString("scalarisation", "weighted_sum");
     g.SetDoubles("weights", s.weights);
   }
+  WriteRunProvenance(g, run);
   WriteHistory(g, s);
   WriteIterations(g, s.iterations);
   if (!s.objective_names.empty()) WriteFront(g, s);
@@ -612,25 +598,12 @@ RunRecord ReadRun(const hdf5::Group& runs, const std::string& id, bool with_hist
   run.vsopt_version = g.GetString("vsopt_version");
   run.git_commit = g.GetString("git_commit");
   run.created_utc = g.GetString("created_utc");
-  if (g.Has("inputs")) {
-    const hdf5::Group inputs = g.OpenGroup("inputs");
-    run.command_line = inputs.GetString("command_line");
-    const std::vector<std::string> role = inputs.ReadStrings("role");
-    const std::vector<std::string> path = inputs.ReadStrings("path");
-    const std::vector<std::string> sha256 = inputs.ReadStrings("sha256");
-    const std::vector<std::string> text = inputs.ReadStrings("text");
-    if (path.size() != role.size() || sha256.size() != role.size() || text.size() != role.size()) {
-      throw hdf5::Error(g.file_name(), g.path() + "/inputs", "columns of different lengths");
-    }
-    for (std::size_t i = 0; i < role.size(); ++i) {
-      run.inputs.push_back({role[i], path[i], sha256[i], text[i]});
-    }
-  }
   for (const optimisers::SummaryField& field : optimisers::SummaryFields()) ReadField(g, field, s);
   const hdf5::Group options = g.OpenGroup("options");
   for (const std::string& key : options.AttributeNames()) {
     s.options.emplace_back(key, options.GetString(key));
   }
+  ReadRunProvenance(g, run);
   ReadObjectiveNames(g, s);
   ValidateRun(g, s);
   if (!s.objective_names.empty()) ReadFront(g, s);

@@ -10,6 +10,8 @@
 //   x_initial, x_best, criteria_best (float64; x_best and criteria_best NaN when there is no
 //   best point)
 //   options/             one string attribute per option, key -> value as used
+//   budget (attribute), settings/, inputs/, known_optimum/, suite/: the run's provenance
+//                        (provenance.hpp, docs/results_schema.md), each absent in older files
 //   history/             one row per counted evaluation, in order; n_evaluations == rows
 //     f (float64; a multi-objective run's rows x objectives with attribute `names`, §11),
 //     constraint_violation, time_s (float64), x (rows x variables), iteration (int64),
@@ -50,6 +52,11 @@ struct RunRecord {
   // as recorded (empty for files written before it existed).
   std::string command_line;
   std::vector<InputFile> inputs;
+  // A built-in problem's published optimum (optimisers::Objective::known_optimum), written as
+  // the group known_optimum/ when set; read back as recorded.
+  std::optional<optimisers::KnownOptimum> known_optimum;
+  // The suite the run was a task of (empty: none), written as the group suite/.
+  SuiteProvenance suite;
 };
 
 // A stable run id: study, case (when not empty), optimiser, seed and instance (when not 1) joined

@@ -165,6 +165,8 @@ std::vector<SuiteTask> PlanTasks(const TableReader& top, const Suite& suite,
       task.problem = sources[i].problem;
       task.optimiser = o;
       task.budget = suite.budget;
+      task.suite_file = suite.file;
+      task.suite_sha256 = suite.sha256;
       for (const std::string& s : suite.settings) {
         const std::string prefix = Prefix(s);
         if (prefix == "harness" || prefix == "stop" || prefix == Family(o)) {
@@ -210,6 +212,10 @@ std::vector<std::string> SuiteTask::OptimiseArguments(const std::filesystem::pat
                            std::to_string(seed)});
   if (instance != 1) args.insert(args.end(), {"--instance", std::to_string(instance)});
   for (const std::string& s : settings) args.insert(args.end(), {"--set", s});
+  if (!suite_file.empty()) {
+    args.insert(args.end(), {"--suite-file", std::filesystem::absolute(suite_file).string(),
+                             "--suite-sha256", suite_sha256});
+  }
   args.insert(args.end(), {"--out", out.string(), "--quiet", "--json", "--record-refusal"});
   return args;
 }
@@ -230,14 +236,32 @@ Suite LoadSuite(const std::filesystem::path& file) {
   return ParseSuite(model::ReadInputFile(file, "suite"), file, file.parent_path());
 }
 
+namespace {
+
+constexpr std::string_view kSuiteKeys[] = {"name",      "description", "budget",     "seeds",
+                                           "instances", "studies",     "optimisers", "settings"};
+
+}  // namespace
+
+Suite ParseSuiteKeys(std::string_view toml_text, const std::filesystem::path& file) {
+  const toml::table root = model::ParseToml(toml_text, file.string());
+  TableReader top(root, file.string(), "");
+  top.Allow(kSuiteKeys);
+  Suite suite;
+  suite.file = file;
+  suite.sha256 = results::Sha256Hex(toml_text);
+  ReadKeys(top, suite);
+  return suite;
+}
+
 Suite ParseSuite(std::string_view toml_text, const std::filesystem::path& file,
                  const std::filesystem::path& base_dir) {
   const toml::table root = model::ParseToml(toml_text, file.string());
-  const TableReader top(
-      root, file.string(), "",
-      {"name", "description", "budget", "seeds", "instances", "studies", "optimisers", "settings"});
+  TableReader top(root, file.string(), "");
+  top.Allow(kSuiteKeys);
   Suite suite;
   suite.file = file;
+  suite.sha256 = results::Sha256Hex(toml_text);
   ReadKeys(top, suite);
   const auto stochastic = StochasticOptimisers(top, suite);
   CheckSettings(top, suite);

@@ -38,6 +38,10 @@ struct SuiteTask {
   int instance = 1;
   long budget = 0;
   std::vector<std::string> settings;  // the suite's settings that apply to this optimiser
+  // The suite file and the SHA-256 of the text it was planned from: the task records both
+  // (`optimise --suite-file`, docs/results_schema.md "Provenance") and refuses a changed file.
+  std::filesystem::path suite_file;
+  std::string suite_sha256;
 
   // The arguments of `vsopt optimise` (without the program name) that run this task and write
   // its run, refused or not, to `out`.
@@ -62,6 +66,7 @@ struct Suite {
   std::vector<std::string> studies;  // as written
   std::vector<std::string> optimisers;
   std::vector<std::string> settings;
+  std::string sha256;            // of the text read
   std::vector<SuiteTask> tasks;  // sorted by run id
 };
 
@@ -75,6 +80,11 @@ Suite LoadSuite(const std::filesystem::path& file);
 // The same from TOML text; `file` is used in messages and study paths start at base_dir.
 Suite ParseSuite(std::string_view toml_text, const std::filesystem::path& file,
                  const std::filesystem::path& base_dir);
+
+// The keys of a suite file alone (name, budget, seeds, instances, studies, optimisers, settings,
+// sha256), neither its studies nor its tasks read: what a task records of its suite. InputError
+// for a key missing or mistyped.
+Suite ParseSuiteKeys(std::string_view toml_text, const std::filesystem::path& file);
 
 // "I/N" (1 <= I <= N): the tasks whose 0-based index in the sorted list is I-1 modulo N, so that
 // N processes (a Slurm job array, GNU parallel) given 1/N ... N/N cover every task exactly once.

@@ -336,6 +336,7 @@ void WriteRun(const std::string& out, const Problem& problem, const std::string&
   record.summary = summary;
   record.command_line = results::CommandLine();
   record.inputs = problem.inputs();
+  record.known_optimum = problem.objective().known_optimum();
   results::WriteRuns(out, MetadataWith(libraries), std::span(&record, 1));
 }
 

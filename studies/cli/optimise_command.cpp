@@ -17,6 +17,7 @@
 #include <variant>
 #include <vector>
 
+#include "model/input_file.hpp"
 #include "optimisers/harness.hpp"
 #include "optimisers/library_versions.hpp"
 #include "optimisers/options.hpp"
@@ -35,6 +36,7 @@
 #include "studies/cli/settings.hpp"
 #include "studies/study.hpp"
 #include "studies/study_objective.hpp"
+#include "studies/suite.hpp"
 #ifdef VSOPT_HAVE_MPI
 #include "optimisers/mpi/mpi_evaluator.hpp"
 #endif
@@ -60,6 +62,10 @@ struct OptimiseArgs {
   bool quiet = false;
   bool record_refusal = false;  // a refused run is a result (suites): write it, exit 0
   bool mpi = false;             // one optimisation over the MPI ranks mpirun or srun started
+  // A suite's task (`vsopt suite` passes them): the suite file, recorded with the run, and the
+  // SHA-256 of the text the suite was planned from, which the file must still have.
+  std::string suite_file;
+  std::string suite_sha256;
 };
 
 // A progress line on stderr at most every two seconds, so that a long study run shows that it is
@@ -215,7 +221,39 @@ struct Prepared {
   // The files read, with each one's SHA-256 (results/provenance.hpp), recorded when they are
   // read rather than after the run, so that an edit during a long run cannot be misrecorded.
   std::vector<results::InputFile> inputs;
+  results::SuiteProvenance suite;  // of a suite's task
 };
+
+// The suite a task belongs to, as its file says now; std::invalid_argument when the file is not
+// the one the suite was planned from (edited while the suite runs: the run would be misrecorded).
+results::SuiteProvenance SuiteOfTask(const OptimiseArgs& args, const std::string& study,
+                                     std::vector<results::InputFile>& inputs) {
+  if (const auto why = model::InputFileProblem(args.suite_file)) {
+    throw InputError(args.suite_file, "--suite-file", "the suite file " + *why);
+  }
+  results::InputFile file = results::RecordInput("suite", args.suite_file);
+  if (!args.suite_sha256.empty() && file.sha256 != args.suite_sha256) {
+    throw std::invalid_argument("optimise: --suite-file " + args.suite_file +
+                                ": changed since the suite started (sha256 " + file.sha256 +
+                                ", planned from " + args.suite_sha256 + ")");
+  }
+  const studies::Suite suite = studies::ParseSuiteKeys(file.text, args.suite_file);
+  inputs.push_back(std::move(file));
+  results::SuiteProvenance p;
+  p.name = suite.name;
+  p.budget = suite.budget;
+  for (const std::uint64_t seed : suite.seeds) p.seeds.push_back(static_cast<std::int64_t>(seed));
+  for (const int instance : suite.instances) p.instances.push_back(instance);
+  p.studies = suite.studies;
+  p.optimisers = suite.optimisers;
+  p.settings = suite.settings;
+  p.task_study = study;
+  p.task_optimiser = args.optimiser;
+  p.task_seed = static_cast<std::int64_t>(args.seed);
+  p.task_instance = args.instance;
+  p.task_settings = args.settings;
+  return p;
+}
 
 // writes_outputs: this process writes --out and --write-vehicle (not an MPI rank > 0).
 Prepared Prepare(const OptimiseArgs& args, bool writes_outputs) {
@@ -236,6 +274,10 @@ Prepared Prepare(const OptimiseArgs& args, bool writes_outputs) {
   } else {
     p.objective = optimisers::problems::MakeProblem(args.problem);
     p.source = args.problem;
+  }
+  if (!args.suite_file.empty()) {
+    p.suite =
+        SuiteOfTask(args, args.study.empty() ? "problem:" + args.problem : p.source, p.inputs);
   }
   // Every output is checked before the first evaluation, by the process that writes it (rank 0
   // under --mpi): a run is never lost to an output path it cannot write (a missing or read-only
@@ -318,7 +360,7 @@ int RunOptimise(const OptimiseArgs& args) {
   }
 #endif
   if (input_error) std::rethrow_exception(input_error);
-  auto& [optimiser, objective, study_objective, harness_options, source, budget, inputs] =
+  auto& [optimiser, objective, study_objective, harness_options, source, budget, inputs, suite] =
       *prepared;
 #ifdef VSOPT_HAVE_MPI
   if (session && session->rank() > 0) {
@@ -358,6 +400,8 @@ int RunOptimise(const OptimiseArgs& args) {
     record.summary = summary;
     record.command_line = results::CommandLine();
     record.inputs = inputs;
+    record.known_optimum = objective->known_optimum();
+    record.suite = suite;
     results::FileMetadata metadata = RunMetadata();
     metadata.libraries = optimisers::LibraryVersions();
     results::WriteRuns(args.out, metadata, std::span(&record, 1));
@@ -462,6 +506,11 @@ void AddOptimise(CLI::App& app, int& status) {
                 "one optimisation over the ranks of `mpirun -n K` (or srun --mpi=pmix): rank 0 "
                 "runs the optimiser and writes the file, every rank evaluates its share of each "
                 "batch (finite-difference probes, populations); the history is the serial run's");
+  // What `vsopt suite` passes its tasks.
+  sub->add_option("--suite-file", args->suite_file,
+                  "(set by vsopt suite) the suite this run is a task of: recorded with the run");
+  sub->add_option("--suite-sha256", args->suite_sha256,
+                  "(set by vsopt suite) the SHA-256 the suite file must still have");
   sub->add_flag("--record-refusal", args->record_refusal,
                 "when the optimiser refuses the problem, write the refused run (status refused, "
                 "the reason as its message) and exit 0 instead of 2 (used by `vsopt suite`)");

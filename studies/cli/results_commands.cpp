@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "results/compare.hpp"
+#include "results/hdf5.hpp"
 #include "results/run_file.hpp"
 #include "studies/cli/checks.hpp"
 #include "studies/cli/commands.hpp"
@@ -40,12 +41,22 @@ std::vector<fs::path> RunFiles(const std::vector<std::string>& arguments, const 
   return files;
 }
 
-std::vector<results::RunRecord> ReadAll(const std::string& argument) {
+// Every run of the baseline's or the candidate's files (`side`). A file that is not a valid run
+// file (docs/results_schema.md, "Validation on read": say a history that disagrees with its
+// summary) is refused with its object and reason, and nothing is compared: its runs are not
+// what they claim, so neither a pass nor a regression can be told.
+std::vector<results::RunRecord> ReadAll(const std::string& argument, const std::string& side) {
   std::vector<results::RunRecord> runs;
   for (const fs::path& f : RunFiles({argument}, "compare")) {
-    auto more = results::ReadRuns(f, false);
-    runs.insert(runs.end(), std::make_move_iterator(more.begin()),
-                std::make_move_iterator(more.end()));
+    try {
+      auto more = results::ReadRuns(f, false);
+      runs.insert(runs.end(), std::make_move_iterator(more.begin()),
+                  std::make_move_iterator(more.end()));
+    } catch (const results::hdf5::Error& e) {
+      throw InputError(
+          e.file(), e.key(),
+          e.reason() + " (compare: the " + side + " file is refused, nothing compared)");
+    }
   }
   return runs;
 }
@@ -132,7 +143,12 @@ void AddCompare(CLI::App& app, int& status) {
   CLI::App* sub = app.add_subcommand(
       "compare",
       "Compare a candidate's runs with a baseline's, run by run id (the CI gate): prints a\n"
-      "markdown table; exit status 0 when there is no regression, 1 otherwise.");
+      "markdown table. A regression: f_best worse, more evaluations, a best point turned\n"
+      "infeasible, a worse status (converged -> max_evaluations, -> failure), a run refused or\n"
+      "missing. Runs whose inputs (SHA-256) or settings (budget, options, harness./stop.) differ\n"
+      "from the baseline's are not compared and listed apart; what the baseline does not record\n"
+      "is unknown, not differing. Improvements are listed. Exit status 0 when every run passes,\n"
+      "1 otherwise, 2 for a file that is not a valid run file.");
   sub->add_option("baseline", args->baseline, "run file or folder of the baseline")->required();
   sub->add_option("candidate", args->candidate, "run file or folder of the candidate")->required();
   sub->add_option("--f-relative", args->tolerances.f_relative,
@@ -162,8 +178,11 @@ void AddCompare(CLI::App& app, int& status) {
       ->check(CLI::Range(2, 1000000))
       ->capture_default_str();
   sub->callback([args, &status] {
-    const results::Comparison c =
-        results::CompareRuns(ReadAll(args->baseline), ReadAll(args->candidate), args->tolerances);
+    results::Comparison c =
+        results::CompareRuns(ReadAll(args->baseline, "baseline"),
+                             ReadAll(args->candidate, "candidate"), args->tolerances);
+    c.baseline_name = args->baseline;
+    c.candidate_name = args->candidate;
     std::cout << c.Table();
     status = c.passed ? 0 : 1;
   });

@@ -2,6 +2,8 @@
 
 #include <set>
 
+#include "model/road_file.hpp"
+
 namespace vsopt::cli {
 
 // Defined in the file cmake/GitCommit.cmake writes at every build.
@@ -17,10 +19,13 @@ std::vector<results::InputFile> StudyInputs(const studies::Study& study) {
   std::vector<results::InputFile> inputs;
   inputs.push_back(results::RecordInput("study", study.file));
   inputs.push_back(results::RecordInput("vehicle", study.vehicle_file));
-  std::set<std::filesystem::path> roads;
+  std::set<std::filesystem::path> roads, tables;
   for (const studies::StudyCase& c : study.cases) {
-    if (roads.insert(c.road_file).second)
-      inputs.push_back(results::RecordInput("road", c.road_file));
+    if (!roads.insert(c.road_file).second) continue;
+    inputs.push_back(results::RecordInput("road", c.road_file));
+    // A table road's CSV is an input too: an edited table changes the road.
+    if (const auto table = model::RoadTableFile(c.road_file); table && tables.insert(*table).second)
+      inputs.push_back(results::RecordInput("road_table", *table));
   }
   return inputs;
 }

@@ -13,8 +13,8 @@ namespace vsopt::cli {
 results::FileMetadata RunMetadata();
 
 // The files a study run reads, each with its role, path, SHA-256 and text (the study, its vehicle,
-// each road once), recorded when the study is loaded so that an edit during a long run cannot be
-// misrecorded; std::runtime_error naming a file that cannot be read.
+// each road once, each table road's CSV once), recorded when the study is loaded so that an edit
+// during a long run cannot be misrecorded; std::runtime_error naming a file that cannot be read.
 std::vector<results::InputFile> StudyInputs(const studies::Study& study);
 
 // Their paths: what no output of the run may overwrite (RequireOutputFile).

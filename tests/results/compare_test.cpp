@@ -192,5 +192,167 @@ TEST(CompareTest, StochasticGateAdjustsForManyGroups) {
   EXPECT_THAT(c.Table(), HasSubstr("Holm-adjusted over the 2 groups, level 0.05"));
 }
 
+// The run of MakeRun with the provenance a run written now records: budget, harness and stop
+// settings, an input file.
+RunRecord WithProvenance(RunRecord r) {
+  r.summary.budget = 100;
+  r.summary.options = {{"delta", "0.5"}};
+  r.summary.settings = {{"harness.fd_scheme", "forward"},
+                        {"harness.threads", "0"},
+                        {"stop.x_tolerance_rel", "1e-08"}};
+  r.command_line = "vsopt optimise --study s.toml";
+  r.inputs = {{"study", "/a/studies/s.toml", std::string(64, 'a'), ""},
+              {"road", "/a/roads/r.toml", std::string(64, 'b'), ""}};
+  return r;
+}
+
+const RunComparison& Only(const Comparison& c) {
+  EXPECT_EQ(c.runs.size(), 1u) << c.Table();
+  return c.runs.front();
+}
+
+TEST(CompareTest, RunsOfOtherSettingsAreNotComparedAndNamed) {
+  const RunRecord base = WithProvenance(MakeRun("lfopc", 17.0, 100));
+  // Each difference alone: the verdict, and what the table names. The f_best is the same, so
+  // only the provenance can fail these.
+  struct Case {
+    void (*edit)(RunRecord&);
+    Verdict verdict;
+    std::string named;
+  };
+  const Case cases[] = {
+      {[](RunRecord& r) { r.summary.budget = 200; }, Verdict::kDifferentSettings,
+       "budget: 100 -> 200"},
+      {[](RunRecord& r) { r.summary.options[0].second = "1"; }, Verdict::kDifferentSettings,
+       "option delta: 0.5 -> 1"},
+      {[](RunRecord& r) { r.summary.settings[2].second = "1e-06"; }, Verdict::kDifferentSettings,
+       "stop.x_tolerance_rel: 1e-08 -> 1e-06"},
+      {[](RunRecord& r) { r.summary.settings.pop_back(); }, Verdict::kDifferentSettings,
+       "stop.x_tolerance_rel: 1e-08 in the baseline, not set in the candidate"},
+      {[](RunRecord& r) { r.inputs[1].sha256 = std::string(64, 'c'); }, Verdict::kDifferentInputs,
+       "road r.toml: sha256 bbbbbbbbbbbb... in the baseline, cccccccccccc... in the candidate"},
+      {[](RunRecord& r) { r.inputs.pop_back(); }, Verdict::kDifferentInputs,
+       "road r.toml: read by the baseline, not by the candidate"},
+  };
+  for (const Case& k : cases) {
+    RunRecord cand = base;
+    k.edit(cand);
+    const Comparison c = CompareRuns({base}, {cand});
+    EXPECT_FALSE(c.passed) << c.Table();
+    EXPECT_EQ(Only(c).verdict, k.verdict) << c.Table();
+    EXPECT_THAT(c.Table(), HasSubstr(k.named));
+    EXPECT_THAT(c.Table(), HasSubstr("Not compared: 1 run whose inputs or settings differ"));
+    EXPECT_THAT(c.Table(), HasSubstr("FAIL: 1 runs, 0 regressions, 1 not compared"));
+  }
+  // The same run under another folder and another thread count is the same run.
+  RunRecord moved = base;
+  moved.inputs[0].path = "/elsewhere/s.toml";
+  moved.inputs[1].path = "r.toml";
+  moved.summary.settings[1].second = "1";
+  const Comparison same = CompareRuns({base}, {moved});
+  EXPECT_TRUE(same.passed) << same.Table();
+  EXPECT_EQ(Only(same).verdict, Verdict::kOk);
+}
+
+// A baseline written before the provenance existed (results/reference/ci.h5): what it does not
+// record is unknown, said so, and not a difference.
+TEST(CompareTest, ProvenanceAbsentFromTheBaselineIsUnknownNotDiffering) {
+  const RunRecord old = MakeRun("lfopc", 17.0, 100);  // budget -1, no settings or inputs
+  RunRecord cand = WithProvenance(old);
+  cand.summary.options.clear();
+  const Comparison c = CompareRuns({old}, {cand});
+  EXPECT_TRUE(c.passed) << c.Table();
+  EXPECT_EQ(Only(c).verdict, Verdict::kOk);
+  EXPECT_THAT(c.Table(), HasSubstr("Unknown, not differing"));
+  EXPECT_THAT(c.Table(), HasSubstr("budget (not recorded in the baseline), 1 run"));
+  EXPECT_THAT(c.Table(), HasSubstr("input files (not recorded in the baseline), 1 run"));
+  EXPECT_THAT(c.Table(),
+              HasSubstr("harness and stop settings (not recorded in the baseline), 1 run"));
+  // A kind of input the baseline records none of (road tables, recorded since), and an option
+  // newer than the baseline: unknown too.
+  RunRecord base = WithProvenance(old);
+  cand = base;
+  cand.inputs.push_back({"road_table", "/a/roads/t.csv", std::string(64, 'd'), ""});
+  cand.summary.options.emplace_back("restarts", "2");
+  const Comparison d = CompareRuns({base}, {cand});
+  EXPECT_TRUE(d.passed) << d.Table();
+  EXPECT_THAT(d.Table(), HasSubstr("road_table files (not recorded in the baseline)"));
+  EXPECT_THAT(d.Table(), HasSubstr("option restarts (not in the baseline)"));
+  // ... but a road file the baseline did not read, where it records roads, differs.
+  cand = base;
+  cand.inputs.push_back({"road", "/a/roads/other.toml", std::string(64, 'e'), ""});
+  EXPECT_EQ(Only(CompareRuns({base}, {cand})).verdict, Verdict::kDifferentInputs);
+}
+
+TEST(CompareTest, AWorseStatusIsARegression) {
+  using optimisers::Termination;
+  struct Case {
+    Termination base, cand;
+    bool regression;
+  };
+  const Case cases[] = {
+      {Termination::kConverged, Termination::kMaxEvaluations, true},
+      {Termination::kXTolerance, Termination::kMaxIterations, true},
+      {Termination::kConverged, Termination::kFailure, true},
+      {Termination::kMaxEvaluations, Termination::kEvaluationFailed, true},
+      {Termination::kXTolerance, Termination::kFTolerance, false},     // both a success
+      {Termination::kMaxEvaluations, Termination::kMaxTime, false},    // both a limit
+      {Termination::kMaxEvaluations, Termination::kConverged, false},  // better
+  };
+  for (const Case& k : cases) {
+    RunRecord base = MakeRun("lfopc", 17.0, 100), cand = base;
+    base.summary.status = k.base;
+    cand.summary.status = k.cand;
+    const Comparison c = CompareRuns({base}, {cand});
+    const std::string change = std::string(optimisers::ToString(k.base)) + " -> " +
+                               std::string(optimisers::ToString(k.cand));
+    EXPECT_EQ(c.passed, !k.regression) << change << "\n" << c.Table();
+    EXPECT_EQ(Only(c).verdict == Verdict::kWorseStatus, k.regression) << change;
+    EXPECT_THAT(c.Table(), HasSubstr(change));
+  }
+}
+
+TEST(CompareTest, ARunThatBecameRefusedIsReportedAsRefused) {
+  const RunRecord base = MakeRun("lfopc", 17.0, 100);
+  RunRecord cand = MakeRun("lfopc", std::nan(""), 0);
+  cand.summary.status = optimisers::Termination::kRefused;
+  cand.summary.message = "lfopc does not take equality constraints (the problem has 1)";
+  const Comparison c = CompareRuns({base}, {cand});
+  EXPECT_FALSE(c.passed);
+  EXPECT_EQ(Only(c).verdict, Verdict::kRefused);
+  EXPECT_THAT(c.Table(), HasSubstr("| REFUSED | converged -> refused |"));
+  EXPECT_THAT(c.Table(), HasSubstr("refused: lfopc does not take equality constraints"));
+  EXPECT_THAT(c.Table(), ::testing::Not(HasSubstr("WORSE_F")));
+  // Refused on both sides is the same run; no longer refused is an improvement.
+  EXPECT_TRUE(CompareRuns({cand}, {cand}).passed);
+  const Comparison back = CompareRuns({cand}, {base});
+  EXPECT_TRUE(back.passed);
+  EXPECT_EQ(Only(back).verdict, Verdict::kImproved);
+  EXPECT_THAT(back.Table(), HasSubstr("no longer refused"));
+}
+
+TEST(CompareTest, ImprovementsAreListedWithHowToRefreshTheBaseline) {
+  RunRecord base = MakeRun("lfopc", 17.0, 100, 0.5);  // infeasible at its best point
+  base.summary.status = optimisers::Termination::kMaxEvaluations;
+  RunRecord cand = MakeRun("lfopc", 16.0, 50);  // lower f, feasible, converged, half the cost
+  Comparison c = CompareRuns({base}, {cand});
+  c.baseline_name = "results/reference/ci.h5";
+  c.candidate_name = "merged.h5";
+  EXPECT_TRUE(c.passed) << c.Table();
+  EXPECT_EQ(Only(c).verdict, Verdict::kImproved);
+  EXPECT_EQ(Only(c).improvements, (std::vector<std::string>{"f_best 16 < 17", "feasible",
+                                                            "status max_evaluations -> converged",
+                                                            "50 evaluations < 100 / 1.1"}));
+  const std::string table = c.Table();
+  EXPECT_THAT(table, HasSubstr("Improvements: 1 run better than the baseline"));
+  EXPECT_THAT(table, HasSubstr("`vsopt merge merged.h5 --out results/reference/ci.h5`"));
+  EXPECT_THAT(table, HasSubstr("PASS: 1 runs, 0 regressions, 1 improved"));
+  // Within the tolerance is no improvement: nothing listed, no refresh line.
+  const Comparison same = CompareRuns({base}, {base});
+  EXPECT_EQ(Only(same).verdict, Verdict::kOk);
+  EXPECT_THAT(same.Table(), ::testing::Not(HasSubstr("Improvements")));
+  EXPECT_THAT(same.Table(), ::testing::Not(HasSubstr("vsopt merge")));
+}
+
 }  // namespace
 }  // namespace vsopt::results

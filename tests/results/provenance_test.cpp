@@ -71,5 +71,125 @@ TEST(Provenance, TheInputsGroupIsWrittenAndReadBack) {
   EXPECT_TRUE(ReadRuns(dir / "old.h5").at(0).inputs.empty());
 }
 
+// A refused run of hs071 (no history), the smallest valid run, with its provenance filled.
+RunRecord ProvenanceRun() {
+  RunRecord run;
+  run.study = "problem:hs071";
+  run.optimiser = "lfopc";
+  run.seed = 3;
+  run.instance = 1;
+  run.run_id = MakeRunId(run.study, "", run.optimiser, run.seed);
+  run.summary.optimiser = "lfopc";
+  run.summary.status = optimisers::Termination::kRefused;
+  run.summary.f_best = std::numeric_limits<double>::quiet_NaN();
+  run.summary.n_evaluations = 0;
+  run.summary.n_failed_evaluations = 0;
+  run.summary.variable_names = {"x1", "x2", "x3", "x4"};
+  run.summary.lower = run.summary.upper = run.summary.x_initial = {1, 1, 1, 1};
+  run.summary.budget = 250;
+  run.summary.settings = {{"harness.fd_scheme", "central"}, {"stop.max_time_s", "60"}};
+  run.command_line = "vsopt suite --suite ci.toml --out x";
+  run.inputs = {
+      {"suite", "/b/ci.toml", Sha256Hex("name = \"ci\"\n"), "name = \"ci\"\n"},
+      {"road_table", "/b/t.csv", Sha256Hex("distance_m,height_m\n"), "distance_m,height_m\n"}};
+  run.known_optimum = optimisers::KnownOptimum{
+      17.0140173, {1.0, 4.743, 3.82115, 1.37941}, "Hock and Schittkowski (1981), problem 71", {}};
+  run.suite.name = "ci";
+  run.suite.budget = 100;
+  run.suite.seeds = {1, 2};
+  run.suite.instances = {1};
+  run.suite.studies = {"problem:hs071"};
+  run.suite.optimisers = {"lfopc", "ipopt"};
+  run.suite.settings = {"lfopc.delta=0.5", "harness.threads=1"};
+  run.suite.task_study = "problem:hs071";
+  run.suite.task_optimiser = "lfopc";
+  run.suite.task_seed = 3;
+  run.suite.task_instance = 1;
+  run.suite.task_settings = {"lfopc.delta=0.5", "harness.threads=1"};
+  return run;
+}
+
+TEST(Provenance, BudgetSettingsKnownOptimumAndSuiteAreWrittenAndReadBack) {
+  const auto dir = testing::FreshDir();
+  const RunRecord run = ProvenanceRun();
+  WriteRuns(dir / "p.h5", {}, std::vector<RunRecord>{run});
+  // The layout, read with the raw C API.
+  {
+    const testing::RawFile raw(dir / "p.h5");
+    const std::string g = "/runs/" + run.run_id;
+    EXPECT_EQ(raw.AttributeInt(g, "budget"), 250);
+    EXPECT_EQ(raw.AttributeClass(g + "/settings", "harness.fd_scheme"), H5T_STRING);
+    EXPECT_EQ(raw.AttributeDouble(g + "/known_optimum", "f"), 17.0140173);
+    EXPECT_EQ(raw.Doubles(g + "/known_optimum/x"), run.known_optimum->x);
+    EXPECT_EQ(raw.AttributeInt(g + "/suite", "budget"), 100);
+    EXPECT_EQ(raw.AttributeInt(g + "/suite", "task_seed"), 3);
+    EXPECT_EQ(raw.DatasetClass(g + "/suite/settings"), H5T_STRING);
+  }
+  const RunRecord back = ReadRuns(dir / "p.h5").at(0);
+  EXPECT_EQ(back.summary.budget, 250);
+  EXPECT_EQ(back.summary.settings, run.summary.settings);
+  ASSERT_TRUE(back.known_optimum.has_value());
+  EXPECT_EQ(back.known_optimum->f, run.known_optimum->f);
+  EXPECT_EQ(back.known_optimum->x, run.known_optimum->x);
+  EXPECT_EQ(back.known_optimum->source, run.known_optimum->source);
+  EXPECT_EQ(back.suite, run.suite);
+  ASSERT_EQ(back.inputs.size(), 2u);
+  EXPECT_EQ(back.inputs[1].role, "road_table");
+
+  // A file written before these existed: budget -1, nothing else.
+  RunRecord old = run;
+  old.summary.budget = -1;
+  old.summary.settings.clear();
+  old.known_optimum.reset();
+  old.suite = {};
+  old.inputs.clear();
+  WriteRuns(dir / "old.h5", {}, std::vector<RunRecord>{old});
+  const RunRecord old_back = ReadRuns(dir / "old.h5").at(0);
+  EXPECT_EQ(old_back.summary.budget, -1);
+  EXPECT_TRUE(old_back.summary.settings.empty());
+  EXPECT_FALSE(old_back.known_optimum.has_value());
+  EXPECT_TRUE(old_back.suite.empty());
+}
+
+// Each defect of the provenance is refused on read, naming the object and the reason (a negative
+// budget, which the writer cannot write, is a case of the hostile corpus: tests/hostile/result).
+TEST(Provenance, DefectiveProvenanceIsRefusedOnRead) {
+  const auto dir = testing::FreshDir();
+  struct Case {
+    std::string name;
+    void (*edit)(RunRecord&);
+    std::string object, reason;
+  };
+  const Case cases[] = {
+      {"setting", [](RunRecord& r) { r.summary.settings.emplace_back("lfopc.delta", "1"); },
+       "/settings@lfopc.delta", "not a harness. or stop. setting"},
+      {"sha", [](RunRecord& r) { r.inputs[1].text += "0,0\n"; }, "/inputs/sha256",
+       "entry 1 (road_table /b/t.csv) is not the SHA-256 of its text"},
+      {"known_x", [](RunRecord& r) { r.known_optimum->x.pop_back(); }, "/known_optimum/x",
+       "has 3 values for the 4 variable_names"},
+      {"suite_file", [](RunRecord& r) { r.inputs.erase(r.inputs.begin()); }, "/inputs",
+       "hold no suite file"},
+      {"suite_budget", [](RunRecord& r) { r.suite.budget = 0; }, "/suite@budget", "not >= 1"},
+  };
+  for (const Case& c : cases) {
+    RunRecord run = ProvenanceRun();
+    c.edit(run);
+    const auto file = dir / (c.name + ".h5");
+    WriteRuns(file, {}, std::vector<RunRecord>{run});
+    try {
+      ReadRuns(file, false);
+      ADD_FAILURE() << c.name << ": read without complaint";
+    } catch (const hdf5::Error& e) {
+      EXPECT_EQ(e.key(), "/runs/" + run.run_id + c.object) << c.name;
+      EXPECT_NE(std::string(e.reason()).find(c.reason), std::string::npos)
+          << c.name << ": " << e.what();
+    }
+    // merge refuses it too, and writes nothing.
+    const std::vector<std::filesystem::path> inputs{file};
+    EXPECT_THROW(MergeRunFiles(inputs, dir / (c.name + "_merged.h5")), hdf5::Error) << c.name;
+    EXPECT_FALSE(std::filesystem::exists(dir / (c.name + "_merged.h5"))) << c.name;
+  }
+}
+
 }  // namespace
 }  // namespace vsopt::results
