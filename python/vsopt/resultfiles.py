@@ -5,6 +5,12 @@
     results.history    # one row per history row: run_id, evaluation (1-based), f, kind, ...
     results.fronts     # one row per point of a run's front (multi-objective runs; else empty)
 
+A run's provenance (docs/results_schema.md) is in `runs` too: `budget` (NaN when not recorded),
+`settings` (harness./stop. -> value), `options`, `f_known` and `x_known` (a built-in problem's
+published optimum, NaN and empty when none) and `suite` (the suite's name, "" when none); every
+other attribute and small dataset of the run is in `results.provenance`. The reader refuses a
+defective provenance as `vsopt merge` does (an input whose sha256 is not that of its text, ...).
+
 A run's problem is its (study, case, instance): `instance` is 1 when the run does not record it
 (docs/interface.md §10). In a multi-objective run (§11) `history/f` has one column per
 objective: the history has them as f1..fk (names in the run's `objective_names`) and `f` is the
@@ -15,6 +21,7 @@ Nothing here computes a result; vsopt.stats does.
 from __future__ import annotations
 
 import csv
+import hashlib
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -192,6 +199,54 @@ def _validate_run(file: Path, where: str, run, attrs: dict) -> None:
     if isinstance(f_best, str):
         raise ResultFileError(file, f"{where}@f_best", f"not a number: {f_best!r}")
     _validate_summary_against_history(file, where, run, h, attrs)
+    _validate_provenance(file, where, run, attrs, len(names))
+
+
+def _validate_provenance(file: Path, where: str, run, attrs: dict, n_variables: int) -> None:
+    """The provenance, when present, is whole (docs/results_schema.md, "Provenance"), as the C++
+    reader checks it (results/provenance.cpp, ReadRunProvenance): budget >= 0, settings strings
+    named harness.* or stop.*, inputs columns of one length each with the SHA-256 of its text,
+    known_optimum/x empty or one value per variable, a suite/ with its suite file in inputs."""
+    budget = attrs.get("budget")
+    if budget is not None and (isinstance(budget, (bool, float, str)) or int(budget) < 0):
+        raise ResultFileError(file, f"{where}@budget", f"not a budget >= 0: {budget!r}")
+    if "settings" in run:
+        for key, value in run["settings"].attrs.items():
+            if not (key.startswith("harness.") or key.startswith("stop.")):
+                raise ResultFileError(file, f"{where}/settings@{key}",
+                                      "not a harness. or stop. setting")
+            if not isinstance(_text(value), str):
+                raise ResultFileError(file, f"{where}/settings@{key}", "not a string")
+    roles = []
+    if "inputs" in run:
+        g = run["inputs"]
+        columns = {key: _strings(g[key]) if key in g else None
+                   for key in ("role", "path", "sha256", "text")}
+        for key, values in columns.items():
+            if values is None:
+                raise ResultFileError(file, f"{where}/inputs/{key}", "missing")
+        if len({len(v) for v in columns.values()}) != 1:
+            raise ResultFileError(file, f"{where}/inputs", "columns of different lengths")
+        for i, (role, path, sha, text) in enumerate(zip(*columns.values())):
+            if hashlib.sha256(text.encode()).hexdigest() != sha:
+                raise ResultFileError(file, f"{where}/inputs/sha256",
+                                      f"entry {i} ({role} {path}) is not the SHA-256 of its text")
+        roles = columns["role"]
+    if "known_optimum" in run:
+        x = run["known_optimum"]["x"] if "x" in run["known_optimum"] else None
+        if x is None or x.ndim != 1 or len(x) not in (0, n_variables):
+            raise ResultFileError(file, f"{where}/known_optimum/x",
+                                  f"not 0 or {n_variables} values (one per variable)")
+    if "suite" in run:
+        suite = run["suite"]
+        for key in ("name", "budget", "task_study", "task_optimiser", "task_seed",
+                    "task_instance"):
+            if key not in suite.attrs:
+                raise ResultFileError(file, f"{where}/suite@{key}", "missing")
+        if "suite" not in roles:
+            raise ResultFileError(file, f"{where}/inputs",
+                                  f"the run is a task of suite '{_text(suite.attrs['name'])}' "
+                                  "but its inputs hold no suite file (role suite)")
 
 
 def _validate_summary_against_history(file: Path, where: str, run, h, attrs: dict) -> None:
@@ -264,6 +319,16 @@ def _read_run(file: Path, run_id: str, run, with_history: bool, with_criteria: b
         row["options"] = _attributes(run["options"])
     else:
         row["options"] = {}
+    # Provenance (docs/results_schema.md): the harness and stop settings as resolved, the known
+    # optimum of a built-in problem, the suite of a suite task; NaN/empty where not recorded.
+    row.setdefault("budget", np.nan)
+    row["settings"] = _attributes(run["settings"]) if "settings" in members else {}
+    if "known_optimum" in members:
+        row["f_known"] = float(run["known_optimum"].attrs["f"])
+        row["x_known"] = run["known_optimum"]["x"][()].astype(float)
+    else:
+        row["f_known"], row["x_known"] = np.nan, np.zeros(0)
+    row["suite"] = _text(run["suite"].attrs["name"]) if "suite" in members else ""
 
     history = None
     if "history" in members:

@@ -1,5 +1,9 @@
 """vsopt.resultfiles against the raw HDF5 (h5py) and against files written here by hand."""
 
+import hashlib
+import re
+from pathlib import Path
+
 import h5py
 import numpy as np
 import pandas as pd
@@ -32,9 +36,13 @@ def test_reads_every_run_and_history_row_of_the_ci_baseline():
     assert results.fronts.empty and results.objective_names() == []
 
 
+def texts(values):
+    return np.array(values, dtype=h5py.string_dtype())
+
+
 def test_instances_fronts_and_provenance(tmp_path):
-    # A run with an instance, a two-objective run with its front, and provenance the reader
-    # does not know (a group of settings and the text of an input file, as issue 10 adds).
+    # A run with an instance, a two-objective run with its front, and its provenance (an input
+    # file's text and SHA-256, a group the reader does not know).
     f2 = np.array([[3.0, 1.0], [2.0, 2.0], [1.0, 4.0]])
     runs = [
         simple_run("s__a__s1__i2", "s", "a", [3, 2, 1], instance=2),
@@ -42,7 +50,11 @@ def test_instances_fronts_and_provenance(tmp_path):
          "variable_names": ["a"], "objective_names": ["comfort", "tyre_force"],
          "history": {"f": f2},
          "front": {"f": f2[1:], "hypervolume": 5.0, "reference_point": [4.0, 5.0]},
-         "extra": {"inputs/study_toml": "name = \"mo\"\n", "inputs/study_sha256": "ab12"}},
+         "extra": {"inputs/role": texts(["study"]), "inputs/path": texts(["mo.toml"]),
+                   "inputs/text": texts(['name = "mo"\n']),
+                   # sha256sum of the text above
+                   "inputs/sha256": texts([hashlib.sha256(b'name = "mo"\n').hexdigest()]),
+                   "lineage/parent": "run 7"}},
     ]
     path = write_result_file(tmp_path / "t.h5", runs)
     with h5py.File(path, "a") as f:
@@ -63,7 +75,8 @@ def test_instances_fronts_and_provenance(tmp_path):
     np.testing.assert_array_equal(front[["f1", "f2"]], f2[1:])
     prov = results.provenance["mo__nsga2__s1"]
     assert prov["/runs/mo__nsga2__s1/inputs"]["command_line"] == "vsopt optimise ..."
-    assert prov["/runs/mo__nsga2__s1/inputs/study_toml"]["value"] == 'name = "mo"\n'
+    assert prov["/runs/mo__nsga2__s1/inputs/text"]["value"] == ['name = "mo"\n']
+    assert prov["/runs/mo__nsga2__s1/lineage/parent"]["value"] == "run 7"
     assert prov["/runs/mo__nsga2__s1/front"]["hypervolume"] == 5.0
     assert prov["/runs/mo__nsga2__s1"]["optimiser"] == "pagmo:nsga2"
 
@@ -173,3 +186,21 @@ def test_refuses_a_run_that_breaks_the_layout_naming_the_object(tmp_path):
                 resultfiles.read(path, history=history)
     # The untouched copy reads.
     assert len(resultfiles.read(defective("intact", lambda run: None)).runs) == 1
+
+
+def test_refuses_defective_provenance_as_the_command_line_does(tmp_path):
+    # The provenance defects of the hostile corpus (tests/hostile/result/make_files.py), which
+    # merge, compare and report refuse: the Python reader names the same object.
+    import sys
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "hostile" / "result"))
+    import make_files
+    provenance = ["budget_negative", "budget_text", "setting_not_harness", "setting_not_text",
+                  "input_text_edited", "input_columns_short", "known_x_short",
+                  "suite_without_file"]
+    for name in provenance:
+        key = make_files.DEFECTS[name][1]
+        path = tmp_path / f"{name}.h5"
+        make_files.write_defective(name, path)
+        with pytest.raises(resultfiles.ResultFileError, match=re.escape(key)) as error:
+            resultfiles.read(path, history=False)
+        assert str(path) in str(error.value)

@@ -6,6 +6,7 @@ Run this to write the cases' case.toml files again after adding a defect:
     /usr/bin/python3 tests/hostile/result/make_files.py
 """
 
+import hashlib
 from pathlib import Path
 
 import h5py
@@ -65,6 +66,53 @@ def shift_x_best(run):
     replace("x_best", x)(run)
 
 
+def add_inputs(role, path, text, sha=None):
+    """An inputs/ group of one file (docs/results_schema.md, "Provenance")."""
+    def edit(run):
+        g = run.require_group("inputs")
+        g.attrs["command_line"] = "vsopt optimise --problem hs071"
+        digest = sha if sha is not None else hashlib.sha256(text.encode()).hexdigest()
+        for key, value in (("role", role), ("path", path), ("sha256", digest), ("text", text)):
+            g[key] = strings([value])
+    return edit
+
+
+def add_settings(key, value):
+    def edit(run):
+        run.require_group("settings").attrs[key] = value
+    return edit
+
+
+def add_known_optimum(x):
+    def edit(run):
+        g = run.create_group("known_optimum")
+        g.attrs["f"] = 17.0140173
+        g.attrs["source"] = "Hock and Schittkowski (1981), problem 71"
+        g["x"] = np.asarray(x, float)
+    return edit
+
+
+def add_suite(run):
+    g = run.create_group("suite")
+    g.attrs["name"] = "ci"
+    g.attrs["budget"] = 100
+    g["seeds"] = np.array([1], np.int64)
+    g["instances"] = np.array([1], np.int64)
+    g["studies"] = strings(["problem:hs071"])
+    g["optimisers"] = strings(["lfopc"])
+    g["settings"] = strings([])
+    g.attrs["task_study"] = "problem:hs071"
+    g.attrs["task_optimiser"] = "lfopc"
+    g.attrs["task_seed"] = 1
+    g.attrs["task_instance"] = 1
+    g["task_settings"] = strings([])
+
+
+def inputs_short_column(run):
+    add_inputs("study", "s.toml", "name = \"s\"\n")(run)
+    replace("inputs/sha256", strings([]))(run)
+
+
 # case folder -> (what, the key the message must name, the defect)
 DEFECTS = {
     "f_best_missing": ("no f_best attribute", "f_best", delete_attribute("f_best")),
@@ -108,6 +156,23 @@ DEFECTS = {
                                             set_attribute("n_failed_evaluations", 100)(run))),
     "n_failed_wrong": ("n_failed_evaluations 3 for a history of no failed row",
                        "n_failed_evaluations", set_attribute("n_failed_evaluations", 3)),
+    # The provenance (docs/results_schema.md, "Provenance"), when present, must be whole.
+    "budget_negative": ("a budget of -1", "budget", set_attribute("budget", -1)),
+    "budget_text": ("a budget that is a string", "budget", set_attribute("budget", "100")),
+    "setting_not_harness": ("an optimiser option among the harness and stop settings",
+                            "settings", add_settings("lfopc.delta", "0.5")),
+    "setting_not_text": ("a harness setting that is a number, not text", "harness.threads",
+                         add_settings("harness.threads", 1)),
+    "input_text_edited": ("an input file whose text is not the one its sha256 was taken of",
+                          "inputs/sha256",
+                          add_inputs("study", "s.toml", "name = \"s\"\n",
+                                     hashlib.sha256(b'name = "t"\n').hexdigest())),
+    "input_columns_short": ("input columns of different lengths", "inputs",
+                            inputs_short_column),
+    "known_x_short": ("a known optimum x of 3 values for 4 variables", "known_optimum/x",
+                      add_known_optimum([1.0, 4.743, 3.82115])),
+    "suite_without_file": ("a suite task whose inputs hold no suite file", "inputs",
+                           lambda run: (add_inputs("study", "s.toml", "")(run), add_suite(run))),
 }
 
 
@@ -119,7 +184,8 @@ COMMANDS = {
                                       "x_best_short", "history_kind_missing", "f_best_beaten"]),
     "compare": (["compare", "{root}/results/reference/ci.h5", "run.h5"],
                 ["f_best_missing", "history_extra_row", "history_f_text", "x_best_short",
-                 "history_kind_missing", "f_best_of_no_row"]),
+                 "history_kind_missing", "f_best_of_no_row", "input_text_edited",
+                 "budget_negative"]),
 }
 
 
