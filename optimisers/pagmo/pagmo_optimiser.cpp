@@ -455,9 +455,23 @@ pagmo::algorithm MakeAlgorithm(const Algorithm& a, const PagmoOptions& o, unsign
   throw std::logic_error("pagmo: no algorithm '" + std::string(n) + "'");
 }
 
-// The first line of a pagmo exception (the rest is a source location and a stack).
+// MOEA/D's grid weights for k objectives: the points of a simplex lattice of h divisions,
+// C(h + k - 1, k - 1) of them, one per individual (pagmo::decomposition_weights).
+long GridWeights(int k, int h) {
+  double c = 1.0;
+  for (int i = 1; i < k; ++i) c = c * (h + i) / i;
+  return std::lround(c);
+}
+
+// What a pagmo exception says: the text after "what: " of pagmo_throw's "\nfunction: ...\nwhere:
+// ...\nwhat: <text>\n", else the first line of another exception's message.
 std::string FirstLine(const std::string& what) {
   std::string s = what;
+  if (const std::size_t at = s.find("\nwhat: "); at != std::string::npos) {
+    s = s.substr(at + 7);
+    while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+    return s.substr(0, s.find('\n'));
+  }
   const std::size_t function = s.find("\nfunction:");
   if (function != std::string::npos) s = s.substr(0, function);
   while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
@@ -503,7 +517,7 @@ std::vector<OptionInfo> PagmoOptimiser::Options() const {
 unsigned PagmoOptimiser::PopulationSeed(std::uint64_t seed) { return Seed32(seed, 0); }
 unsigned PagmoOptimiser::AlgorithmSeed(std::uint64_t seed) { return Seed32(seed, 1); }
 
-int PagmoOptimiser::DefaultPopulation(int dimension) const {
+int PagmoOptimiser::DefaultPopulation(int dimension, int n_objectives) const {
   const Algorithm& a = *Find(algorithm_);
   if (options_.population > 0) return options_.population;
   if (algorithm_ == "cmaes" || algorithm_ == "xnes") {
@@ -512,7 +526,14 @@ int PagmoOptimiser::DefaultPopulation(int dimension) const {
                     4 + static_cast<int>(std::floor(3.0 * std::log(std::max(dimension, 1)))));
   }
   if (a.name == "simulated_annealing" || a.name == "compass_search") return 1;  // the start
-  // A front needs more points than a single optimum: 100, as Deb et al. (2002) ran NSGA-II.
+  // A front needs more points than a single optimum: 100, as Deb et al. (2002) ran NSGA-II; for
+  // MOEA/D's grid weights with three or more objectives the smallest lattice of at least 100
+  // (105 for three).
+  if (a.name == "moead" && options_.weight_generation == "grid" && n_objectives >= 3) {
+    int h = 1;
+    while (GridWeights(n_objectives, h) < 100) ++h;
+    return static_cast<int>(GridWeights(n_objectives, h));
+  }
   if (a.multi_objective) return 100;
   return std::max(a.min_population, 20);
 }
@@ -534,7 +555,8 @@ std::optional<std::string> PagmoOptimiser::DoRefusal(const Harness& problem) con
             : algorithm_ == "simulated_annealing" ? "bin_size"
                                                   : "generations");
   }
-  const int population = DefaultPopulation(problem.dimension());
+  const int k = static_cast<int>(problem.objective().objective_names().size());
+  const int population = DefaultPopulation(problem.dimension(), k);
   if (population < a.min_population) {
     return name() + " needs a population of at least " + std::to_string(a.min_population) +
            ", got " + std::to_string(population);
@@ -542,6 +564,19 @@ std::optional<std::string> PagmoOptimiser::DoRefusal(const Harness& problem) con
   if (algorithm_ == "nsga2" && population % 4 != 0) {
     return name() + " needs a population that is a multiple of 4, got " +
            std::to_string(population);
+  }
+  if (algorithm_ == "moead" && options_.weight_generation == "grid" && k >= 3) {
+    // With three or more objectives only some populations have grid weights (GridWeights).
+    int h = 1;
+    while (GridWeights(k, h) < population) ++h;
+    if (GridWeights(k, h) != population) {
+      return name() + ": weight_generation = grid has a weight for " +
+             std::to_string(GridWeights(k, h - 1)) + " or " + std::to_string(GridWeights(k, h)) +
+             " individuals with " + std::to_string(k) + " objectives, not " +
+             std::to_string(population) +
+             ": set pagmo.population=" + std::to_string(GridWeights(k, h)) +
+             " or pagmo.weight_generation=low_discrepancy";
+    }
   }
   if (algorithm_ == "moead" && options_.neighbours >= population) {
     return name() + ": neighbours (" + std::to_string(options_.neighbours) +
@@ -561,7 +596,8 @@ std::optional<std::string> PagmoOptimiser::DoRefusal(const Harness& problem) con
 Optimiser::Outcome PagmoOptimiser::DoMinimise(Harness& harness, std::uint64_t seed) {
   const Algorithm& a = *Find(algorithm_);
   const int n = harness.dimension();
-  const int population = DefaultPopulation(n);
+  const int population =
+      DefaultPopulation(n, static_cast<int>(harness.objective().objective_names().size()));
   const bool constrained = harness.n_inequality() + harness.n_equality() > 0;
   adapters::BudgetModeScope scope(harness, a.kind == Kind::kGenerational
                                                ? BudgetMode::kIterationBoundary

@@ -81,7 +81,8 @@ class PagmoOptimiser final : public Optimiser {
   // pagmo's own count of fitness calls in the last run (pagmo::problem::get_fevals of the
   // population's problem), for the tests that check the harness against it; -1 before a run.
   long pagmo_fevals() const { return pagmo_fevals_; }
-  int DefaultPopulation(int dimension) const;
+  // The population for a problem of `dimension` variables and `n_objectives` objectives.
+  int DefaultPopulation(int dimension, int n_objectives = 1) const;
   // The seeds pagmo gets from a run's seed: the first population's sampler and the algorithm's
   // (the tests repeat a run in plain pagmo with them).
   static unsigned PopulationSeed(std::uint64_t seed);

@@ -279,6 +279,60 @@ TEST(MultiObjective, SingleObjectiveMethodsAreRefusedUnlessScalarised) {
   EXPECT_FALSE(MakeOptimiser("pagmo:gaco")->capabilities().multi_objective);
 }
 
+// Three objectives on two variables in [0, 1]: x1, x2 and 2 - x1 - x2 (every design is on the
+// front), enough to see MOEA/D's grid weights: one per point of a simplex lattice of H divisions,
+// C(H + 2, 2) for three objectives: 91 (H = 12) and 105 (H = 13) bracket the default 100.
+class ThreeObjectives final : public Objective {
+ public:
+  std::string name() const override { return "three"; }
+  const std::vector<Variable>& variables() const override { return variables_; }
+  const std::vector<std::string>& objective_names() const override { return names_; }
+
+ protected:
+  Evaluation DoEvaluate(std::span<const double> x) const override {
+    Evaluation e;
+    e.objectives = {x[0], x[1], 2.0 - x[0] - x[1]};
+    e.value = e.objectives[0];
+    return e;
+  }
+
+ private:
+  std::vector<Variable> variables_{{"x1", 0.0, 1.0, 0.5}, {"x2", 0.0, 1.0, 0.5}};
+  std::vector<std::string> names_{"a", "b", "c"};
+};
+
+TEST(MultiObjective, MoeadGridWeightsNeedALatticePopulationWithThreeObjectives) {
+  const ThreeObjectives three;
+  // By default the smallest lattice of at least 100 individuals: 105 (H = 13).
+  {
+    Harness harness(three, OptionsWithBudget(315));
+    const Summary s = MakeOptimiser("pagmo:moead")->Minimise(harness, 1);
+    EXPECT_EQ(s.status, Termination::kMaxEvaluations) << s.message;
+    EXPECT_EQ(s.n_evaluations, 315);
+    EXPECT_FALSE(s.front.empty());
+  }
+  // A population set off the lattice is refused with the sizes that would do.
+  auto moead = MakeOptimiser("pagmo:moead");
+  moead->SetOption("population", "100");
+  Harness harness(three, OptionsWithBudget(300));
+  const Summary refused = moead->Minimise(harness, 1);
+  EXPECT_EQ(refused.status, Termination::kRefused);
+  EXPECT_NE(refused.message.find("91 or 105"), std::string::npos) << refused.message;
+  EXPECT_NE(refused.message.find("pagmo.population=105"), std::string::npos) << refused.message;
+  EXPECT_EQ(refused.n_evaluations, 0);
+  for (const char* fix : {"population=91", "weight_generation=low_discrepancy"}) {
+    auto fixed = MakeOptimiser("pagmo:moead");
+    fixed->SetOption("population", "100");
+    const std::string setting(fix);
+    fixed->SetOption(setting.substr(0, setting.find('=')), setting.substr(setting.find('=') + 1));
+    Harness h(three, OptionsWithBudget(300));
+    const Summary s = fixed->Minimise(h, 1);
+    EXPECT_EQ(s.status, Termination::kMaxEvaluations) << fix << ": " << s.message;
+    EXPECT_EQ(s.n_evaluations, 300) << fix;
+    EXPECT_FALSE(s.front.empty()) << fix;
+  }
+}
+
 // Weighted 0.5/0.5 the zdt1 objective is f1/2 + g(1 - sqrt(f1/g))/2, least at g = 1 (x2.. = 0)
 // and f1 = 1/4: 0.5 * (0.25 + 0.5) = 0.375. BOBYQA gets there; the run is still multi-objective:
 // every objective recorded, a front, a hypervolume.
