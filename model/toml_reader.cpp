@@ -289,6 +289,23 @@ std::vector<double> TableReader::Numbers(std::string_view key, ArrayRule rule,
   return out;
 }
 
+std::vector<std::vector<double>> TableReader::NumberRows(std::string_view key, ArrayRule rule,
+                                                         NumberRange range) const {
+  const toml::array& rows = Array(key, "arrays of numbers", rule);
+  std::vector<std::vector<double>> out;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::string where = IndexedKey(key, i);
+    const toml::array* row = rows[i].as_array();
+    if (row == nullptr) Fail(where, Got("an array of numbers", rows[i]));
+    if (row->empty()) Fail(where, "must not be empty");
+    std::vector<double>& values = out.emplace_back();
+    for (std::size_t j = 0; j < row->size(); ++j) {
+      values.push_back(NumberOf(*this, (*row)[j], IndexedKey(where, j), range));
+    }
+  }
+  return out;
+}
+
 std::vector<std::int64_t> TableReader::Integers(std::string_view key, ArrayRule rule,
                                                 IntegerRange range) const {
   const toml::array& array = Array(key, "integers", rule);

@@ -159,6 +159,10 @@ class TableReader {
   std::vector<std::int64_t> Integers(std::string_view key, ArrayRule rule = {},
                                      IntegerRange range = {}) const;
   std::vector<std::string> Strings(std::string_view key, ArrayRule rule = {}) const;
+  // An array of arrays of numbers (`rule` on the outer one), each row not empty, every value in
+  // `range`; value j of row i is named key[i][j].
+  std::vector<std::vector<double>> NumberRows(std::string_view key, ArrayRule rule = {},
+                                              NumberRange range = {}) const;
 
   // A sub-table [key] with its own keys.
   TableReader Table(std::string_view key, std::initializer_list<std::string_view> keys) const;

@@ -616,7 +616,8 @@ RunRecord ReadRun(const hdf5::Group& runs, const std::string& id, bool with_hist
 }  // namespace
 
 std::string MakeRunId(std::string_view study, std::string_view case_name,
-                      std::string_view optimiser, std::uint64_t seed, int instance) {
+                      std::string_view optimiser, std::uint64_t seed, int instance,
+                      std::span<const double> weights) {
   std::string id(study);
   if (!case_name.empty()) {
     id += "__";
@@ -626,10 +627,20 @@ std::string MakeRunId(std::string_view study, std::string_view case_name,
   id += optimiser;
   id += "__s" + std::to_string(seed);
   if (instance != 1) id += "__i" + std::to_string(instance);
+  if (!weights.empty()) id += "__w" + WeightsText(weights);
   for (char& c : id) {
     if (c == '/' || c == ' ' || c == '\t' || c == '\n' || c == '\r') c = '_';
   }
   return id;
+}
+
+std::string WeightsText(std::span<const double> weights, char separator) {
+  std::string text;
+  for (const double w : weights) {
+    if (!text.empty()) text += separator;
+    text += model::FormatShortest(w);
+  }
+  return text;
 }
 
 void WriteRuns(const std::filesystem::path& path, const FileMetadata& metadata,

@@ -59,11 +59,16 @@ struct RunRecord {
   SuiteProvenance suite;
 };
 
-// A stable run id: study, case (when not empty), optimiser, seed and instance (when not 1) joined
-// by "__", with '/' and white space replaced by '_' ("damper-dirt__dirt-40__nlopt:LN_BOBYQA__s1",
-// "damper-dirt__lfopc__s1__i3").
+// A stable run id: study, case (when not empty), optimiser, seed, instance (when not 1) and the
+// weights a run was given to scalarise a multi-objective study (when any; docs/interface.md §11)
+// joined by "__", with '/' and white space replaced by '_'
+// ("damper-dirt__dirt-40__nlopt:LN_BOBYQA__s1", "damper-dirt__lfopc__s1__i3",
+// "tradeoff__lfopc__s1__w0.25_0.75").
 std::string MakeRunId(std::string_view study, std::string_view case_name,
-                      std::string_view optimiser, std::uint64_t seed, int instance = 1);
+                      std::string_view optimiser, std::uint64_t seed, int instance = 1,
+                      std::span<const double> weights = {});
+// The weights of a run id, "0.25_0.75" (each the shortest decimal that reads back as it).
+std::string WeightsText(std::span<const double> weights, char separator = '_');
 
 // Writes the runs into one new file, atomically. Everything is checked before the file exists:
 // std::invalid_argument for a bad or duplicate run id or a seed >= 2^63, std::logic_error when

@@ -217,10 +217,12 @@ struct Names {
   }
 };
 
-std::vector<ObjectiveTerm> ReadObjective(const TableReader& top, const Names& names) {
+// The terms of an objective: the tables [[<owner>.<key>]] (at least one), weights >= 0 and not
+// all 0.
+std::vector<ObjectiveTerm> ReadTerms(const TableReader& owner, std::string_view key,
+                                     const Names& names) {
   std::vector<ObjectiveTerm> terms;
-  for (const TableReader& r :
-       top.Tables("objective", {"criterion", "weight", "case", "normalise"}, 1)) {
+  for (const TableReader& r : owner.Tables(key, {"criterion", "weight", "case", "normalise"}, 1)) {
     ObjectiveTerm t;
     t.criterion = names.Criterion(r);
     // As case weights: a negative weight would reward what the term measures.
@@ -231,8 +233,61 @@ std::vector<ObjectiveTerm> ReadObjective(const TableReader& top, const Names& na
   }
   double weight_sum = 0.0;
   for (const auto& t : terms) weight_sum += t.weight;
-  if (!(weight_sum > 0.0)) top.Fail("objective", "the objective weights sum to zero");
+  if (!(weight_sum > 0.0)) owner.Fail(key, "the weights sum to zero");
   return terms;
+}
+
+// [[objectives]] (docs/interface.md §11): two or more, names unique, a reference on all or none.
+std::vector<NamedObjective> ReadObjectives(const TableReader& top, const Names& names) {
+  std::vector<NamedObjective> objectives;
+  std::set<std::string> seen;
+  const std::vector<TableReader> tables = top.Tables("objectives", {"name", "terms", "reference"});
+  for (const TableReader& r : tables) {
+    NamedObjective o;
+    o.name = r.String("name");
+    if (!seen.insert(o.name).second) r.Fail("name", "duplicate objective \"" + o.name + "\"");
+    o.terms = ReadTerms(r, "terms", names);
+    o.reference = r.OptionalNumber("reference");
+    if (o.reference.has_value() != tables.front().Has("reference")) {
+      r.Fail("reference",
+             "given on some objectives only: the reference point needs one value "
+             "per objective (or none: the objectives at the initial design)");
+    }
+    objectives.push_back(std::move(o));
+  }
+  if (objectives.size() < 2) {
+    top.Fail("objectives",
+             "one objective: a multi-objective study has two or more (a single "
+             "objective is [[objective]])");
+  }
+  return objectives;
+}
+
+// The objective: [[objective]], or [[objectives]] with an optional scalarisation.
+void ReadGoals(const TableReader& top, const Names& names, Study& study) {
+  if (top.Has("objectives")) {
+    if (top.Has("objective")) {
+      top.Fail("objective", "a study has [[objective]] or [[objectives]], not both");
+    }
+    study.objectives = ReadObjectives(top, names);
+  } else {
+    study.objective = ReadTerms(top, "objective", names);
+  }
+  const std::optional<std::string> scalarisation =
+      top.OptionalChoice("scalarisation", {"weighted_sum"});
+  if (scalarisation && study.objectives.empty()) {
+    top.Fail("scalarisation", "a single-objective study has nothing to scalarise");
+  }
+  if (!scalarisation) {
+    if (top.Has("weights")) top.Fail("weights", "needs scalarisation = \"weighted_sum\"");
+    return;
+  }
+  study.weights =
+      top.Numbers("weights", model::ArrayRule::SizeOf(study.objectives.size(), "objectives"),
+                  NumberRange::NonNegative());
+  double sum = 0.0;
+  for (const double w : study.weights) sum += w;
+  if (!(sum > 0.0)) top.Fail("weights", "the weights sum to zero");
 }
 
 std::vector<StudyConstraint> ReadConstraints(const TableReader& top, const Names& names) {
@@ -383,9 +438,10 @@ Study ParseStudy(std::string_view toml_text, const std::filesystem::path& file,
     throw std::invalid_argument("ParseStudy: instance " + std::to_string(instance) + " < 1");
   }
   const toml::table root = model::ParseToml(toml_text, file.string());
-  const TableReader top(root, file.string(), "",
-                        {"name", "description", "vehicle", "dt", "output_every", "criteria",
-                         "cases", "gradient", "stop", "variables", "objective", "constraints"});
+  const TableReader top(
+      root, file.string(), "",
+      {"name", "description", "vehicle", "dt", "output_every", "criteria", "cases", "gradient",
+       "stop", "variables", "objective", "objectives", "scalarisation", "weights", "constraints"});
   Study study;
   study.file = file;
   study.instance = instance;
@@ -403,7 +459,7 @@ Study ParseStudy(std::string_view toml_text, const std::filesystem::path& file,
     names.criteria.insert(c.name);
   }
   for (const auto& c : study.cases) names.cases.insert(c.name);
-  study.objective = ReadObjective(top, names);
+  ReadGoals(top, names, study);
   study.constraints = ReadConstraints(top, names);
   CheckDesigns(study);
   ReadRoads(top, study);
@@ -416,6 +472,7 @@ optimisers::HarnessOptions HarnessOptionsFor(const Study& study, optimisers::Har
   const long budget = base.stopping.max_evaluations;  // not a [stop] key: --budget sets it
   base.stopping = study.stop;
   base.stopping.max_evaluations = budget;
+  base.weights = study.weights;
   return base;
 }
 

@@ -16,6 +16,11 @@
 //   [[objective]] case (a case name; default every case, summed by case weight),
 //               normalise (bool, default false: divide by the value at the initial design),
 //               weight (default 1)
+//   [[objectives]] instead of [[objective]] (docs/interface.md §11): two or more, each a name,
+//               its [[objectives.terms]] (the keys of [[objective]]) and reference (optional, on
+//               every objective or none: the hypervolume's reference point); with them,
+//               scalarisation = "weighted_sum" and weights (one per objective, >= 0, not all 0)
+//               at the top level let single-objective methods take the study
 //   [[constraints]] case (default: one constraint per case), and at least one of upper, lower;
 //               named "<case>/<criterion><=<upper>" and ">=<lower>" (there is no name key)
 //   [gradient]  scheme = "forward" | "central" (default forward), step (absolute step for the
@@ -72,6 +77,15 @@ struct ObjectiveTerm {
   bool normalise = false;
 };
 
+// One objective of a multi-objective study (docs/interface.md §11): its [[objectives]] table's
+// name, its [[objectives.terms]] (summed over cases as [[objective]]'s are) and `reference`, the
+// value of this objective beyond which a design adds nothing to the hypervolume.
+struct NamedObjective {
+  std::string name;
+  std::vector<ObjectiveTerm> terms;
+  std::optional<double> reference;  // every objective has one, or none has
+};
+
 struct StudyConstraint {
   std::string criterion;
   std::optional<double> upper;
@@ -96,7 +110,12 @@ struct Study {
   int output_every = 1;
   std::vector<StudyCase> cases;
   std::vector<StudyVariable> variables;
-  std::vector<ObjectiveTerm> objective;
+  std::vector<ObjectiveTerm> objective;  // [[objective]]; empty in a multi-objective study
+  // [[objectives]] (docs/interface.md §11): two or more, or none in a single-objective study.
+  std::vector<NamedObjective> objectives;
+  // scalarisation = "weighted_sum": one weight per objective, so that single-objective methods
+  // take the study (optimisers::HarnessOptions::weights); empty otherwise.
+  std::vector<double> weights;
   std::vector<StudyConstraint> constraints;
   GradientSettings gradient;
   // [stop], read through optimisers::StoppingTable(): the defaults where the file is silent;
@@ -124,7 +143,8 @@ Study ParseStudy(std::string_view toml_text, const std::filesystem::path& file,
 // road files are TOML integers >= 0).
 std::uint64_t InstanceSeed(int instance, std::uint64_t seed);
 
-// Harness options carrying the study's finite-difference scheme and [stop] (the CLI adds the rest).
+// Harness options carrying the study's finite-difference scheme, [stop] and weights (the CLI adds
+// the rest).
 optimisers::HarnessOptions HarnessOptionsFor(const Study& study,
                                              optimisers::HarnessOptions base = {});
 

@@ -53,6 +53,17 @@ struct StudyObjective::Outcome {
 
 StudyObjective::StudyObjective(Study study) : study_(std::move(study)) {
   const std::string file = study_.file.string();
+  // Every objective's terms in one list, each with its objective's index (one objective, 0, for
+  // [[objective]]).
+  terms_ = study_.objective;
+  term_goal_.assign(terms_.size(), 0);
+  for (std::size_t k = 0; k < study_.objectives.size(); ++k) {
+    const NamedObjective& o = study_.objectives[k];
+    objective_names_.push_back(o.name);
+    if (o.reference) reference_point_.push_back(*o.reference);
+    terms_.insert(terms_.end(), o.terms.begin(), o.terms.end());
+    term_goal_.insert(term_goal_.end(), o.terms.size(), k);
+  }
   for (const auto& v : study_.variables) {
     targets_.push_back(v.target);
     variables_.push_back(v.variable);
@@ -103,11 +114,11 @@ StudyObjective::StudyObjective(Study study) : study_(std::move(study)) {
     }
   }
   // Residuals: one per (case, term that applies) when every product of weights is >= 0, so that
-  // their squares are the terms of the objective.
-  bool all_nonnegative = true;
+  // their squares are the terms of the objective (of a single-objective study only).
+  bool all_nonnegative = objective_names_.empty();
   std::size_t pairs = 0;
   for (const auto& c : study_.cases) {
-    for (const auto& t : study_.objective) {
+    for (const auto& t : terms_) {
       if (!Applies(t, c)) continue;
       ++pairs;
       if (c.weight < 0.0 || t.weight < 0.0) all_nonnegative = false;
@@ -116,13 +127,13 @@ StudyObjective::StudyObjective(Study study) : study_(std::move(study)) {
   n_residuals_ = all_nonnegative ? pairs : 0;
 
   // Normalisers: one evaluation of the initial design when any term asks for them.
-  normalisers_.assign(study_.cases.size(), std::vector<double>(study_.objective.size(), kNaN));
+  normalisers_.assign(study_.cases.size(), std::vector<double>(terms_.size(), kNaN));
   bool any_normalised = false;
   for (std::size_t i = 0; i < study_.cases.size(); ++i) {
-    for (std::size_t t = 0; t < study_.objective.size(); ++t) {
-      if (!Applies(study_.objective[t], study_.cases[i])) continue;
+    for (std::size_t t = 0; t < terms_.size(); ++t) {
+      if (!Applies(terms_[t], study_.cases[i])) continue;
       normalisers_[i][t] = 1.0;
-      any_normalised = any_normalised || study_.objective[t].normalise;
+      any_normalised = any_normalised || terms_[t].normalise;
     }
   }
   if (any_normalised) {
@@ -134,12 +145,12 @@ StudyObjective::StudyObjective(Study study) : study_(std::move(study)) {
           "normalise needs the initial design, which failed: " + initial.failure_reason);
     }
     for (std::size_t i = 0; i < study_.cases.size(); ++i) {
-      for (std::size_t t = 0; t < study_.objective.size(); ++t) {
-        const ObjectiveTerm& term = study_.objective[t];
+      for (std::size_t t = 0; t < terms_.size(); ++t) {
+        const ObjectiveTerm& term = terms_[t];
         if (!term.normalise || !Applies(term, study_.cases[i])) continue;
         const double n = initial.criteria[i].Get(term.criterion);
         if (!(std::isfinite(n) && n > 0.0)) {
-          throw InputError(file, "objective[" + std::to_string(t + 1) + "].normalise",
+          throw InputError(file, TermKey(t) + ".normalise",
                            term.criterion + " is " + fmt::format("{}", n) + " in case \"" +
                                study_.cases[i].name +
                                "\" at the initial design; cannot normalise by it");
@@ -157,6 +168,14 @@ const model::PreparedRoad& StudyObjective::prepared_road(std::size_t case_index,
 
 double StudyObjective::normaliser(std::size_t case_index, std::size_t term_index) const {
   return normalisers_.at(case_index).at(term_index);
+}
+
+std::string StudyObjective::TermKey(std::size_t t) const {
+  if (study_.objectives.empty()) return "objective[" + std::to_string(t + 1) + "]";
+  std::size_t first = 0;  // the index in terms_ of the first term of t's objective
+  while (term_goal_[first] != term_goal_[t]) ++first;
+  return "objectives[" + std::to_string(term_goal_[t] + 1) + "].terms[" +
+         std::to_string(t - first + 1) + "]";
 }
 
 model::Vehicle StudyObjective::VehicleAt(std::span<const double> x) const {
@@ -341,6 +360,7 @@ StudyEvaluation StudyObjective::Account(Outcome run) const {
   for (const auto& info : constraint_info_) out.constraint_names.push_back(info.name);
   if (!e.ok) return out;
   out.objective = e.value;
+  out.objectives = e.objectives;
   out.constraints = e.constraints;
   const std::size_t per_case = criterion_names_.size() / study_.cases.size();
   for (std::size_t i = 0; i < study_.cases.size(); ++i) {
@@ -372,19 +392,21 @@ std::vector<optimisers::Evaluation> StudyObjective::DoEvaluateBatch(
 optimisers::Evaluation StudyObjective::Assemble(Outcome run) const {
   if (!run.ok) return optimisers::Evaluation::Failed(std::move(run.failure_reason));
   optimisers::Evaluation e;
-  e.value = 0.0;
+  std::vector<double> goals(std::max<std::size_t>(1, objective_names_.size()), 0.0);
   if (n_residuals_ > 0) e.residuals.reserve(n_residuals_);
   for (std::size_t i = 0; i < study_.cases.size(); ++i) {
     const StudyCase& c = study_.cases[i];
-    for (std::size_t t = 0; t < study_.objective.size(); ++t) {
-      const ObjectiveTerm& term = study_.objective[t];
+    for (std::size_t t = 0; t < terms_.size(); ++t) {
+      const ObjectiveTerm& term = terms_[t];
       if (!Applies(term, c)) continue;
       const double scaled = run.criteria[i].Get(term.criterion) / normalisers_[i][t];
       const double contribution = c.weight * term.weight * scaled;
-      e.value += contribution;
+      goals[term_goal_[t]] += contribution;
       if (n_residuals_ > 0) e.residuals.push_back(std::sqrt(std::max(0.0, contribution)));
     }
   }
+  e.value = goals.front();  // a multi-objective study's value is its first objective (§11)
+  if (!objective_names_.empty()) e.objectives = std::move(goals);
   e.constraints.reserve(constraint_terms_.size());
   for (const ConstraintTerm& ct : constraint_terms_) {
     const double v =

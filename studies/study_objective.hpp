@@ -5,6 +5,8 @@
 // case's road (prepared once, at construction) and compute every criterion over the case's
 // window (with seeds: on each road realisation, combined by the case's statistic); then
 //   objective   = sum over cases c of w_c * sum over terms t (that apply to c) of w_t * C_ct / N_ct
+//                 (a multi-objective study, docs/interface.md §11: one such sum per objective over
+//                 its own terms, the value being the first)
 //   constraints = per (constraint, case), in the harness convention (feasible <= 0) and
 //                 dimensionless: (C - upper) / |upper| and (lower - C) / |lower| (without the
 //                 division when the bound is 0), named "<case>/<criterion><=<upper>" and
@@ -34,6 +36,7 @@ struct StudyEvaluation {
   bool ok = false;
   std::string failure_reason;
   double objective = std::numeric_limits<double>::quiet_NaN();
+  std::vector<double> objectives;  // a multi-objective study's, in [[objectives]] order (§11)
   std::vector<std::string> constraint_names;
   std::vector<double> constraints;  // feasible <= 0, in constraint_names order
   struct Case {
@@ -63,6 +66,10 @@ class StudyObjective final : public optimisers::Objective {
     return optimisers::ThreadSafety::kConcurrent;  // Simulate is thread-safe; *this is read-only
   }
   std::size_t n_residuals() const override { return n_residuals_; }
+  // A multi-objective study's (docs/interface.md §11): its [[objectives]] names, and the
+  // reference point of their `reference` values (empty: the objectives at the initial design).
+  const std::vector<std::string>& objective_names() const override { return objective_names_; }
+  std::vector<double> reference_point() const override { return reference_point_; }
 
   const Study& study() const { return study_; }
   const std::vector<StudyCase>& cases() const { return study_.cases; }
@@ -72,7 +79,8 @@ class StudyObjective final : public optimisers::Objective {
   const model::PreparedRoad& prepared_road(std::size_t case_index,
                                            std::size_t realisation = 0) const;
   std::size_t n_prepared_roads() const { return prepared_.size(); }
-  // N_ct of term t for case c (1 when the term is not normalised; NaN when t does not apply to c).
+  // N_ct of term t for case c (1 when the term is not normalised; NaN when t does not apply to c);
+  // t counts [[objective]]'s terms, or every [[objectives]]'s terms in file order.
   double normaliser(std::size_t case_index, std::size_t term_index) const;
 
   // The modified vehicle at x (throws InvalidDesign when a characteristic cannot be built).
@@ -107,6 +115,7 @@ class StudyObjective final : public optimisers::Objective {
   std::optional<std::string> NonFinite(std::size_t case_index,
                                        const model::Criteria& criteria) const;
   StudyEvaluation Account(Outcome run) const;
+  std::string TermKey(std::size_t t) const;  // "objective[2]", "objectives[1].terms[2]" (messages)
   optimisers::Evaluation Assemble(Outcome run) const;  // objective, constraints, criteria
 
   Study study_;
@@ -124,7 +133,11 @@ class StudyObjective final : public optimisers::Objective {
   std::vector<std::unique_ptr<model::PreparedRoad>> prepared_;  // by study_.roads index
   std::vector<model::SimulationOptions> options_;               // per case
   std::vector<std::vector<model::CriteriaPlan>> plans_;         // per case, per realisation
-  std::vector<double> durations_;                 // s simulated per case and realisation
+  std::vector<double> durations_;             // s simulated per case and realisation
+  std::vector<ObjectiveTerm> terms_;          // every objective's, in file order
+  std::vector<std::size_t> term_goal_;        // the objective of each term (0: [[objective]])
+  std::vector<std::string> objective_names_;  // [[objectives]]' names; empty: one objective
+  std::vector<double> reference_point_;
   std::vector<std::vector<double>> normalisers_;  // [case][term]
   std::size_t n_residuals_ = 0;
 };

@@ -57,11 +57,28 @@ void ReadKeys(const TableReader& top, Suite& suite) {
   suite.studies = top.Strings("studies", model::ArrayRule::Unique(1));
   suite.optimisers = top.Strings("optimisers", model::ArrayRule::Unique(1));
   if (top.Has("settings")) suite.settings = top.Strings("settings", model::ArrayRule::Unique(1));
+  // Weighted-sum scalarisations of the multi-objective studies (docs/interface.md §11).
+  if (top.Has("weights")) {
+    suite.weights =
+        top.NumberRows("weights", model::ArrayRule::AtLeast(1), model::NumberRange::NonNegative());
+    for (std::size_t k = 0; k < suite.weights.size(); ++k) {
+      const std::vector<double>& row = suite.weights[k];
+      double sum = 0.0;
+      for (const double w : row) sum += w;
+      if (!(sum > 0.0)) top.Fail(model::IndexedKey("weights", k), "the weights sum to zero");
+      const auto earlier = suite.weights.begin() + static_cast<std::ptrdiff_t>(k);
+      if (std::find(suite.weights.begin(), earlier, row) != earlier) {
+        top.Fail(model::IndexedKey("weights", k), "listed twice");
+      }
+    }
+  }
 }
 
-// Every optimiser name, and whether its results depend on the seed.
-std::map<std::string, bool> StochasticOptimisers(const TableReader& top, const Suite& suite) {
-  std::map<std::string, bool> stochastic;
+// Every optimiser name and its capabilities (whether its results depend on the seed, whether it
+// takes several objectives).
+std::map<std::string, optimisers::Capabilities> OptimiserCapabilities(const TableReader& top,
+                                                                      const Suite& suite) {
+  std::map<std::string, optimisers::Capabilities> capabilities;
   for (std::size_t i = 0; i < suite.optimisers.size(); ++i) {
     const std::string& o = suite.optimisers[i];
     // A Python optimiser (python:<module>:<function>, docs/interface.md §12) runs in its own
@@ -71,16 +88,16 @@ std::map<std::string, bool> StochasticOptimisers(const TableReader& top, const S
         top.Fail(model::IndexedKey("optimisers", i),
                  "'" + o + "': expected python:<module>:<function>");
       }
-      stochastic[o] = true;
+      capabilities[o].stochastic = true;
       continue;
     }
     try {
-      stochastic[o] = optimisers::MakeOptimiser(o)->capabilities().stochastic;
+      capabilities[o] = optimisers::MakeOptimiser(o)->capabilities();
     } catch (const std::exception& e) {
       top.Fail(model::IndexedKey("optimisers", i), e.what());
     }
   }
-  return stochastic;
+  return capabilities;
 }
 
 // Settings: their form and prefix here; the values of the optimisers' own options by the
@@ -120,6 +137,7 @@ struct Source {
   std::string study;  // the record's study: the study's name or "problem:<name>"
   std::filesystem::path file;
   std::string problem;
+  std::size_t n_objectives = 1;  // two or more: a multi-objective study (docs/interface.md §11)
 };
 
 // Every study file is read and checked now, so that a bad one stops the suite before any run.
@@ -130,12 +148,14 @@ std::vector<Source> ReadSources(const TableReader& top, const Suite& suite,
     const std::string& entry = suite.studies[i];
     if (entry.rfind(kProblemPrefix, 0) == 0) {
       const std::string problem = entry.substr(kProblemPrefix.size());
+      std::size_t n_objectives = 1;
       try {
-        optimisers::problems::MakeProblem(problem);
+        n_objectives = std::max<std::size_t>(
+            1, optimisers::problems::MakeProblem(problem)->objective_names().size());
       } catch (const std::exception& e) {
         top.Fail(model::IndexedKey("studies", i), e.what());
       }
-      sources.push_back({entry, {}, problem});
+      sources.push_back({entry, {}, problem, n_objectives});
     } else {
       const std::filesystem::path path = std::filesystem::absolute(base_dir / entry);
       if (auto why = model::InputFileProblem(path)) {
@@ -143,18 +163,44 @@ std::vector<Source> ReadSources(const TableReader& top, const Suite& suite,
       }
       // Every instance: each re-seeds the roads, and its roads are read (and checked) now.
       std::string name;
-      for (const int k : suite.instances) name = LoadStudy(path, k).name;
-      sources.push_back({name, path.lexically_normal(), ""});
+      std::size_t n_objectives = 1;
+      for (const int k : suite.instances) {
+        const Study study = LoadStudy(path, k);
+        name = study.name;
+        n_objectives = std::max<std::size_t>(1, study.objectives.size());
+      }
+      sources.push_back({name, path.lexically_normal(), "", n_objectives});
     }
   }
   return sources;
 }
 
-// Study x optimiser x seed x instance, sorted by run id; two entries of one run id are refused. A
-// built-in problem has no road: instance 1 only.
-std::vector<SuiteTask> PlanTasks(const TableReader& top, const Suite& suite,
-                                 const std::vector<Source>& sources,
-                                 const std::map<std::string, bool>& stochastic) {
+// The scalarisations a (study, optimiser) pair runs with: every row of `weights` for a
+// single-objective optimiser on a multi-objective study (each row one weight per objective),
+// else one run as the study says.
+std::vector<std::vector<double>> WeightsOf(const TableReader& top, const Suite& suite,
+                                           const Source& source, const std::string& optimiser,
+                                           const optimisers::Capabilities& capabilities) {
+  // A Python optimiser (its own process) is given no weights: it takes the study as it says.
+  if (suite.weights.empty() || source.n_objectives < 2 || capabilities.multi_objective ||
+      Family(optimiser) == "python") {
+    return {{}};
+  }
+  for (std::size_t k = 0; k < suite.weights.size(); ++k) {
+    if (suite.weights[k].size() != source.n_objectives) {
+      top.Fail(model::IndexedKey("weights", k),
+               std::to_string(suite.weights[k].size()) + " weights for the " +
+                   std::to_string(source.n_objectives) + " objectives of '" + source.study + "'");
+    }
+  }
+  return suite.weights;
+}
+
+// Study x optimiser x seed x instance (x weights), sorted by run id; two entries of one run id
+// are refused. A built-in problem has no road: instance 1 only.
+std::vector<SuiteTask> PlanTasks(
+    const TableReader& top, const Suite& suite, const std::vector<Source>& sources,
+    const std::map<std::string, optimisers::Capabilities>& capabilities) {
   std::vector<SuiteTask> tasks;
   std::map<std::string, std::string> owner;  // run id -> the studies entry it comes from
   for (std::size_t i = 0; i < sources.size(); ++i) {
@@ -174,22 +220,26 @@ std::vector<SuiteTask> PlanTasks(const TableReader& top, const Suite& suite,
         }
       }
       // Deterministic optimisers give the same run for every seed: run once.
-      const std::size_t n_seeds = stochastic.at(o) ? suite.seeds.size() : 1;
+      const std::size_t n_seeds = capabilities.at(o).stochastic ? suite.seeds.size() : 1;
       const std::vector<int> instances =
           task.problem.empty() ? suite.instances : std::vector<int>{1};
-      for (const int instance : instances) {
-        for (std::size_t k = 0; k < n_seeds; ++k) {
-          task.seed = suite.seeds[k];
-          task.instance = instance;
-          task.run_id =
-              results::MakeRunId(task.study, "", task.optimiser, task.seed, task.instance);
-          const auto [it, inserted] = owner.emplace(task.run_id, suite.studies[i]);
-          if (!inserted) {
-            top.Fail(model::IndexedKey("studies", i),
-                     "'" + suite.studies[i] + "' gives the run id '" + task.run_id + "' of '" +
-                         it->second + "' as well (two studies of one name?)");
+      for (const std::vector<double>& weights :
+           WeightsOf(top, suite, sources[i], o, capabilities.at(o))) {
+        task.weights = weights;
+        for (const int instance : instances) {
+          for (std::size_t k = 0; k < n_seeds; ++k) {
+            task.seed = suite.seeds[k];
+            task.instance = instance;
+            task.run_id = results::MakeRunId(task.study, "", task.optimiser, task.seed,
+                                             task.instance, task.weights);
+            const auto [it, inserted] = owner.emplace(task.run_id, suite.studies[i]);
+            if (!inserted) {
+              top.Fail(model::IndexedKey("studies", i),
+                       "'" + suite.studies[i] + "' gives the run id '" + task.run_id + "' of '" +
+                           it->second + "' as well (two studies of one name?)");
+            }
+            tasks.push_back(task);
           }
-          tasks.push_back(task);
         }
       }
     }
@@ -211,6 +261,7 @@ std::vector<std::string> SuiteTask::OptimiseArguments(const std::filesystem::pat
   args.insert(args.end(), {"--optimiser", optimiser, "--budget", std::to_string(budget), "--seed",
                            std::to_string(seed)});
   if (instance != 1) args.insert(args.end(), {"--instance", std::to_string(instance)});
+  if (!weights.empty()) args.insert(args.end(), {"--weights", results::WeightsText(weights, ',')});
   for (const std::string& s : settings) args.insert(args.end(), {"--set", s});
   if (!suite_file.empty()) {
     args.insert(args.end(), {"--suite-file", std::filesystem::absolute(suite_file).string(),
@@ -238,8 +289,9 @@ Suite LoadSuite(const std::filesystem::path& file) {
 
 namespace {
 
-constexpr std::string_view kSuiteKeys[] = {"name",      "description", "budget",     "seeds",
-                                           "instances", "studies",     "optimisers", "settings"};
+constexpr std::string_view kSuiteKeys[] = {"name",       "description", "budget",
+                                           "seeds",      "instances",   "studies",
+                                           "optimisers", "settings",    "weights"};
 
 }  // namespace
 
@@ -263,9 +315,9 @@ Suite ParseSuite(std::string_view toml_text, const std::filesystem::path& file,
   suite.file = file;
   suite.sha256 = results::Sha256Hex(toml_text);
   ReadKeys(top, suite);
-  const auto stochastic = StochasticOptimisers(top, suite);
+  const auto capabilities = OptimiserCapabilities(top, suite);
   CheckSettings(top, suite);
-  suite.tasks = PlanTasks(top, suite, ReadSources(top, suite, base_dir), stochastic);
+  suite.tasks = PlanTasks(top, suite, ReadSources(top, suite, base_dir), capabilities);
   return suite;
 }
 

@@ -18,6 +18,11 @@
 //                                 # optional: "<family>.KEY=VALUE" go to the optimisers of that
 //                                 # family (lfopc, dynamic-q, nlopt, ipopt, ceres), "harness." and
 //                                 # "stop." ones to every task
+//   weights = [[1, 0], [0.5, 0.5], [0, 1]]
+//                                 # optional (docs/interface.md §11): every single-objective
+//                                 # optimiser runs each multi-objective study once per row,
+//                                 # scalarised by its weighted sum (`optimise --weights`, run
+//                                 # ids ending __w1_0); multi-objective optimisers run it once
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -36,6 +41,7 @@ struct SuiteTask {
   std::string optimiser;
   std::uint64_t seed = 1;
   int instance = 1;
+  std::vector<double> weights;  // of a scalarised run (`--weights`); empty: as the study says
   long budget = 0;
   std::vector<std::string> settings;  // the suite's settings that apply to this optimiser
   // The suite file and the SHA-256 of the text it was planned from: the task records both
@@ -66,8 +72,9 @@ struct Suite {
   std::vector<std::string> studies;  // as written
   std::vector<std::string> optimisers;
   std::vector<std::string> settings;
-  std::string sha256;            // of the text read
-  std::vector<SuiteTask> tasks;  // sorted by run id
+  std::string sha256;                        // of the text read
+  std::vector<std::vector<double>> weights;  // the weighted-sum sweep; empty: none
+  std::vector<SuiteTask> tasks;              // sorted by run id
 };
 
 // Reads and checks a suite file and every study file it names (LoadStudy), before any task runs.

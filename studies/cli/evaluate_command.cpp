@@ -6,6 +6,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -95,6 +96,13 @@ nlohmann::ordered_json EvaluationJson(const studies::StudyObjective& objective,
   for (const auto& v : objective.variables()) j["variables"].push_back(v.name);
   j["x"] = x;
   j["objective"] = e.objective;
+  if (objective.multi_objective()) {  // docs/interface.md §11
+    j["objectives"] = nlohmann::ordered_json::object();
+    for (std::size_t k = 0; k < objective.objective_names().size(); ++k) {
+      j["objectives"][objective.objective_names()[k]] =
+          k < e.objectives.size() ? e.objectives[k] : std::numeric_limits<double>::quiet_NaN();
+    }
+  }
   j["constraints"] = nlohmann::ordered_json::object();
   for (std::size_t k = 0; k < e.constraint_names.size(); ++k) {
     j["constraints"][e.constraint_names[k]] = e.constraints[k];
@@ -205,7 +213,14 @@ int PrintDesign(const EvaluateArgs& args, const studies::StudyObjective& objecti
     std::cout << "  status: failed: " << e.failure_reason << '\n';
     return 1;
   }
-  std::cout << "  objective: " << FormatNumber(e.objective) << '\n';
+  if (objective.multi_objective()) {  // one line per objective (docs/interface.md §11)
+    for (std::size_t k = 0; k < objective.objective_names().size(); ++k) {
+      std::cout << "  objective " << objective.objective_names()[k] << ": "
+                << FormatNumber(e.objectives.at(k)) << '\n';
+    }
+  } else {
+    std::cout << "  objective: " << FormatNumber(e.objective) << '\n';
+  }
   for (std::size_t k = 0; k < e.constraint_names.size(); ++k) {
     std::cout << "  constraint " << e.constraint_names[k] << ": " << FormatNumber(e.constraints[k])
               << (e.constraints[k] <= 0.0 ? " (satisfied)" : " (VIOLATED)") << '\n';

@@ -17,6 +17,7 @@
 #include <variant>
 #include <vector>
 
+#include "model/format.hpp"
 #include "model/input_file.hpp"
 #include "optimisers/harness.hpp"
 #include "optimisers/library_versions.hpp"
@@ -56,6 +57,9 @@ struct OptimiseArgs {
   std::uint64_t seed = 1;
   int instance = 1;  // docs/interface.md §10: re-seeds the study's random roads
   std::vector<std::string> settings;
+  // scalarisation = "weighted_sum" of a multi-objective study or problem (docs/interface.md §11):
+  // one weight per objective, replacing a study's own; empty: the study's.
+  std::vector<double> weights;
   std::string out;
   std::string write_vehicle;  // the best design's vehicle file (studies)
   bool json = false;
@@ -255,6 +259,31 @@ results::SuiteProvenance SuiteOfTask(const OptimiseArgs& args, const std::string
   return p;
 }
 
+// --weights for `objective`: one per objective of a multi-objective one, finite, >= 0, not all 0.
+std::vector<double> CheckedWeights(const std::vector<double>& weights, const Objective& objective) {
+  const std::size_t k = objective.objective_names().size();
+  if (k < 2) {
+    throw std::invalid_argument("optimise: --weights: " + objective.name() +
+                                " has one objective; weights scalarise a multi-objective study "
+                                "or problem (docs/interface.md §11)");
+  }
+  if (weights.size() != k) {
+    throw std::invalid_argument("optimise: --weights: " + std::to_string(weights.size()) +
+                                " weights for the " + std::to_string(k) + " objectives of " +
+                                objective.name());
+  }
+  double sum = 0.0;
+  for (const double w : weights) {
+    if (!(std::isfinite(w) && w >= 0.0)) {
+      throw std::invalid_argument("optimise: --weights: " + model::FormatShortest(w) +
+                                  " is not a finite number >= 0");
+    }
+    sum += w;
+  }
+  if (!(sum > 0.0)) throw std::invalid_argument("optimise: --weights: the weights sum to zero");
+  return weights;
+}
+
 // writes_outputs: this process writes --out and --write-vehicle (not an MPI rank > 0).
 Prepared Prepare(const OptimiseArgs& args, bool writes_outputs) {
   if (!args.write_vehicle.empty() && args.study.empty()) {
@@ -290,6 +319,18 @@ Prepared Prepare(const OptimiseArgs& args, bool writes_outputs) {
       RequireOutputFile("--write-vehicle", args.write_vehicle, inputs);
     }
   }
+  // Weights scalarise for single-objective optimisers (docs/interface.md §11); a multi-objective
+  // one takes the objectives as they are, so a study's weights do not apply to it.
+  if (p.optimiser->capabilities().multi_objective) {
+    if (!args.weights.empty()) {
+      throw std::invalid_argument(
+          "optimise: --weights scalarise for single-objective optimisers; " + args.optimiser +
+          " takes the objectives as they are");
+    }
+    p.harness_options.weights.clear();
+  } else if (!args.weights.empty()) {
+    p.harness_options.weights = CheckedWeights(args.weights, *p.objective);
+  }
   p.budget = args.budget > 0 ? args.budget
                              : (args.study.empty() ? kDefaultProblemBudget : kDefaultStudyBudget);
   p.harness_options.stopping.max_evaluations = p.budget;
@@ -313,6 +354,10 @@ int RunOptimise(const OptimiseArgs& args) {
     throw std::invalid_argument("optimise: --instance needs a --study (a problem has no roads)");
   }
   if (Family(args.optimiser) == "python") {
+    if (!args.weights.empty()) {
+      throw std::invalid_argument("optimise: --weights scalarises for the built-in optimisers; " +
+                                  args.optimiser + " runs in its own Python process");
+    }
     if (args.mpi) {
       throw std::invalid_argument("optimise: --mpi runs the built-in optimisers; " +
                                   args.optimiser + " runs in its own Python process");
@@ -395,8 +440,8 @@ int RunOptimise(const OptimiseArgs& args) {
     record.optimiser = args.optimiser;
     record.seed = args.seed;
     record.instance = args.instance;
-    record.run_id =
-        results::MakeRunId(record.study, "", record.optimiser, record.seed, record.instance);
+    record.run_id = results::MakeRunId(record.study, "", record.optimiser, record.seed,
+                                       record.instance, args.weights);
     record.summary = summary;
     record.command_line = results::CommandLine();
     record.inputs = inputs;
@@ -496,6 +541,12 @@ void AddOptimise(CLI::App& app, int& status) {
                   "road files' own seeds")
       ->check(WholeNumberIn(1, 1 << 30))
       ->capture_default_str();
+  sub->add_option("--weights", args->weights,
+                  "W1,W2,...: scalarise a multi-objective study or problem by the weighted sum "
+                  "of its objectives (one weight each, >= 0), so that a single-objective "
+                  "optimiser takes it; replaces the study's weights; the run id ends "
+                  "__w<W1>_<W2>...")
+      ->delimiter(',');
   sub->add_option("--set", args->settings, "PREFIX.KEY=VALUE, repeatable (e.g. lfopc.delta=0.5)");
   sub->add_option("--out", args->out, "write the run (summary and full history) to this HDF5 file");
   sub->add_option("--write-vehicle", args->write_vehicle,

@@ -138,6 +138,65 @@ optimisers = ["lfopc"]
   EXPECT_EQ(std::find(first.begin(), first.end(), "--instance"), first.end());
 }
 
+// A weighted-sum sweep (docs/interface.md §11) end to end on ZDT1 (f1 = x1, f2 = g (1 - sqrt(f1 /
+// g)), g >= 1 with g = 1 on the front): BOBYQA runs once per row, NSGA-II once; weight (1, 0) is
+// f1 alone, whose minimum is 0 at x1 = 0; (0, 1) is f2 alone, whose minimum is 0 at x1 = 1, g = 1.
+TEST(Suite, AWeightsSweepRunsEachSingleObjectiveMethodOncePerRowAndReportsTheFronts) {
+  const fs::path dir = TempDir();
+  Write(dir / "sweep.toml", R"(
+name = "sweep"
+budget = 400
+studies = ["problem:zdt1"]
+optimisers = ["nlopt:LN_BOBYQA", "pagmo:nsga2"]
+weights = [[1, 0], [0.5, 0.5], [0, 1]]
+)");
+  const auto plan = vsopt::studies::LoadSuite(dir / "sweep.toml");
+  std::set<std::string> ids;
+  for (const auto& t : plan.tasks) ids.insert(t.run_id);
+  const std::set<std::string> expected = {
+      "problem:zdt1__nlopt:LN_BOBYQA__s1__w0.5_0.5", "problem:zdt1__nlopt:LN_BOBYQA__s1__w0_1",
+      "problem:zdt1__nlopt:LN_BOBYQA__s1__w1_0", "problem:zdt1__pagmo:nsga2__s1"};
+  EXPECT_EQ(ids, expected);
+  const fs::path out = dir / "out";
+  Result r =
+      Vsopt("suite --suite " + Quoted(dir / "sweep.toml") + " --out " + Quoted(out) + " --jobs 2");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(RunIdsIn(out), expected);
+  for (const std::string& id : expected) {
+    const auto run = vsopt::results::ReadRuns(out / (id + ".h5")).at(0);
+    const auto& s = run.summary;
+    EXPECT_NE(s.status, vsopt::optimisers::Termination::kRefused) << id << ": " << s.message;
+    EXPECT_EQ(s.objective_names, (std::vector<std::string>{"f1", "f2"})) << id;
+    EXPECT_FALSE(s.front.empty()) << id;
+    if (id.find("nsga2") != std::string::npos) {
+      EXPECT_TRUE(s.weights.empty());
+      continue;
+    }
+    ASSERT_EQ(s.weights.size(), 2u) << id;
+    // f is the weighted sum of the objectives, row by row.
+    for (const auto& row : s.history.rows) {
+      if (!row.ok) continue;
+      EXPECT_DOUBLE_EQ(row.f, s.weights[0] * row.objectives[0] + s.weights[1] * row.objectives[1])
+          << id;
+    }
+    if (s.weights[1] == 0.0) {
+      EXPECT_LT(s.f_best, 1e-6) << id << ": f1 alone, minimum 0";
+    }
+    if (s.weights[0] == 0.0) {
+      EXPECT_LT(s.f_best, 1e-3) << id << ": f2 alone, minimum 0";
+    }
+  }
+  r = Vsopt("merge " + Quoted(out) + " --out " + Quoted(dir / "all.h5"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = Vsopt("report " + Quoted(dir / "all.h5"));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("objectives: f1, f2"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| nlopt:LN_BOBYQA | 1 |"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("| 0.5, 0.5 |"), std::string::npos) << r.out;
+  EXPECT_EQ(TableRows(r.out), 4u) << r.out;
+  fs::remove_all(dir);
+}
+
 // The CI subset of the hard suite (bench/suites/hard_ci.toml) end to end: every task's file, its
 // instance recorded, and instance 2 on another realisation of the dirt road (another f at the same
 // initial design).
@@ -342,7 +401,7 @@ TEST(Suite, BadSuiteFilesAreRefusedBeforeAnyTaskNamingFileAndKey) {
        "budget", "must be >= 1, got 0"},
       {good_head + "studies = [\"problem:hs035\"]\noptimisers = [\"lfopc\"]\nseed = [1]\n", "seed",
        "unknown key (known: name, description, budget, seeds, instances, studies, optimisers, "
-       "settings)"},
+       "settings, weights)"},
       {good_head + "studies = [\"problem:hs035\"]\noptimisers = [\"lfopc\"]\n"
                    "settings = [\"ipopt.tol=1e-6\"]\n",
        "settings[1]", "'ipopt.tol=1e-6': prefix 'ipopt' is neither harness, stop nor the family"},
@@ -464,7 +523,18 @@ TEST(Suite, EveryKindOfRefusalNamesTheKeyPath) {
             "must not be empty"},
            {head + "optimisers = [\"lfopc\"]\nbudget = 10\nsetting = []\n", "setting",
             "unknown key (known: name, description, budget, seeds, instances, studies, optimisers, "
-            "settings)"},
+            "settings, weights)"},
+           {head + "optimisers = [\"lfopc\"]\nbudget = 10\nweights = [[1, 0], [0, 0]]\n",
+            "weights[2]", "the weights sum to zero"},
+           {head + "optimisers = [\"lfopc\"]\nbudget = 10\nweights = [[1, -1]]\n", "weights[1][2]",
+            "must be"},
+           {head + "optimisers = [\"lfopc\"]\nbudget = 10\nweights = [[1, 1], [1, 1]]\n",
+            "weights[2]", "listed twice"},
+           {head + "optimisers = [\"lfopc\"]\nbudget = 10\nweights = [1, 1]\n", "weights[1]",
+            "must be an array of numbers"},
+           {"name = \"s\"\nstudies = [\"problem:zdt1\"]\noptimisers = [\"lfopc\"]\nbudget = 10\n"
+            "weights = [[1, 0, 0]]\n",
+            "weights[1]", "3 weights for the 2 objectives of 'problem:zdt1'"},
            {head + "optimisers = [\"lfopc\"]\nbudget = 10\ninstances = [0]\n", "instances[1]",
             "must be"},
            {head + "optimisers = [\"lfopc\"\nbudget = 10\n", "line 4, column 1",

@@ -126,6 +126,61 @@ TEST(StudyObjective, EqualsTheCriteriaOfADirectSimulation) {
   EXPECT_EQ(objective.variables()[1].name, "damper_rebound");
 }
 
+// docs/interface.md §11: each objective is its own weighted sum over the cases, here against
+// direct simulations (case weights 1 and 0.5); the value is the first objective, and the harness's
+// weighted sum of the objectives is what a scalarised single-objective method sees.
+TEST(StudyObjective, EachObjectiveOfAMultiObjectiveStudyIsItsOwnSumOverTheCases) {
+  const std::string two = R"(
+[[objectives]]
+name = "comfort"
+reference = 3.0
+[[objectives.terms]]
+criterion = "wk_rms_driver_acceleration"
+weight = 2.0
+[[objectives]]
+name = "tyre"
+reference = 5e5
+[[objectives.terms]]
+criterion = "max_tyre_force"
+[[objectives.terms]]
+criterion = "max_suspension_travel"
+case = "ditch-15"
+weight = 1e5
+)";
+  const StudyObjective objective(Parse(StudyText(two)));
+  EXPECT_THAT(objective.objective_names(), ::testing::ElementsAre("comfort", "tyre"));
+  EXPECT_THAT(objective.reference_point(), ::testing::ElementsAre(3.0, 5e5));
+  EXPECT_TRUE(objective.multi_objective());
+  EXPECT_EQ(objective.n_residuals(), 0u);  // residuals are of one objective only
+  const std::vector<double> x = {1.4, 0.7};
+  const optimisers::Evaluation e = objective.Evaluate(x);
+  ASSERT_TRUE(e.ok) << e.failure_reason;
+  const model::Criteria fast = Direct(1.4, 0.7, 20.0, 5.0);
+  const model::Criteria slow = Direct(1.4, 0.7, 15.0, 7.0);
+  const double comfort = 2.0 * fast.Get("wk_rms_driver_acceleration") +
+                         0.5 * 2.0 * slow.Get("wk_rms_driver_acceleration");
+  const double tyre = fast.Get("max_tyre_force") + 0.5 * slow.Get("max_tyre_force") +
+                      0.5 * 1e5 * slow.Get("max_suspension_travel");
+  ASSERT_EQ(e.objectives.size(), 2u);
+  EXPECT_NEAR(e.objectives[0], comfort, 1e-12 * comfort);
+  EXPECT_NEAR(e.objectives[1], tyre, 1e-12 * tyre);
+  EXPECT_EQ(e.value, e.objectives[0]);
+  // A batch gives each design's objectives as one evaluation does, bit for bit.
+  const std::vector<std::vector<double>> xs = {x, objective.initial()};
+  const std::vector<optimisers::Evaluation> batch = objective.EvaluateBatch(xs);
+  EXPECT_EQ(batch[0].objectives, e.objectives);
+  EXPECT_NE(batch[1].objectives, e.objectives);
+  // The account `vsopt evaluate` prints carries them too.
+  EXPECT_EQ(objective.EvaluateStudy(x).objectives, e.objectives);
+  // Scalarised in the harness: f is the weighted sum, the objectives are still recorded.
+  optimisers::HarnessOptions options;
+  options.weights = {1.0, 1e-5};
+  optimisers::Harness harness(objective, options);
+  const double f = harness.Evaluate(Eigen::Map<const Eigen::VectorXd>(x.data(), 2)).f;
+  EXPECT_NEAR(f, comfort + 1e-5 * tyre, 1e-12 * f);
+  EXPECT_EQ(harness.history().rows.at(0).objectives, e.objectives);
+}
+
 TEST(StudyObjective, PreparesEachRoadOnceAndSharesIt) {
   const StudyObjective objective(Parse(StudyText(kWk)));
   // Two cases on one road file: one prepared road, the same object for both, across evaluations.

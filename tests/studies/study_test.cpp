@@ -226,7 +226,8 @@ TEST(StudyFileError, WrongType) {
 TEST(StudyFileError, UnknownKey) {
   EXPECT_EQ(ErrorOf("nmae = \"x\"\n" + kHeader + kCase + kVariable + kObjective, "nmae"),
             "unknown key (known: name, description, vehicle, dt, output_every, criteria, cases, "
-            "gradient, stop, variables, objective, constraints)");
+            "gradient, stop, variables, objective, objectives, scalarisation, weights, "
+            "constraints)");
   EXPECT_EQ(ErrorOf(kHeader + kCase + kVariable + "fd_stepp = 0.1\n" + kObjective,
                     "variables[1].fd_stepp"),
             "unknown key (known: name, target, lower, upper, initial, fd_step)");
@@ -327,6 +328,118 @@ TEST(StudyFileError, NothingToDo) {
   EXPECT_THAT(ErrorOf(kHeader + kVariable + kObjective, "cases"), HasSubstr("at least one"));
   EXPECT_THAT(ErrorOf(kHeader + kCase + kObjective, "variables"), HasSubstr("at least one"));
   EXPECT_THAT(ErrorOf(kHeader + kCase + kVariable, "objective"), HasSubstr("at least one"));
+}
+
+// Two [[objectives]] tables of docs/interface.md §11 (the trade-off of comfort and tyre force).
+const std::string kTwoObjectives = R"(
+[[objectives]]
+name = "comfort"
+[[objectives.terms]]
+criterion = "wk_rms_driver_acceleration"
+[[objectives]]
+name = "tyre"
+[[objectives.terms]]
+criterion = "max_tyre_force"
+weight = 2.0
+normalise = true
+[[objectives.terms]]
+criterion = "max_tyre_deflection"
+)";
+
+TEST(StudyFile, MultiObjectiveStudyReadsEachObjectivesTermsAndItsScalarisation) {
+  const Study s = Parse(kHeader + kCase + kVariable + kTwoObjectives);
+  EXPECT_TRUE(s.objective.empty());
+  ASSERT_EQ(s.objectives.size(), 2u);
+  EXPECT_EQ(s.objectives[0].name, "comfort");
+  ASSERT_EQ(s.objectives[1].terms.size(), 2u);
+  EXPECT_EQ(s.objectives[1].terms[0].criterion, "max_tyre_force");
+  EXPECT_EQ(s.objectives[1].terms[0].weight, 2.0);
+  EXPECT_TRUE(s.objectives[1].terms[0].normalise);
+  EXPECT_EQ(s.objectives[1].terms[1].criterion, "max_tyre_deflection");
+  EXPECT_FALSE(s.objectives[0].reference.has_value());
+  EXPECT_TRUE(s.weights.empty());
+  EXPECT_TRUE(HarnessOptionsFor(s).weights.empty());
+
+  const Study w = Parse(kHeader + "scalarisation = \"weighted_sum\"\nweights = [0.25, 0.75]\n" +
+                        kCase + kVariable + kTwoObjectives);
+  EXPECT_THAT(w.weights, ::testing::ElementsAre(0.25, 0.75));
+  EXPECT_THAT(HarnessOptionsFor(w).weights, ::testing::ElementsAre(0.25, 0.75));
+
+  std::string with_reference = kTwoObjectives;
+  with_reference.replace(with_reference.find("name = \"comfort\""), 16,
+                         "name = \"comfort\"\nreference = 2.5");
+  with_reference.replace(with_reference.find("name = \"tyre\""), 13,
+                         "name = \"tyre\"\nreference = 4e5");
+  const Study r = Parse(kHeader + kCase + kVariable + with_reference);
+  EXPECT_EQ(r.objectives[0].reference, 2.5);
+  EXPECT_EQ(r.objectives[1].reference, 4e5);
+
+  // The shipped trade-off study: three objectives, a reference on each, equal weights.
+  const Study t =
+      LoadStudy(std::filesystem::path(VSOPT_SOURCE_DIR) / "studies/tradeoff/apc6x6_damper.toml");
+  ASSERT_EQ(t.objectives.size(), 3u);
+  EXPECT_EQ(t.objectives[2].name, "travel");
+  EXPECT_THAT(t.weights, ::testing::ElementsAre(1.0, 1.0, 1.0));
+}
+
+TEST(StudyFileError, MultiObjectiveRefusals) {
+  const std::string base = kHeader + kCase + kVariable;
+  EXPECT_THAT(ErrorOf(base + kObjective + kTwoObjectives, "objective"), HasSubstr("not both"));
+  const std::string one = kTwoObjectives.substr(0, kTwoObjectives.find("[[objectives]]", 5));
+  EXPECT_THAT(ErrorOf(base + one, "objectives"), HasSubstr("two or more"));
+  std::string same = kTwoObjectives;
+  same.replace(same.find("name = \"tyre\""), 13, "name = \"comfort\"");
+  EXPECT_THAT(ErrorOf(base + same, "objectives[2].name"), HasSubstr("duplicate objective"));
+  const std::string tyre = R"(
+[[objectives]]
+name = "tyre"
+[[objectives.terms]]
+criterion = "max_tyre_force"
+)";
+  EXPECT_THAT(ErrorOf(base + "[[objectives]]\nname = \"comfort\"\n" + tyre, "objectives[1].terms"),
+              HasSubstr("missing"));
+  std::string bad_criterion = kTwoObjectives;
+  bad_criterion.replace(bad_criterion.find("max_tyre_deflection"), 19, "comfort");
+  EXPECT_THAT(ErrorOf(base + bad_criterion, "objectives[2].terms[2].criterion"),
+              HasSubstr("unknown criterion"));
+  const std::string zero = R"(
+[[objectives]]
+name = "comfort"
+[[objectives.terms]]
+criterion = "wk_rms_driver_acceleration"
+weight = 0
+)";
+  EXPECT_THAT(ErrorOf(base + zero + tyre, "objectives[1].terms"), HasSubstr("sum to zero"));
+  std::string partial = kTwoObjectives;
+  partial.replace(partial.find("name = \"tyre\""), 13, "name = \"tyre\"\nreference = 4e5");
+  EXPECT_THAT(ErrorOf(base + partial, "objectives[2].reference"), HasSubstr("some objectives"));
+
+  const std::string ws = "scalarisation = \"weighted_sum\"\n";
+  EXPECT_THAT(
+      ErrorOf(kHeader + ws + "weights = [1.0]\n" + kCase + kVariable + kObjective, "scalarisation"),
+      HasSubstr("nothing to scalarise"));
+  EXPECT_THAT(
+      ErrorOf(kHeader + "weights = [1.0, 1.0]\n" + base.substr(kHeader.size()) + kTwoObjectives,
+              "weights"),
+      HasSubstr("scalarisation"));
+  EXPECT_THAT(ErrorOf(kHeader + ws + base.substr(kHeader.size()) + kTwoObjectives, "weights"),
+              HasSubstr("missing"));
+  EXPECT_THAT(
+      ErrorOf(kHeader + ws + "weights = [1.0]\n" + base.substr(kHeader.size()) + kTwoObjectives,
+              "weights"),
+      HasSubstr("as many as objectives"));
+  EXPECT_THAT(ErrorOf(kHeader + ws + "weights = [1.0, -1.0]\n" + base.substr(kHeader.size()) +
+                          kTwoObjectives,
+                      "weights[2]"),
+              HasSubstr(">= 0"));
+  EXPECT_THAT(
+      ErrorOf(kHeader + ws + "weights = [0, 0]\n" + base.substr(kHeader.size()) + kTwoObjectives,
+              "weights"),
+      HasSubstr("sum to zero"));
+  EXPECT_THAT(ErrorOf(kHeader + "scalarisation = \"chebyshev\"\nweights = [1, 1]\n" +
+                          base.substr(kHeader.size()) + kTwoObjectives,
+                      "scalarisation"),
+              HasSubstr("weighted_sum"));
 }
 
 TEST(StudyFileError, DuplicateNames) {
