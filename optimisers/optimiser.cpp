@@ -19,6 +19,11 @@ std::string Num(double v, const char* format = "%.10g") {
 
 }  // namespace
 
+HarnessOptions ScalarisedFor(const Capabilities& capabilities, HarnessOptions options) {
+  if (capabilities.multi_objective) options.weights.clear();
+  return options;
+}
+
 std::string Describe(const Capabilities& c) {
   std::string out = c.needs_gradient ? "gradient" : "derivative-free";
   if (c.inequality_constraints) out += ", ineq";

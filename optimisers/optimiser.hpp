@@ -29,6 +29,9 @@ struct Capabilities {
   bool multi_objective = false;
 };
 std::string Describe(const Capabilities& capabilities);  // "gradient, ineq, eq, bounds, seeded"
+// Weights scalarise for single-objective optimisers (docs/interface.md §11); a multi-objective
+// one takes the objectives as they are: `options` without its weights for it, as they are else.
+HarnessOptions ScalarisedFor(const Capabilities& capabilities, HarnessOptions options);
 
 // Fields start at sentinels (NaN, -1, kNotRun) so that a half-filled summary is obvious.
 struct Summary {

@@ -345,7 +345,8 @@ optimisers::HarnessOptions HarnessOptionsWith(const Problem& problem, long budge
                                               const std::string& optimiser_name,
                                               optimisers::Optimiser& optimiser,
                                               const std::vector<std::string>& settings) {
-  optimisers::HarnessOptions options = problem.harness_options();
+  optimisers::HarnessOptions options =
+      optimisers::ScalarisedFor(optimiser.capabilities(), problem.harness_options());
   options.stopping.max_evaluations = budget;
   for (const std::string& s : settings) {
     cli::ApplySetting(s, cli::Family(optimiser_name), optimiser, options);

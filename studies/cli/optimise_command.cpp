@@ -319,18 +319,13 @@ Prepared Prepare(const OptimiseArgs& args, bool writes_outputs) {
       RequireOutputFile("--write-vehicle", args.write_vehicle, inputs);
     }
   }
-  // Weights scalarise for single-objective optimisers (docs/interface.md §11); a multi-objective
-  // one takes the objectives as they are, so a study's weights do not apply to it.
-  if (p.optimiser->capabilities().multi_objective) {
-    if (!args.weights.empty()) {
-      throw std::invalid_argument(
-          "optimise: --weights scalarise for single-objective optimisers; " + args.optimiser +
-          " takes the objectives as they are");
-    }
-    p.harness_options.weights.clear();
-  } else if (!args.weights.empty()) {
-    p.harness_options.weights = CheckedWeights(args.weights, *p.objective);
+  // A study's weights do not apply to a multi-objective optimiser, nor may --weights.
+  if (p.optimiser->capabilities().multi_objective && !args.weights.empty()) {
+    throw std::invalid_argument("optimise: --weights scalarise for single-objective optimisers; " +
+                                args.optimiser + " takes the objectives as they are");
   }
+  if (!args.weights.empty()) p.harness_options.weights = CheckedWeights(args.weights, *p.objective);
+  p.harness_options = optimisers::ScalarisedFor(p.optimiser->capabilities(), p.harness_options);
   p.budget = args.budget > 0 ? args.budget
                              : (args.study.empty() ? kDefaultProblemBudget : kDefaultStudyBudget);
   p.harness_options.stopping.max_evaluations = p.budget;

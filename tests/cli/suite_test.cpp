@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "model/input_error.hpp"
+#include "optimisers/front.hpp"
 #include "results/compare.hpp"
 #include "results/run_file.hpp"
 #include "studies/suite.hpp"
@@ -195,6 +196,44 @@ weights = [[1, 0], [0.5, 0.5], [0, 1]]
   EXPECT_NE(r.out.find("| 0.5, 0.5 |"), std::string::npos) << r.out;
   EXPECT_EQ(TableRows(r.out), 4u) << r.out;
   fs::remove_all(dir);
+}
+
+// The shipped fronts of the trade-off study (results/reference/tradeoff.h5, made by
+// bench/suites/tradeoff.toml): every run of the suite is there and reads back checked, with the
+// study's three objectives and reference point; each stored hypervolume is that of its stored
+// front; a run that minimised one objective alone (weights 1 0 0, 0 1 0, 0 0 1) has its f_best
+// as the least value of that objective on its front (the least is never dominated).
+TEST(Suite, ShippedTradeOffFrontsAreReadAndReported) {
+  const fs::path source(VSOPT_SOURCE_DIR);
+  const auto suite = vsopt::studies::LoadSuite(source / "bench/suites/tradeoff.toml");
+  const fs::path file = source / "results/reference/tradeoff.h5";
+  const auto runs = vsopt::results::ReadRuns(file, false);
+  std::set<std::string> ids, planned;
+  for (const auto& t : suite.tasks) planned.insert(t.run_id);
+  for (const auto& run : runs) ids.insert(run.run_id);
+  EXPECT_EQ(ids, planned);
+  for (const auto& run : runs) {
+    const auto& s = run.summary;
+    EXPECT_EQ(s.objective_names, (std::vector<std::string>{"comfort", "tyre_force", "travel"}));
+    EXPECT_EQ(s.front.reference_point, (std::vector<double>{4.5, 4.5, 4.5})) << run.run_id;
+    ASSERT_FALSE(s.front.empty()) << run.run_id;
+    EXPECT_GT(s.front.hypervolume, 0.0) << run.run_id;
+    EXPECT_NEAR(vsopt::optimisers::Hypervolume(s.front.f, s.front.reference_point),
+                s.front.hypervolume, 1e-12 * s.front.hypervolume)
+        << run.run_id;
+    for (std::size_t k = 0; k < 3; ++k) {
+      std::vector<double> alone(3, 0.0);
+      alone[k] = 1.0;
+      if (s.weights != alone) continue;
+      double least = s.front.f[0][k];
+      for (const auto& point : s.front.f) least = std::min(least, point[k]);
+      EXPECT_EQ(s.f_best, least) << run.run_id;
+    }
+  }
+  const Result r = Vsopt("report " + Quoted(file));
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("objectives: comfort, tyre_force, travel"), std::string::npos) << r.out;
+  EXPECT_EQ(TableRows(r.out), planned.size()) << r.out;
 }
 
 // The CI subset of the hard suite (bench/suites/hard_ci.toml) end to end: every task's file, its

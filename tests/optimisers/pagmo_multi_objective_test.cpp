@@ -276,6 +276,13 @@ TEST(MultiObjective, SingleObjectiveMethodsAreRefusedUnlessScalarised) {
   EXPECT_NE(s.message.find("one objective"), std::string::npos) << s.message;
   EXPECT_NE(MakeOptimiser("pagmo:nsga2")->Options().size(), 0u);
   EXPECT_TRUE(MakeOptimiser("pagmo:maco")->capabilities().multi_objective);
+  // A study's weights are for single-objective methods only.
+  HarnessOptions weighted;
+  weighted.weights = {0.5, 0.5};
+  EXPECT_TRUE(
+      ScalarisedFor(MakeOptimiser("pagmo:nsga2")->capabilities(), weighted).weights.empty());
+  EXPECT_EQ(ScalarisedFor(MakeOptimiser("lfopc")->capabilities(), weighted).weights,
+            weighted.weights);
   EXPECT_FALSE(MakeOptimiser("pagmo:gaco")->capabilities().multi_objective);
 }
 
