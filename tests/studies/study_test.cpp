@@ -380,6 +380,15 @@ TEST(StudyFile, MultiObjectiveStudyReadsEachObjectivesTermsAndItsScalarisation) 
   ASSERT_EQ(t.objectives.size(), 3u);
   EXPECT_EQ(t.objectives[2].name, "travel");
   EXPECT_THAT(t.weights, ::testing::ElementsAre(1.0, 1.0, 1.0));
+  // Its shape variant: the same objectives over the 36 damper slopes of studies/hard.
+  const Study shapes = LoadStudy(std::filesystem::path(VSOPT_SOURCE_DIR) /
+                                 "studies/tradeoff/apc6x6_damper_shapes.toml");
+  EXPECT_EQ(shapes.variables.size(), 36u);
+  ASSERT_EQ(shapes.objectives.size(), 3u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    EXPECT_EQ(shapes.objectives[k].name, t.objectives[k].name);
+    EXPECT_EQ(shapes.objectives[k].reference, t.objectives[k].reference);
+  }
 }
 
 TEST(StudyFileError, MultiObjectiveRefusals) {
