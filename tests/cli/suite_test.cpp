@@ -788,14 +788,18 @@ TEST(Suite, OnAFullDiskEachFailedTaskKeepsItsReasonAndNothingHalfWrittenStays) {
   EXPECT_TRUE(left.empty()) << left.front();
 }
 
+// Every suite under bench/suites reads, plans tasks and is named as its file.
 TEST(Suite, ShippedSuitesAreValid) {
-  for (const char* name : {"ci", "thesis", "problems", "constrained", "pagmo", "python", "hard",
-                           "hard_ci", "hard_2core"}) {
-    const auto suite = vsopt::studies::LoadSuite(fs::path(VSOPT_SOURCE_DIR) / "bench/suites" /
-                                                 (name + std::string(".toml")));
-    EXPECT_EQ(suite.name, name);
-    EXPECT_FALSE(suite.tasks.empty());
+  std::size_t n = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(VSOPT_SOURCE_DIR) / "bench/suites")) {
+    if (entry.path().extension() != ".toml") continue;
+    const auto suite = vsopt::studies::LoadSuite(entry.path());
+    EXPECT_EQ(suite.name, entry.path().stem().string());
+    EXPECT_FALSE(suite.tasks.empty()) << entry.path();
+    ++n;
   }
+  EXPECT_GE(n, 11u);  // ci, constrained, hard, hard_2core, hard_ci, pagmo, pagmo_studies,
+                      // problems, python, thesis, tradeoff
 }
 
 }  // namespace
