@@ -4,10 +4,6 @@
 
 namespace vsopt::optimisers::adapters {
 
-void ThrowUnknownOption(std::string_view optimiser, std::string_view key, std::string_view known) {
-  option_text::Throw(optimiser, key, "unknown option (known: " + std::string(known) + ")");
-}
-
 const PointValues& PointCache::Values(const double* x, EvaluationKind kind) {
   if (Same(x)) return values_;
   std::memcpy(x_.data(), x, sizeof(double) * x_.size());

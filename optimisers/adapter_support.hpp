@@ -1,7 +1,7 @@
 #pragma once
-// Pieces shared by the library adapters (NLopt, Ipopt, Ceres): parsing option values, a cache
-// of the last point a C callback asked for (NLopt and Ipopt ask for f, g and their gradients in
-// separate callbacks at one x), and the RAII guard of the harness's budget mode.
+// Pieces shared by the library adapters (NLopt, Ipopt, Ceres): a cache of the last point a C
+// callback asked for (NLopt and Ipopt ask for f, g and their gradients in separate callbacks at
+// one x), and the RAII guard of the harness's budget mode.
 #include <Eigen/Dense>
 #include <cstring>
 #include <exception>
@@ -13,15 +13,6 @@
 #include "optimisers/options.hpp"
 
 namespace vsopt::optimisers::adapters {
-
-// Option values as text to numbers, as every option table parses them (options.hpp): a bad value
-// throws OptionError "<optimiser>: <key>: <reason>".
-using option_text::ParseBool;
-using option_text::ParseDouble;
-using option_text::ParseLong;
-inline std::string FormatDouble(double value) { return option_text::Format(value); }
-[[noreturn]] void ThrowUnknownOption(std::string_view optimiser, std::string_view key,
-                                     std::string_view known);
 
 // Values (and, when asked for, gradients) at the last point, so that the objective and the
 // constraint callbacks at one x cost one harness evaluation even with the harness cache off.

@@ -104,31 +104,6 @@ bool ParseBool(std::string_view text) {
   throw BadOptionValue("not a boolean (true/false): '" + std::string(text) + "'");
 }
 
-void Throw(std::string_view owner, std::string_view key, std::string_view reason) {
-  throw OptionError(std::string(owner), std::string(key), std::string(reason));
-}
-
-namespace {
-template <class F>
-auto WithOwner(std::string_view owner, std::string_view key, F&& parse) {
-  try {
-    return parse();
-  } catch (const BadOptionValue& e) {
-    Throw(owner, key, e.what());
-  }
-}
-}  // namespace
-
-double ParseDouble(std::string_view owner, std::string_view key, std::string_view text) {
-  return WithOwner(owner, key, [&] { return ParseDouble(text); });
-}
-long ParseLong(std::string_view owner, std::string_view key, std::string_view text) {
-  return WithOwner(owner, key, [&] { return ParseLong(text); });
-}
-bool ParseBool(std::string_view owner, std::string_view key, std::string_view text) {
-  return WithOwner(owner, key, [&] { return ParseBool(text); });
-}
-
 std::string Format(double v) { return FormatShortest(v); }
 std::string Format(long v) { return std::to_string(v); }
 std::string Format(bool v) { return v ? "true" : "false"; }

@@ -110,11 +110,6 @@ std::string Format(long v);
 std::string Format(bool v);
 std::string_view Trim(std::string_view text);
 std::string Join(const std::vector<std::string>& items);  // "a, b, c"
-// The same with the error as OptionError "<owner>: <key>: <reason>".
-[[noreturn]] void Throw(std::string_view owner, std::string_view key, std::string_view reason);
-double ParseDouble(std::string_view owner, std::string_view key, std::string_view text);
-long ParseLong(std::string_view owner, std::string_view key, std::string_view text);
-bool ParseBool(std::string_view owner, std::string_view key, std::string_view text);
 }  // namespace option_text
 
 template <class Struct>

@@ -3,7 +3,9 @@
 #include <ceres/ceres.h>
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
+#include <string>
 
 #include "optimisers/adapter_support.hpp"
 
@@ -17,10 +19,7 @@ class FBelowLowerBound : public std::domain_error {
 };
 
 using adapters::CallbackError;
-using adapters::FormatDouble;
-using adapters::ParseBool;
-using adapters::ParseDouble;
-using adapters::ParseLong;
+using option_text::Format;
 
 // The objective as residuals r(x), cost 1/2 |r|^2 (Ceres' convention): the objective's own
 // residuals when it has them (their squares sum to f), otherwise one residual
@@ -70,7 +69,7 @@ class HarnessCostFunction final : public ceres::CostFunction {
       // One residual: cost 1/2 r^2 = (f - f_lower)/2, same minimisers as f.
       if (!(v.f >= f_lower_)) {
         throw FBelowLowerBound(
-            "ceres: f = " + FormatDouble(v.f) + " below f_lower = " + FormatDouble(f_lower_) +
+            "ceres: f = " + Format(v.f) + " below f_lower = " + Format(f_lower_) +
             " for an objective without least-squares residuals; set ceres.f_lower to a lower "
             "bound of f");
       }
@@ -128,18 +127,66 @@ class HarnessIterationCallback final : public ceres::IterationCallback {
   bool stopped_by_harness_ = false;
 };
 
-constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
+// Ceres' names for its trust-region enums (ceres/types.h), as option values.
+constexpr EnumName<ceres::TrustRegionStrategyType> kTrustRegionNames[] = {
+    {ceres::LEVENBERG_MARQUARDT, "levenberg_marquardt"}, {ceres::DOGLEG, "dogleg"}};
+constexpr EnumName<ceres::DoglegType> kDoglegNames[] = {{ceres::TRADITIONAL_DOGLEG, "traditional"},
+                                                        {ceres::SUBSPACE_DOGLEG, "subspace"}};
+
+// The Solver::Options we set; unset ones come from the shared stopping criteria.
+struct CeresOptions {
+  ceres::TrustRegionStrategyType trust_region_strategy = ceres::LEVENBERG_MARQUARDT;
+  ceres::DoglegType dogleg_type = ceres::TRADITIONAL_DOGLEG;
+  std::optional<long> max_num_iterations;
+  std::optional<double> function_tolerance, parameter_tolerance, gradient_tolerance;
+  double initial_trust_region_radius = 1e4, max_trust_region_radius = 1e16;  // Ceres' defaults
+  bool use_nonmonotonic_steps = false;
+  double f_lower = 0.0;
+};
+
+const OptionTable<CeresOptions>& CeresTable() {
+  using O = CeresOptions;
+  static const auto table =
+      OptionTable<O>("ceres")
+          .AddEnum("trust_region_strategy", &O::trust_region_strategy, "the trust-region step",
+                   kTrustRegionNames)
+          .AddEnum("dogleg_type", &O::dogleg_type, "the dogleg's subspace", kDoglegNames)
+          .Add("max_num_iterations", &O::max_num_iterations,
+               "iteration limit (default the shared max_iterations, else 1000)", Range::AtLeast(1),
+               "stopping")
+          .Add("function_tolerance", &O::function_tolerance,
+               "relative decrease of the cost to stop (default the shared f_tolerance_rel)",
+               Range::Positive(), "stopping")
+          .Add("parameter_tolerance", &O::parameter_tolerance,
+               "relative step to stop (default the shared x_tolerance_rel)", Range::Positive(),
+               "stopping")
+          .Add("gradient_tolerance", &O::gradient_tolerance,
+               "max-norm of the projected gradient of 1/2|r|^2 to stop (default the shared "
+               "gradient_tolerance)",
+               Range::Positive(), "stopping")
+          .Add("initial_trust_region_radius", &O::initial_trust_region_radius,
+               "initial trust-region radius", Range::Positive())
+          .Add("max_trust_region_radius", &O::max_trust_region_radius,
+               "largest trust-region radius", Range::Positive())
+          .Add("use_nonmonotonic_steps", &O::use_nonmonotonic_steps,
+               "accept steps that increase the cost (Ceres' non-monotonic steps)")
+          .Add("f_lower", &O::f_lower,
+               "a lower bound of f, for objectives without residuals: r = sqrt(f - f_lower)",
+               Range::Finite());
+  return table;
+}
 
 class CeresOptimiser final : public Optimiser {
  public:
   explicit CeresOptimiser(std::string variant) : variant_(std::move(variant)) {
-    dogleg_ = variant_ == "dogleg";
+    if (variant_ == "dogleg") options_.trust_region_strategy = ceres::DOGLEG;
   }
 
   std::string name() const override { return variant_.empty() ? "ceres" : "ceres:" + variant_; }
   std::string description() const override {
     return std::string("Ceres ") + CERES_VERSION_STRING + " trust-region least squares (" +
-           (dogleg_ ? "dogleg" : "Levenberg-Marquardt") + "), bounds only";
+           (options_.trust_region_strategy == ceres::DOGLEG ? "dogleg" : "Levenberg-Marquardt") +
+           "), bounds only";
   }
   Capabilities capabilities() const override {
     Capabilities c;
@@ -149,96 +196,16 @@ class CeresOptimiser final : public Optimiser {
   }
 
   void SetOption(std::string_view key, std::string_view value) override {
-    const std::string n = name();
-    auto positive = [&](double v) {
-      if (!(v > 0.0)) {
-        throw OptionError(n + ": option '" + std::string(key) + "' must be > 0, got " +
-                          std::string(value));
-      }
-      return v;
-    };
-    if (key == "trust_region_strategy") {
-      if (value == "levenberg_marquardt") {
-        dogleg_ = false;
-      } else if (value == "dogleg") {
-        dogleg_ = true;
-      } else {
-        throw OptionError(n + ": option 'trust_region_strategy': '" + std::string(value) +
-                          "' is not levenberg_marquardt or dogleg");
-      }
-    } else if (key == "dogleg_type") {
-      if (value == "traditional") {
-        subspace_dogleg_ = false;
-      } else if (value == "subspace") {
-        subspace_dogleg_ = true;
-      } else {
-        throw OptionError(n + ": option 'dogleg_type': '" + std::string(value) +
-                          "' is not traditional or subspace");
-      }
-    } else if (key == "max_num_iterations") {
-      const long v = ParseLong(n, key, value);
-      if (v <= 0) throw OptionError(n + ": option 'max_num_iterations' must be > 0");
-      max_num_iterations_ = v;
-    } else if (key == "function_tolerance") {
-      function_tolerance_ = positive(ParseDouble(n, key, value));
-    } else if (key == "parameter_tolerance") {
-      parameter_tolerance_ = positive(ParseDouble(n, key, value));
-    } else if (key == "gradient_tolerance") {
-      gradient_tolerance_ = positive(ParseDouble(n, key, value));
-    } else if (key == "initial_trust_region_radius") {
-      initial_radius_ = positive(ParseDouble(n, key, value));
-    } else if (key == "max_trust_region_radius") {
-      max_radius_ = positive(ParseDouble(n, key, value));
-    } else if (key == "use_nonmonotonic_steps") {
-      nonmonotonic_ = ParseBool(n, key, value);
-    } else if (key == "f_lower") {
-      const double v = ParseDouble(n, key, value);
-      if (!std::isfinite(v)) throw OptionError(n + ": option 'f_lower' must be finite");
-      f_lower_ = v;
-    } else {
-      std::string known;
-      for (const OptionInfo& o : Options()) known += (known.empty() ? "" : ", ") + o.key;
-      adapters::ThrowUnknownOption(n, key, known);
-    }
+    CeresTable().Set(options_, key, value);
   }
-
-  std::vector<OptionInfo> Options() const override {
-    auto text = [](double v) { return std::isnan(v) ? std::string("stopping") : FormatDouble(v); };
-    return {
-        {"trust_region_strategy", dogleg_ ? "dogleg" : "levenberg_marquardt",
-         "levenberg_marquardt or dogleg"},
-        {"dogleg_type", subspace_dogleg_ ? "subspace" : "traditional", "traditional or subspace"},
-        {"max_num_iterations",
-         max_num_iterations_ > 0 ? std::to_string(max_num_iterations_) : "stopping",
-         "iteration limit (> 0; default the shared max_iterations, else 1000)"},
-        {"function_tolerance", text(function_tolerance_),
-         "relative decrease of the cost to stop (> 0; default the shared f_tolerance_rel)"},
-        {"parameter_tolerance", text(parameter_tolerance_),
-         "relative step to stop (> 0; default the shared x_tolerance_rel)"},
-        {"gradient_tolerance", text(gradient_tolerance_),
-         "max-norm of the projected gradient of 1/2|r|^2 to stop (> 0; default the shared "
-         "gradient_tolerance)"},
-        {"initial_trust_region_radius", FormatDouble(initial_radius_), "(> 0)"},
-        {"max_trust_region_radius", FormatDouble(max_radius_), "(> 0)"},
-        {"use_nonmonotonic_steps", nonmonotonic_ ? "true" : "false", "true/false"},
-        {"f_lower", FormatDouble(f_lower_),
-         "a lower bound of f, for objectives without residuals: r = sqrt(f - f_lower)"},
-    };
-  }
+  std::vector<OptionInfo> Options() const override { return CeresTable().List(options_); }
 
  protected:
   Outcome DoMinimise(Harness& problem, std::uint64_t seed) override;
 
  private:
   std::string variant_;
-  bool dogleg_ = false;
-  bool subspace_dogleg_ = false;
-  long max_num_iterations_ = 0;  // 0: from the stopping criteria
-  double function_tolerance_ = kUnset, parameter_tolerance_ = kUnset;
-  double gradient_tolerance_ = kUnset;
-  double initial_radius_ = 1e4, max_radius_ = 1e16;  // Ceres' defaults
-  bool nonmonotonic_ = false;
-  double f_lower_ = 0.0;
+  CeresOptions options_;
 };
 
 Optimiser::Outcome CeresOptimiser::DoMinimise(Harness& problem, std::uint64_t) {
@@ -250,7 +217,7 @@ Optimiser::Outcome CeresOptimiser::DoMinimise(Harness& problem, std::uint64_t) {
   std::vector<double> x(problem.initial().data(), problem.initial().data() + n);
   ceres::Problem::Options problem_options;
   ceres::Problem ceres_problem(problem_options);
-  auto* cost = new HarnessCostFunction(problem, f_lower_);  // owned by ceres_problem
+  auto* cost = new HarnessCostFunction(problem, options_.f_lower);  // owned by ceres_problem
   ceres_problem.AddResidualBlock(cost, nullptr, x.data());
   for (int i = 0; i < n; ++i) {
     if (std::isfinite(problem.lower()[i])) {
@@ -264,24 +231,21 @@ Optimiser::Outcome CeresOptimiser::DoMinimise(Harness& problem, std::uint64_t) {
   HarnessIterationCallback callback(problem, *cost);
   ceres::Solver::Options options;
   options.minimizer_type = ceres::TRUST_REGION;  // bounds need it in Ceres 2.1
-  options.trust_region_strategy_type = dogleg_ ? ceres::DOGLEG : ceres::LEVENBERG_MARQUARDT;
-  options.dogleg_type = subspace_dogleg_ ? ceres::SUBSPACE_DOGLEG : ceres::TRADITIONAL_DOGLEG;
+  const CeresOptions& o = options_;
+  options.trust_region_strategy_type = o.trust_region_strategy;
+  options.dogleg_type = o.dogleg_type;
   options.linear_solver_type = ceres::DENSE_QR;
   options.num_threads = 1;  // the harness parallelises probes itself
   options.logging_type = ceres::SILENT;
   options.minimizer_progress_to_stdout = false;
   options.max_num_iterations = static_cast<int>(
-      max_num_iterations_ > 0 ? max_num_iterations_
-                              : (stopping.max_iterations > 0 ? stopping.max_iterations : 1000));
-  options.function_tolerance =
-      std::isnan(function_tolerance_) ? stopping.f_tolerance_rel : function_tolerance_;
-  options.parameter_tolerance =
-      std::isnan(parameter_tolerance_) ? stopping.x_tolerance_rel : parameter_tolerance_;
-  options.gradient_tolerance =
-      std::isnan(gradient_tolerance_) ? stopping.gradient_tolerance : gradient_tolerance_;
-  options.initial_trust_region_radius = initial_radius_;
-  options.max_trust_region_radius = max_radius_;
-  options.use_nonmonotonic_steps = nonmonotonic_;
+      o.max_num_iterations.value_or(stopping.max_iterations > 0 ? stopping.max_iterations : 1000));
+  options.function_tolerance = o.function_tolerance.value_or(stopping.f_tolerance_rel);
+  options.parameter_tolerance = o.parameter_tolerance.value_or(stopping.x_tolerance_rel);
+  options.gradient_tolerance = o.gradient_tolerance.value_or(stopping.gradient_tolerance);
+  options.initial_trust_region_radius = o.initial_trust_region_radius;
+  options.max_trust_region_radius = o.max_trust_region_radius;
+  options.use_nonmonotonic_steps = o.use_nonmonotonic_steps;
   if (stopping.max_time_s > 0.0) options.max_solver_time_in_seconds = stopping.max_time_s;
   options.callbacks.push_back(&callback);
   std::string why;

@@ -11,71 +11,42 @@
 namespace vsopt::optimisers::dynamic_q {
 
 std::string_view ToString(NegativeCurvature treatment) {
-  switch (treatment) {
-    case NegativeCurvature::kKeep:
-      return "keep";
-    case NegativeCurvature::kZero:
-      return "zero";
-    case NegativeCurvature::kAbs:
-      return "abs";
-  }
-  return "?";
-}
-NegativeCurvature ParseNegativeCurvature(std::string_view text) {
-  if (text == "keep") return NegativeCurvature::kKeep;
-  if (text == "zero") return NegativeCurvature::kZero;
-  if (text == "abs") return NegativeCurvature::kAbs;
-  throw std::invalid_argument("expected keep, zero or abs, got '" + std::string(text) + "'");
+  return NameOf(kNegativeCurvatureNames, treatment);
 }
 
-bool DynamicQOptions::IsValid(std::string* why) const {
-  auto fail = [why](const char* reason) {
-    if (why) *why = reason;
-    return false;
-  };
-  if (!subproblem.IsValid(why)) return false;
-  if (!(move_limit > 0.0 && std::isfinite(move_limit))) return fail("move_limit must be > 0");
-  if (!(free_width_factor > 0.0)) return fail("free_width_factor must be > 0");
-  if (!(reduction > 0.0 && reduction < 1.0)) return fail("reduction must be in (0, 1)");
-  if (memory < 1) return fail("memory must be >= 1");
-  if (!(growth >= 1.0 && std::isfinite(growth))) return fail("growth must be >= 1");
-  if (!(merit_factor >= 1.0)) return fail("merit_factor must be >= 1");
-  if (!(step_tolerance >= 0.0 && f_tolerance_rel >= 0.0)) return fail("tolerances must be >= 0");
-  if (max_iterations < 0) return fail("max_iterations must be >= 0 (0: max(1000, 500 n))");
-  return true;
-}
-
-DynamicQ::DynamicQ() : table_("dynamic-q") {
-  DynamicQOptions& o = options_;
-  table_.AddDouble("move_limit", "initial ρ as a fraction of the scaled box diagonal (> 0)",
-                   &o.move_limit);
-  table_.AddDouble("free_width_factor",
-                   "box width of an unbounded variable, in units of max(1, |x0_i|) (> 0)",
-                   &o.free_width_factor);
-  table_.AddDouble("reduction", "ρ factor after a rejected step (in (0, 1))", &o.reduction);
-  table_.AddDouble("growth", "ρ factor after an accepted step on the move limit (>= 1; ours: 2)",
-                   &o.growth);
-  table_.AddInt("memory", "accepted merits a step is compared with (>= 1; 1: monotone)", &o.memory);
-  table_.Add(
-      "negative_curvature", "negative curvature estimates: keep (logged), zero or abs",
-      [&o] { return std::string(ToString(o.negative_curvature)); },
-      [&o](std::string_view v) { o.negative_curvature = ParseNegativeCurvature(v); });
-  table_.AddBool("diagonal", "one curvature per variable (Groenwold et al. 2007)", &o.diagonal);
-  table_.AddBool("curvature_from_rejected", "a rejected point updates the curvatures at x^k",
-                 &o.curvature_from_rejected);
-  table_.AddDouble("merit_factor", "L1 merit weight over the largest multiplier estimate (>= 1)",
-                   &o.merit_factor);
-  table_.AddDouble("step_tolerance", "stop when the step (scaled) and the f change are small",
-                   &o.step_tolerance);
-  table_.AddDouble("f_tolerance_rel", "relative f change for the stop", &o.f_tolerance_rel);
-  table_.AddLong("max_iterations", "subproblems, one true evaluation each (0: max(1000, 500 n))",
-                 &o.max_iterations);
-  table_.AddBool("box_scaling", "scale variables by their box width where it is finite",
-                 &o.box_scaling);
-  table_.AddBool("bound_rule", "hold iterates within 2 fd steps outside the bounds (thesis)",
-                 &o.bound_rule);
-  // The subproblem's LFOPC; sub.delta is a fraction of ρ.
-  lfopc::AddPenaltyOptions("sub.", &o.subproblem, &table_);
+const OptionTable<DynamicQOptions>& DynamicQTable() {
+  using D = DynamicQOptions;
+  static const auto table =
+      OptionTable<D>("dynamic-q")
+          .Add("move_limit", &D::move_limit, "initial ρ as a fraction of the scaled box diagonal",
+               Range::Positive().AndFinite())
+          .Add("free_width_factor", &D::free_width_factor,
+               "box width of an unbounded variable, in units of max(1, |x0_i|)", Range::Positive())
+          .Add("reduction", &D::reduction, "ρ factor after a rejected step", Range::Open(0.0, 1.0))
+          .Add("growth", &D::growth, "ρ factor after an accepted step on the move limit; ours: 2",
+               Range::AtLeast(1.0).AndFinite())
+          .Add("memory", &D::memory, "accepted merits a step is compared with; 1: monotone",
+               Range::AtLeast(1))
+          .AddEnum("negative_curvature", &D::negative_curvature,
+                   "negative curvature estimates; keep logs them", kNegativeCurvatureNames)
+          .Add("diagonal", &D::diagonal, "one curvature per variable (Groenwold et al. 2007)")
+          .Add("curvature_from_rejected", &D::curvature_from_rejected,
+               "a rejected point updates the curvatures at x^k")
+          .Add("merit_factor", &D::merit_factor,
+               "L1 merit weight over the largest multiplier estimate", Range::AtLeast(1.0))
+          .Add("step_tolerance", &D::step_tolerance,
+               "stop when the step (scaled) and the f change are small", Range::NonNegative())
+          .Add("f_tolerance_rel", &D::f_tolerance_rel, "relative f change for the stop",
+               Range::NonNegative())
+          .Add("max_iterations", &D::max_iterations,
+               "subproblems, one true evaluation each; 0: max(1000, 500 n)", Range::AtLeast(0))
+          .Add("box_scaling", &D::box_scaling,
+               "scale variables by their box width where it is finite")
+          .Add("bound_rule", &D::bound_rule,
+               "hold iterates within 2 fd steps outside the bounds (thesis)")
+          // The subproblem's LFOPC; sub.delta is a fraction of ρ.
+          .Include("sub.", &D::subproblem, lfopc::PenaltyTable());
+  return table;
 }
 
 std::string DynamicQ::description() const {
@@ -92,7 +63,7 @@ Capabilities DynamicQ::capabilities() const {
 }
 
 void DynamicQ::SetOption(std::string_view key, std::string_view value) {
-  table_.Set(key, value, [this](std::string* why) { return options_.IsValid(why); });
+  DynamicQTable().Set(options_, key, value);
 }
 
 namespace {

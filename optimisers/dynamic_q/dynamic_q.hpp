@@ -6,15 +6,17 @@
 #include <string>
 
 #include "optimisers/lfopc/leapfrog.hpp"
-#include "optimisers/lfopc/option_set.hpp"
 #include "optimisers/optimiser.hpp"
 
 namespace vsopt::optimisers::dynamic_q {
 
 // What to do with a negative curvature estimate (unconfirmed; docs/algorithms.md).
 enum class NegativeCurvature { kKeep, kZero, kAbs };
+inline constexpr EnumName<NegativeCurvature> kNegativeCurvatureNames[] = {
+    {NegativeCurvature::kKeep, "keep"},
+    {NegativeCurvature::kZero, "zero"},
+    {NegativeCurvature::kAbs, "abs"}};
 std::string_view ToString(NegativeCurvature treatment);
-NegativeCurvature ParseNegativeCurvature(std::string_view text);  // std::invalid_argument
 
 struct DynamicQOptions {
   lfopc::PenaltyOptions subproblem;  // LFOPC on the approximate subproblem
@@ -45,17 +47,17 @@ struct DynamicQOptions {
   long max_iterations = 0;
   bool box_scaling = true;
   bool bound_rule = true;
-  bool IsValid(std::string* why) const;
 };
+// Dynamic-Q's own options, then lfopc::PenaltyTable's under "sub.": --set dynamic-q.*.
+const OptionTable<DynamicQOptions>& DynamicQTable();
 
 class DynamicQ final : public Optimiser {
  public:
-  DynamicQ();
   std::string name() const override { return "dynamic-q"; }
   std::string description() const override;
   Capabilities capabilities() const override;
   void SetOption(std::string_view key, std::string_view value) override;
-  std::vector<OptionInfo> Options() const override { return table_.List(); }
+  std::vector<OptionInfo> Options() const override { return DynamicQTable().List(options_); }
   const DynamicQOptions& options() const { return options_; }
 
  protected:
@@ -63,7 +65,6 @@ class DynamicQ final : public Optimiser {
 
  private:
   DynamicQOptions options_;
-  lfopc::OptionSet table_;
 };
 
 }  // namespace vsopt::optimisers::dynamic_q

@@ -15,7 +15,6 @@ namespace vsopt::optimisers {
 namespace {
 
 using adapters::CallbackError;
-using adapters::FormatDouble;
 using adapters::PointCache;
 using Ipopt::Index;
 using Ipopt::Number;
@@ -27,48 +26,65 @@ std::mutex& IpoptMutex() {
   return mutex;
 }
 
-enum class OptionType { kNumber, kInteger, kString };
-
-struct IpoptSetting {
-  std::string key;
-  OptionType type = OptionType::kString;
-  std::string value;
-};
-
-// Checks `key=value` against Ipopt's own registered options (no output, nothing set), and
-// returns its type; OptionError for an unknown option or a value Ipopt would reject.
-OptionType ValidateIpoptOption(std::string_view key, std::string_view value) {
+// Checks `key=value` against Ipopt's own registered options (no output, nothing set):
+// BadOptionValue for an unknown option or a value Ipopt would reject (the table words it).
+void ValidateIpoptOption(std::string_view key, std::string_view value) {
   std::lock_guard<std::mutex> lock(IpoptMutex());
   static Ipopt::SmartPtr<Ipopt::IpoptApplication> scratch =
       new Ipopt::IpoptApplication(/*create_console_out=*/false);
-  const std::string k(key), v(value);
+  const std::string k(key), v(option_text::Trim(value));
   Ipopt::SmartPtr<const Ipopt::RegisteredOption> option = scratch->RegOptions()->GetOption(k);
   if (!Ipopt::IsValid(option)) {
-    throw OptionError("ipopt: unknown option '" + k + "' (not an Ipopt " IPOPT_VERSION " option)");
+    throw BadOptionValue("unknown option (not an Ipopt " IPOPT_VERSION " option)");
   }
-  auto bad = [&](const std::string& why) {
-    return OptionError("ipopt: option '" + k + "': '" + v + "' " + why);
-  };
   switch (option->Type()) {
-    case Ipopt::OT_Number: {
-      const double d = adapters::ParseDouble("ipopt", key, value);
-      if (!option->IsValidNumberSetting(d)) throw bad("is outside Ipopt's valid range");
-      return OptionType::kNumber;
-    }
+    case Ipopt::OT_Number:
+      if (!option->IsValidNumberSetting(option_text::ParseDouble(v))) {
+        throw BadOptionValue("outside Ipopt's valid range, got " + v);
+      }
+      return;
     case Ipopt::OT_Integer: {
-      const long i = adapters::ParseLong("ipopt", key, value);
+      const long i = option_text::ParseLong(v);
       if (i < std::numeric_limits<Index>::min() || i > std::numeric_limits<Index>::max() ||
           !option->IsValidIntegerSetting(static_cast<Index>(i))) {
-        throw bad("is outside Ipopt's valid range");
+        throw BadOptionValue("outside Ipopt's valid range, got " + v);
       }
-      return OptionType::kInteger;
+      return;
     }
     case Ipopt::OT_String:
-      if (!option->IsValidStringSetting(v)) throw bad("is not one of Ipopt's settings");
-      return OptionType::kString;
+      if (!option->IsValidStringSetting(v)) {
+        throw BadOptionValue("not one of Ipopt's settings, got '" + v + "'");
+      }
+      return;
     default:
-      throw bad("has an unknown type");
+      throw BadOptionValue("an Ipopt option of unknown type");
   }
+}
+
+// Ipopt's options as set: no vsopt-level ones, every Ipopt option passed on by name (checked
+// when set by ValidateIpoptOption, applied with the type Ipopt registered for it).
+struct IpoptOptions {
+  OptionTable<IpoptOptions>::Settings settings = {
+      {"print_level", "0"},  // quiet; --set ipopt.print_level=5 to see
+      {"sb", "yes"},         // no banner
+      // Ipopt 3.11 has no Hessian finite differences and we supply none.
+      {"hessian_approximation", "limited-memory"},
+      // Default 1e-8 relaxes the bounds, so Ipopt would evaluate outside them
+      // (docs/algorithms.md).
+      {"bound_relax_factor", "0"},
+  };
+  bool IsSet(std::string_view key) const {
+    return std::any_of(settings.begin(), settings.end(),
+                       [&](const auto& setting) { return setting.first == key; });
+  }
+};
+
+const OptionTable<IpoptOptions>& IpoptTable() {
+  static const auto table = OptionTable<IpoptOptions>("ipopt").PassThrough(
+      &IpoptOptions::settings, "text",
+      "Ipopt option (any Ipopt " IPOPT_VERSION " option can be set as ipopt.<name>)",
+      ValidateIpoptOption);
+  return table;
 }
 
 // The problem as Ipopt's TNLP: constraints g(x) <= 0 (g_l = -inf, g_u = 0) first, then h(x) = 0,
@@ -263,19 +279,6 @@ std::string StatusName(Ipopt::ApplicationReturnStatus s) {
 
 class IpoptOptimiser final : public Optimiser {
  public:
-  IpoptOptimiser() {
-    // Defaults that differ from Ipopt's, and why:
-    settings_ = {
-        {"print_level", OptionType::kInteger, "0"},  // quiet; --set ipopt.print_level=5 to see
-        {"sb", OptionType::kString, "yes"},          // no banner
-        // Ipopt 3.11 has no Hessian finite differences and we supply none.
-        {"hessian_approximation", OptionType::kString, "limited-memory"},
-        // Default 1e-8 relaxes the bounds, so Ipopt would evaluate outside them
-        // (docs/algorithms.md).
-        {"bound_relax_factor", OptionType::kNumber, "0"},
-    };
-  }
-
   std::string name() const override { return "ipopt"; }
   std::string description() const override {
     return "Ipopt " IPOPT_VERSION
@@ -291,34 +294,15 @@ class IpoptOptimiser final : public Optimiser {
   }
 
   void SetOption(std::string_view key, std::string_view value) override {
-    const OptionType type = ValidateIpoptOption(key, value);
-    for (IpoptSetting& s : settings_) {
-      if (s.key == key) {
-        s.value = std::string(value);
-        return;
-      }
-    }
-    settings_.push_back({std::string(key), type, std::string(value)});
+    IpoptTable().Set(options_, key, value);
   }
-
-  std::vector<OptionInfo> Options() const override {
-    std::vector<OptionInfo> o;
-    for (const IpoptSetting& s : settings_) {
-      o.push_back({s.key, s.value,
-                   "Ipopt option (any Ipopt " IPOPT_VERSION " option can be set as ipopt.<name>)"});
-    }
-    return o;
-  }
+  std::vector<OptionInfo> Options() const override { return IpoptTable().List(options_); }
 
  protected:
   Outcome DoMinimise(Harness& problem, std::uint64_t seed) override;
 
  private:
-  bool IsSet(std::string_view key) const {
-    return std::any_of(settings_.begin(), settings_.end(),
-                       [&](const IpoptSetting& s) { return s.key == key; });
-  }
-  std::vector<IpoptSetting> settings_;
+  IpoptOptions options_;
 };
 
 Optimiser::Outcome IpoptOptimiser::DoMinimise(Harness& problem, std::uint64_t) {
@@ -330,29 +314,26 @@ Optimiser::Outcome IpoptOptimiser::DoMinimise(Harness& problem, std::uint64_t) {
   std::lock_guard<std::mutex> lock(IpoptMutex());
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication();
   Ipopt::SmartPtr<Ipopt::OptionsList> options = app->Options();
-  auto apply = [&](const IpoptSetting& s) {
+  // Each setting with the type Ipopt registered for it (ValidateIpoptOption checked it exists).
+  auto apply = [&](const std::string& key, const std::string& value) {
+    const Ipopt::SmartPtr<const Ipopt::RegisteredOption> option = app->RegOptions()->GetOption(key);
     bool ok = false;
-    switch (s.type) {
-      case OptionType::kNumber:
-        ok = options->SetNumericValue(s.key, adapters::ParseDouble("ipopt", s.key, s.value));
-        break;
-      case OptionType::kInteger:
-        ok = options->SetIntegerValue(
-            s.key, static_cast<Index>(adapters::ParseLong("ipopt", s.key, s.value)));
-        break;
-      case OptionType::kString:
-        ok = options->SetStringValue(s.key, s.value);
-        break;
+    if (Ipopt::IsValid(option) && option->Type() == Ipopt::OT_Number) {
+      ok = options->SetNumericValue(key, option_text::ParseDouble(value));
+    } else if (Ipopt::IsValid(option) && option->Type() == Ipopt::OT_Integer) {
+      ok = options->SetIntegerValue(key, static_cast<Index>(option_text::ParseLong(value)));
+    } else {
+      ok = options->SetStringValue(key, value);
     }
-    if (!ok) throw OptionError("ipopt: Ipopt rejected option " + s.key + "=" + s.value);
+    if (!ok) throw OptionError("ipopt", key, "Ipopt rejected '" + value + "'");
   };
-  if (stopping.max_iterations > 0 && !IsSet("max_iter")) {
-    apply({"max_iter", OptionType::kInteger, std::to_string(stopping.max_iterations)});
+  if (stopping.max_iterations > 0 && !options_.IsSet("max_iter")) {
+    apply("max_iter", std::to_string(stopping.max_iterations));
   }
-  if (stopping.max_time_s > 0.0 && !IsSet("max_cpu_time")) {
-    apply({"max_cpu_time", OptionType::kNumber, FormatDouble(stopping.max_time_s)});
+  if (stopping.max_time_s > 0.0 && !options_.IsSet("max_cpu_time")) {
+    apply("max_cpu_time", option_text::Format(stopping.max_time_s));
   }
-  for (const IpoptSetting& s : settings_) apply(s);
+  for (const auto& [key, value] : options_.settings) apply(key, value);
   // "" : no ipopt.opt file is read from the working directory.
   Ipopt::ApplicationReturnStatus status = app->Initialize("");
   if (status != Ipopt::Solve_Succeeded) {

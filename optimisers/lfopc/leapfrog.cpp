@@ -6,22 +6,10 @@
 namespace vsopt::optimisers::lfopc {
 
 std::string_view ToString(VelocityAveraging averaging) {
-  return averaging == VelocityAveraging::kQuarter ? "quarter" : "half";
+  return NameOf(kVelocityAveragingNames, averaging);
 }
-VelocityAveraging ParseVelocityAveraging(std::string_view text) {
-  if (text == "quarter") return VelocityAveraging::kQuarter;
-  if (text == "half") return VelocityAveraging::kHalf;
-  throw std::invalid_argument("expected quarter or half, got '" + std::string(text) + "'");
-}
-
 std::string_view ToString(ReversalCounting counting) {
-  return counting == ReversalCounting::kConsecutive ? "consecutive" : "cumulative";
-}
-ReversalCounting ParseReversalCounting(std::string_view text) {
-  if (text == "consecutive") return ReversalCounting::kConsecutive;
-  if (text == "cumulative") return ReversalCounting::kCumulative;
-  throw std::invalid_argument("expected consecutive or cumulative, got '" + std::string(text) +
-                              "'");
+  return NameOf(kReversalCountingNames, counting);
 }
 
 bool WithinRelativeTolerances(const Eigen::VectorXd& x_old, const Eigen::VectorXd& x, double f_old,
@@ -49,58 +37,68 @@ std::string_view ToString(LeapFrogStop stop) {
   return "?";
 }
 
-std::string_view ToString(Phase2Rule rule) {
-  switch (rule) {
-    case Phase2Rule::kNever:
-      return "never";
-    case Phase2Rule::kWhenActive:
-      return "when_active";
-    case Phase2Rule::kWhenActiveAtLeastN:
-      return "when_active_at_least_n";
-  }
-  return "?";
+std::string_view ToString(Phase2Rule rule) { return NameOf(kPhase2RuleNames, rule); }
+
+const OptionTable<LeapFrogOptions>& LeapFrogTable() {
+  using L = LeapFrogOptions;
+  static const auto table =
+      OptionTable<L>("lfopc")
+          .Add("dt", &L::time_step, "initial time step Δt of LFOP; Snyman: 0.5",
+               Range::Positive().AndFinite())
+          .Add("delta", &L::max_step, "largest step δ, scaled variables; Snyman: 1",
+               Range::Positive().AndFinite())
+          .Add("m", &L::reversals_before_halving, "reversals before Δt is halved; Snyman: 3",
+               Range::AtLeast(1))
+          .Add("delta1", &L::time_step_growth, "time-step growth δ1; Snyman: 0.001",
+               Range{0.0, 1.0, false, true})
+          .Add("eps", &L::gradient_tolerance,
+               "gradient-norm tolerance ε of each phase; Snyman: 1e-5", Range::NonNegative())
+          .Add("step_tolerance", &L::step_tolerance,
+               "stop a phase at a step below it, scaled; 0: off", Range::NonNegative())
+          .Add("max_steps", &L::max_steps, "gradient evaluations per phase", Range::AtLeast(1))
+          .AddEnum("velocity_averaging", &L::halving_averaging,
+                   "velocity after Δt halving; quarter is the published rule",
+                   kVelocityAveragingNames)
+          .AddEnum("reversal_counting", &L::reversal_counting,
+                   "reversals for Δt halving; consecutive is the published rule",
+                   kReversalCountingNames)
+          .Add("halve_on_unstable_reversal", &L::halve_on_unstable_reversal,
+               "halve Δt when ‖v‖ grows at a reversal (ours, see README)");
+  return table;
 }
-Phase2Rule ParsePhase2Rule(std::string_view text) {
-  if (text == "never") return Phase2Rule::kNever;
-  if (text == "when_active") return Phase2Rule::kWhenActive;
-  if (text == "when_active_at_least_n") return Phase2Rule::kWhenActiveAtLeastN;
-  throw std::invalid_argument("expected never, when_active or when_active_at_least_n, got '" +
-                              std::string(text) + "'");
+
+const OptionTable<PenaltyOptions>& PenaltyTable() {
+  using P = PenaltyOptions;
+  static const auto table =
+      OptionTable<P>("lfopc")
+          .Include("", &P::leap_frog, LeapFrogTable())
+          .Add("mu0", &P::mu0, "penalty parameter of phase 0; Snyman: 1e2",
+               Range::Positive().AndFinite())
+          .Add("mu1", &P::mu1, "penalty parameter of phases 1 and 2; Snyman: 1e4",
+               Range::Positive().AndFinite())
+          .Require(
+              "mu1", [](const P& p) { return p.mu0 <= p.mu1; }, "needs mu0 <= mu1")
+          .Add("phase1_step_factor", &P::phase1_step_factor, "phase-1 step limit / δ; ours: 1e-2",
+               Range{0.0, 1.0, true, false})
+          .Add("phase2_step_factor", &P::phase2_step_factor, "phase-2 step limit / δ; ours: 1e-3",
+               Range{0.0, 1.0, true, false})
+          .AddEnum("phase2", &P::phase2, "when phase 2 runs", kPhase2RuleNames);
+  return table;
 }
 
 bool LeapFrogOptions::IsValid(std::string* why) const {
-  auto fail = [why](const std::string& reason) {
-    if (why) *why = reason;
-    return false;
-  };
-  if (!(time_step > 0.0 && std::isfinite(time_step))) return fail("time_step must be > 0");
-  if (!(max_step > 0.0 && std::isfinite(max_step))) return fail("max_step must be > 0");
-  if (reversals_before_halving < 1) return fail("reversals_before_halving must be >= 1");
-  if (!(time_step_growth >= 0.0 && time_step_growth < 1.0)) {
-    return fail("time_step_growth must be in [0, 1)");
-  }
-  if (!(gradient_tolerance >= 0.0)) return fail("gradient_tolerance must be >= 0");
-  if (!(step_tolerance >= 0.0)) return fail("step_tolerance must be >= 0");
-  if (max_steps < 1) return fail("max_steps must be >= 1");
-  return true;
+  const std::optional<std::string> problem = LeapFrogTable().Check(*this);
+  if (problem && why != nullptr) *why = *problem;
+  return !problem;
 }
 
 bool PenaltyOptions::IsValid(std::string* why) const {
-  if (!leap_frog.IsValid(why)) return false;
-  if (!(phase1_step_factor > 0.0 && phase1_step_factor <= 1.0 && phase2_step_factor > 0.0 &&
-        phase2_step_factor <= 1.0)) {
-    if (why) *why = "phase step factors must be in (0, 1]";
-    return false;
+  std::optional<std::string> problem = PenaltyTable().Check(*this);
+  if (!problem && !(x_tolerance_rel >= 0.0 && f_tolerance_rel >= 0.0)) {
+    problem = "relative tolerances must be >= 0";
   }
-  if (!(mu0 > 0.0 && mu1 >= mu0 && std::isfinite(mu1))) {
-    if (why) *why = "need 0 < mu0 <= mu1 < inf";
-    return false;
-  }
-  if (!(x_tolerance_rel >= 0.0 && f_tolerance_rel >= 0.0)) {
-    if (why) *why = "relative tolerances must be >= 0";
-    return false;
-  }
-  return true;
+  if (problem && why != nullptr) *why = *problem;
+  return !problem;
 }
 
 namespace {

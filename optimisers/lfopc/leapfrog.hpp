@@ -10,21 +10,26 @@
 #include <string_view>
 #include <vector>
 
+#include "optimisers/enum_names.hpp"
+#include "optimisers/options.hpp"
+
 namespace vsopt::optimisers::lfopc {
 
 // How the velocity is averaged when the time step is halved (step 2 of LFOP): published /4,
 // unconfirmed against /2 (docs/algorithms.md).
 enum class VelocityAveraging { kQuarter, kHalf };
+inline constexpr EnumName<VelocityAveraging> kVelocityAveragingNames[] = {
+    {VelocityAveraging::kQuarter, "quarter"}, {VelocityAveraging::kHalf, "half"}};
 std::string_view ToString(VelocityAveraging averaging);
-VelocityAveraging ParseVelocityAveraging(std::string_view text);  // std::invalid_argument
 
 // How the reversals s that trigger the halving of Δt are counted. kConsecutive is the published
 // rule as restated (a step without reversal resets s); kCumulative resets s only when Δt is
 // halved, which is needed on a stiff penalty wall, where the trajectory reverses once per bounce
 // and never m times in a row (see README.md).
 enum class ReversalCounting { kConsecutive, kCumulative };
+inline constexpr EnumName<ReversalCounting> kReversalCountingNames[] = {
+    {ReversalCounting::kConsecutive, "consecutive"}, {ReversalCounting::kCumulative, "cumulative"}};
 std::string_view ToString(ReversalCounting counting);
-ReversalCounting ParseReversalCounting(std::string_view text);  // std::invalid_argument
 
 // LFOP parameters at the published defaults (Snyman 1983, 2005).
 struct LeapFrogOptions {
@@ -41,8 +46,10 @@ struct LeapFrogOptions {
   // point the kinetic energy is least): halve Δt and treat the step as an interference. Not in
   // the published rules; without it a stiff penalty wall keeps kicking the particle back (README).
   bool halve_on_unstable_reversal = true;
-  bool IsValid(std::string* why) const;
+  bool IsValid(std::string* why) const;  // LeapFrogTable().Check
 };
+// The options of LFOP, their ranges and help (options.hpp): `vsopt list optimisers`, --set lfopc.*.
+const OptionTable<LeapFrogOptions>& LeapFrogTable();
 
 // ∇f at x into *gradient (sized by the callee). May throw to end the run (BudgetExhausted).
 using GradientFunction = std::function<void(const Eigen::VectorXd& x, Eigen::VectorXd* gradient)>;
@@ -94,8 +101,11 @@ enum class Phase2Rule {
   kWhenActive,          // the active set (violated at the phase-1 result) is not empty
   kWhenActiveAtLeastN,  // at least as many active constraints as variables
 };
+inline constexpr EnumName<Phase2Rule> kPhase2RuleNames[] = {
+    {Phase2Rule::kNever, "never"},
+    {Phase2Rule::kWhenActive, "when_active"},
+    {Phase2Rule::kWhenActiveAtLeastN, "when_active_at_least_n"}};
 std::string_view ToString(Phase2Rule rule);
-Phase2Rule ParsePhase2Rule(std::string_view text);  // std::invalid_argument
 
 struct PenaltyOptions {
   LeapFrogOptions leap_frog;
@@ -116,8 +126,10 @@ struct PenaltyOptions {
   // 0 turns the test off (the default: Dynamic-Q's analytic subproblems).
   double x_tolerance_rel = 0.0;
   double f_tolerance_rel = 0.0;
-  bool IsValid(std::string* why) const;
+  bool IsValid(std::string* why) const;  // PenaltyTable().Check, and both tolerances >= 0
 };
+// LeapFrogTable's options, then the penalty's (not the tolerances: they are the harness's).
+const OptionTable<PenaltyOptions>& PenaltyTable();
 
 struct PenaltyResult {
   Eigen::VectorXd x;

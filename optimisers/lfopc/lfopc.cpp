@@ -6,50 +6,14 @@
 
 namespace vsopt::optimisers::lfopc {
 
-void AddPenaltyOptions(const std::string& prefix, PenaltyOptions* o, OptionSet* table) {
-  LeapFrogOptions* lf = &o->leap_frog;
-  table->AddDouble(prefix + "dt", "initial time step Δt of LFOP (> 0; Snyman: 0.5)",
-                   &lf->time_step);
-  table->AddDouble(prefix + "delta", "largest step δ, scaled variables (> 0; Snyman: 1)",
-                   &lf->max_step);
-  table->AddInt(prefix + "m", "reversals before Δt is halved (>= 1; Snyman: 3)",
-                &lf->reversals_before_halving);
-  table->AddDouble(prefix + "delta1", "time-step growth δ1 (in [0, 1); Snyman: 0.001)",
-                   &lf->time_step_growth);
-  table->AddDouble(prefix + "eps", "gradient-norm tolerance ε of each phase (Snyman: 1e-5)",
-                   &lf->gradient_tolerance);
-  table->AddDouble(prefix + "step_tolerance", "stop a phase at a step below it (scaled; 0: off)",
-                   &lf->step_tolerance);
-  table->AddLong(prefix + "max_steps", "gradient evaluations per phase (>= 1)", &lf->max_steps);
-  table->Add(
-      prefix + "velocity_averaging", "velocity after Δt halving: quarter (published) or half",
-      [lf] { return std::string(ToString(lf->halving_averaging)); },
-      [lf](std::string_view v) { lf->halving_averaging = ParseVelocityAveraging(v); });
-  table->Add(
-      prefix + "reversal_counting", "reversals for Δt halving: consecutive (published), cumulative",
-      [lf] { return std::string(ToString(lf->reversal_counting)); },
-      [lf](std::string_view v) { lf->reversal_counting = ParseReversalCounting(v); });
-  table->AddBool(prefix + "halve_on_unstable_reversal",
-                 "halve Δt when ‖v‖ grows at a reversal (ours, see README)",
-                 &lf->halve_on_unstable_reversal);
-  table->AddDouble(prefix + "mu0", "penalty parameter of phase 0 (Snyman: 1e2)", &o->mu0);
-  table->AddDouble(prefix + "mu1", "penalty parameter of phases 1 and 2 (Snyman: 1e4)", &o->mu1);
-  table->AddDouble(prefix + "phase1_step_factor", "phase-1 step limit / δ (in (0, 1]; ours: 1e-2)",
-                   &o->phase1_step_factor);
-  table->AddDouble(prefix + "phase2_step_factor", "phase-2 step limit / δ (in (0, 1]; ours: 1e-3)",
-                   &o->phase2_step_factor);
-  table->Add(
-      prefix + "phase2", "when phase 2 runs: never, when_active, when_active_at_least_n",
-      [o] { return std::string(ToString(o->phase2)); },
-      [o](std::string_view v) { o->phase2 = ParsePhase2Rule(v); });
-}
-
-Lfopc::Lfopc() : table_("lfopc") {
-  AddPenaltyOptions("", &options_.penalty, &table_);
-  table_.AddBool("box_scaling", "scale variables by their box width where it is finite",
-                 &options_.box_scaling);
-  table_.AddBool("bound_rule", "hold iterates within 2 fd steps outside the bounds (thesis)",
-                 &options_.bound_rule);
+const OptionTable<LfopcOptions>& LfopcTable() {
+  static const auto table = OptionTable<LfopcOptions>("lfopc")
+                                .Include("", &LfopcOptions::penalty, PenaltyTable())
+                                .Add("box_scaling", &LfopcOptions::box_scaling,
+                                     "scale variables by their box width where it is finite")
+                                .Add("bound_rule", &LfopcOptions::bound_rule,
+                                     "hold iterates within 2 fd steps outside the bounds (thesis)");
+  return table;
 }
 
 std::string Lfopc::description() const {
@@ -66,7 +30,7 @@ Capabilities Lfopc::capabilities() const {
 }
 
 void Lfopc::SetOption(std::string_view key, std::string_view value) {
-  table_.Set(key, value, [this](std::string* why) { return options_.IsValid(why); });
+  LfopcTable().Set(options_, key, value);
 }
 
 Optimiser::Outcome Lfopc::DoMinimise(Harness& harness, std::uint64_t /*seed*/) {

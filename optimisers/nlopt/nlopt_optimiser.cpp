@@ -5,8 +5,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <memory>
+#include <optional>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "optimisers/adapter_support.hpp"
 
@@ -14,12 +18,7 @@ namespace vsopt::optimisers {
 namespace {
 
 using adapters::CallbackError;
-using adapters::FormatDouble;
-using adapters::ParseDouble;
-using adapters::ParseLong;
 using adapters::PointCache;
-
-constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
 
 // The algorithms we adapt, with what NLopt's documentation says they take (NLopt manual,
 // "NLopt Algorithms"). Bounds are taken by all of them; the global ones need them finite.
@@ -96,10 +95,66 @@ std::string KnownAlgorithms() {
   return s + "AUGLAG[:<LOCAL>]";
 }
 
-std::string KnownLocals() {
-  std::string s;
-  for (std::string_view l : kAuglagLocals) s += (s.empty() ? "" : ", ") + std::string(l);
-  return s;
+// The options of every method; AUGLAG's also `local` and its tolerances. Unset tolerances come
+// from the shared stopping criteria when the run starts (or from the outer method's).
+struct NloptOptions {
+  std::optional<double> ftol_rel, xtol_rel, stopval;
+  double ftol_abs = 0.0, xtol_abs = 0.0, initial_step = 0.0, constraint_tol = 0.0;
+  long maxeval = 0, population = 0, vector_storage = 0;
+  std::string local;  // AUGLAG's local method
+  std::optional<double> local_ftol_rel, local_xtol_rel;
+};
+
+OptionTable<NloptOptions> MakeTable(std::string owner, bool auglag) {
+  using O = NloptOptions;
+  OptionTable<O> t(std::move(owner));
+  t.Add("ftol_rel", &O::ftol_rel,
+        "relative change of f to stop (default the shared f_tolerance_rel)", Range::NonNegative(),
+        "stopping")
+      .Add("xtol_rel", &O::xtol_rel,
+           "relative change of x to stop (default the shared x_tolerance_rel)",
+           Range::NonNegative(), "stopping")
+      .Add("ftol_abs", &O::ftol_abs, "absolute change of f to stop (0: off)", Range::NonNegative())
+      .Add("xtol_abs", &O::xtol_abs,
+           "absolute change of every x_i to stop, in the units of x (0: off)", Range::NonNegative())
+      .Add("stopval", &O::stopval, "stop when f <= stopval (default the f target)", Range::Any(),
+           "stopping")
+      .Add("maxeval", &O::maxeval,
+           "NLopt's own objective-call limit (0: the budget); the harness enforces the budget",
+           Range::AtLeast(0))
+      .Add("initial_step", &O::initial_step,
+           "initial step of derivative-free methods, in the units of x (0: NLopt's choice)",
+           Range::NonNegative())
+      .Add("population", &O::population, "population of CRS2, ISRES, ESCH (0: NLopt's default)",
+           Range::AtLeast(0))
+      .Add("vector_storage", &O::vector_storage,
+           "stored updates of LBFGS, TNEWTON, MMA/CCSAQ (0: NLopt's default)", Range::AtLeast(0))
+      .Add("constraint_tol", &O::constraint_tol, "tolerance NLopt allows on each constraint",
+           Range::NonNegative());
+  if (auglag) {
+    t.Add("local", &O::local, "the local method inside AUGLAG",
+          std::vector<std::string>(std::begin(kAuglagLocals), std::end(kAuglagLocals)))
+        .Add("local_ftol_rel", &O::local_ftol_rel,
+             "ftol_rel of the local method (default: as the outer)", Range::NonNegative(),
+             "ftol_rel")
+        .Add("local_xtol_rel", &O::local_xtol_rel,
+             "xtol_rel of the local method (default: as the outer)", Range::NonNegative(),
+             "xtol_rel");
+  }
+  return t;
+}
+
+// The table of `info`'s method (nullptr: AUGLAG).
+const OptionTable<NloptOptions>& TableFor(const AlgorithmInfo* info) {
+  static const std::map<std::string_view, OptionTable<NloptOptions>> tables = [] {
+    std::map<std::string_view, OptionTable<NloptOptions>> m;
+    for (const AlgorithmInfo& a : kAlgorithms) {
+      m.emplace(a.name, MakeTable("nlopt:" + std::string(a.name), false));
+    }
+    m.emplace("AUGLAG", MakeTable("nlopt:AUGLAG", true));
+    return m;
+  }();
+  return tables.at(info != nullptr ? info->name : "AUGLAG");
 }
 
 const char* ResultName(nlopt_result r) {
@@ -183,33 +238,37 @@ using OptHandle = std::unique_ptr<std::remove_pointer_t<nlopt_opt>, OptDeleter>;
 class NloptOptimiser final : public Optimiser {
  public:
   // `info` nullptr: AUGLAG around `local`.
-  NloptOptimiser(const AlgorithmInfo* info, std::string local)
-      : info_(info), local_(std::move(local)) {}
+  NloptOptimiser(const AlgorithmInfo* info, std::string local) : info_(info) {
+    options_.local = std::move(local);
+  }
 
   std::string name() const override {
-    return info_ != nullptr ? "nlopt:" + std::string(info_->name) : "nlopt:AUGLAG:" + local_;
+    return info_ != nullptr ? "nlopt:" + std::string(info_->name)
+                            : "nlopt:AUGLAG:" + options_.local;
   }
   std::string description() const override {
     if (info_ != nullptr) return "NLopt " + std::string(info_->description);
-    return "NLopt augmented Lagrangian (all constraints penalised) around " + local_ +
+    return "NLopt augmented Lagrangian (all constraints penalised) around " + options_.local +
            " for the bounds";
   }
   Capabilities capabilities() const override {
     if (info_ != nullptr) return info_->capabilities;
-    Capabilities c = FindAlgorithm(local_)->capabilities;
+    Capabilities c = FindAlgorithm(options_.local)->capabilities;
     c.inequality_constraints = true;
     c.equality_constraints = true;
     return c;
   }
 
-  void SetOption(std::string_view key, std::string_view value) override;
-  std::vector<OptionInfo> Options() const override;
+  void SetOption(std::string_view key, std::string_view value) override {
+    TableFor(info_).Set(options_, key, value);
+  }
+  std::vector<OptionInfo> Options() const override { return TableFor(info_).List(options_); }
 
  protected:
   std::optional<std::string> DoRefusal(const Harness& problem) const override {
     const bool global = info_ != nullptr && info_->name.starts_with("GN_");
     const StoppingCriteria& s = problem.stopping();
-    if (global && s.max_evaluations <= 0 && s.max_time_s <= 0.0 && maxeval_ <= 0) {
+    if (global && s.max_evaluations <= 0 && s.max_time_s <= 0.0 && options_.maxeval <= 0) {
       return name() + " stops only at an evaluation or time limit (it ignores ftol, xtol and " +
              "stopval): give it a budget";
     }
@@ -221,111 +280,25 @@ class NloptOptimiser final : public Optimiser {
   void Configure(nlopt_opt opt, const Harness& problem, bool local) const;
 
   const AlgorithmInfo* info_;  // nullptr: AUGLAG
-  std::string local_;          // AUGLAG's local method
-  // Options; NaN: from the shared stopping criteria (or NLopt's default).
-  double ftol_rel_ = kUnset, xtol_rel_ = kUnset, ftol_abs_ = 0.0, xtol_abs_ = 0.0;
-  double stopval_ = kUnset, initial_step_ = 0.0, constraint_tol_ = 0.0;
-  double local_ftol_rel_ = kUnset, local_xtol_rel_ = kUnset;
-  long maxeval_ = 0, population_ = 0, vector_storage_ = 0;
+  NloptOptions options_;
 };
-
-void NloptOptimiser::SetOption(std::string_view key, std::string_view value) {
-  const std::string n = name();
-  auto non_negative = [&](double v) {
-    if (!(v >= 0.0)) {
-      throw OptionError(n + ": option '" + std::string(key) + "' must be >= 0, got " +
-                        std::string(value));
-    }
-    return v;
-  };
-  if (key == "ftol_rel") {
-    ftol_rel_ = non_negative(ParseDouble(n, key, value));
-  } else if (key == "xtol_rel") {
-    xtol_rel_ = non_negative(ParseDouble(n, key, value));
-  } else if (key == "ftol_abs") {
-    ftol_abs_ = non_negative(ParseDouble(n, key, value));
-  } else if (key == "xtol_abs") {
-    xtol_abs_ = non_negative(ParseDouble(n, key, value));
-  } else if (key == "stopval") {
-    stopval_ = ParseDouble(n, key, value);
-  } else if (key == "initial_step") {
-    initial_step_ = non_negative(ParseDouble(n, key, value));
-  } else if (key == "constraint_tol") {
-    constraint_tol_ = non_negative(ParseDouble(n, key, value));
-  } else if (key == "maxeval") {
-    maxeval_ = static_cast<long>(non_negative(static_cast<double>(ParseLong(n, key, value))));
-  } else if (key == "population") {
-    population_ = static_cast<long>(non_negative(static_cast<double>(ParseLong(n, key, value))));
-  } else if (key == "vector_storage") {
-    vector_storage_ =
-        static_cast<long>(non_negative(static_cast<double>(ParseLong(n, key, value))));
-  } else if (info_ == nullptr && key == "local") {
-    if (std::find(std::begin(kAuglagLocals), std::end(kAuglagLocals), value) ==
-        std::end(kAuglagLocals)) {
-      throw OptionError(n + ": option 'local': '" + std::string(value) +
-                        "' is not a local method AUGLAG can wrap (known: " + KnownLocals() + ")");
-    }
-    local_ = std::string(value);
-  } else if (info_ == nullptr && key == "local_ftol_rel") {
-    local_ftol_rel_ = non_negative(ParseDouble(n, key, value));
-  } else if (info_ == nullptr && key == "local_xtol_rel") {
-    local_xtol_rel_ = non_negative(ParseDouble(n, key, value));
-  } else {
-    std::string known;
-    for (const OptionInfo& o : Options()) known += (known.empty() ? "" : ", ") + o.key;
-    adapters::ThrowUnknownOption(n, key, known);
-  }
-}
-
-std::vector<OptionInfo> NloptOptimiser::Options() const {
-  auto text = [](double v, const char* fallback) {
-    return std::isnan(v) ? std::string(fallback) : FormatDouble(v);
-  };
-  std::vector<OptionInfo> o = {
-      {"ftol_rel", text(ftol_rel_, "stopping"),
-       "relative change of f to stop (>= 0; default the shared f_tolerance_rel)"},
-      {"xtol_rel", text(xtol_rel_, "stopping"),
-       "relative change of x to stop (>= 0; default the shared x_tolerance_rel)"},
-      {"ftol_abs", FormatDouble(ftol_abs_), "absolute change of f to stop (>= 0; 0: off)"},
-      {"xtol_abs", FormatDouble(xtol_abs_),
-       "absolute change of every x_i to stop, in the units of x (>= 0; 0: off)"},
-      {"stopval", text(stopval_, "stopping"), "stop when f <= stopval (default the f target)"},
-      {"maxeval", std::to_string(maxeval_),
-       "NLopt's own objective-call limit (0: the budget); the harness enforces the budget"},
-      {"initial_step", FormatDouble(initial_step_),
-       "initial step of derivative-free methods, in the units of x (0: NLopt's choice)"},
-      {"population", std::to_string(population_),
-       "population of CRS2, ISRES, ESCH (0: NLopt's default)"},
-      {"vector_storage", std::to_string(vector_storage_),
-       "stored updates of LBFGS, TNEWTON, MMA/CCSAQ (0: NLopt's default)"},
-      {"constraint_tol", FormatDouble(constraint_tol_),
-       "tolerance NLopt allows on each constraint (>= 0)"},
-  };
-  if (info_ == nullptr) {
-    o.push_back({"local", local_, "the local method inside AUGLAG (" + KnownLocals() + ")"});
-    o.push_back({"local_ftol_rel", text(local_ftol_rel_, "ftol_rel"),
-                 "ftol_rel of the local method (default: as the outer)"});
-    o.push_back({"local_xtol_rel", text(local_xtol_rel_, "xtol_rel"),
-                 "xtol_rel of the local method (default: as the outer)"});
-  }
-  return o;
-}
 
 void NloptOptimiser::Configure(nlopt_opt opt, const Harness& problem, bool local) const {
   const StoppingCriteria& s = problem.stopping();
-  double ftol = std::isnan(ftol_rel_) ? s.f_tolerance_rel : ftol_rel_;
-  double xtol = std::isnan(xtol_rel_) ? s.x_tolerance_rel : xtol_rel_;
+  const NloptOptions& o = options_;
+  double ftol = o.ftol_rel.value_or(s.f_tolerance_rel);
+  double xtol = o.xtol_rel.value_or(s.x_tolerance_rel);
   if (local) {
-    if (!std::isnan(local_ftol_rel_)) ftol = local_ftol_rel_;
-    if (!std::isnan(local_xtol_rel_)) xtol = local_xtol_rel_;
+    ftol = o.local_ftol_rel.value_or(ftol);
+    xtol = o.local_xtol_rel.value_or(xtol);
   }
   nlopt_set_ftol_rel(opt, ftol);
   nlopt_set_xtol_rel(opt, xtol);
-  nlopt_set_ftol_abs(opt, ftol_abs_);
-  nlopt_set_xtol_abs1(opt, xtol_abs_);
-  if (initial_step_ > 0.0) nlopt_set_initial_step1(opt, initial_step_);
-  if (vector_storage_ > 0) nlopt_set_vector_storage(opt, static_cast<unsigned>(vector_storage_));
-  if (population_ > 0) nlopt_set_population(opt, static_cast<unsigned>(population_));
+  nlopt_set_ftol_abs(opt, o.ftol_abs);
+  nlopt_set_xtol_abs1(opt, o.xtol_abs);
+  if (o.initial_step > 0.0) nlopt_set_initial_step1(opt, o.initial_step);
+  if (o.vector_storage > 0) nlopt_set_vector_storage(opt, static_cast<unsigned>(o.vector_storage));
+  if (o.population > 0) nlopt_set_population(opt, static_cast<unsigned>(o.population));
 }
 
 Optimiser::Outcome NloptOptimiser::DoMinimise(Harness& problem, std::uint64_t seed) {
@@ -345,12 +318,12 @@ Optimiser::Outcome NloptOptimiser::DoMinimise(Harness& problem, std::uint64_t se
   nlopt_set_upper_bounds(opt.get(), problem.upper().data());
   nlopt_set_min_objective(opt.get(), ObjectiveCallback, &context);
   Configure(opt.get(), problem, /*local=*/false);
-  const double stopval = std::isnan(stopval_) ? s.f_target : stopval_;
+  const double stopval = options_.stopval.value_or(s.f_target);
   if (stopval > -kInfinity) nlopt_set_stopval(opt.get(), stopval);
   if (s.max_time_s > 0.0) nlopt_set_maxtime(opt.get(), s.max_time_s);
   // NLopt's maxeval counts objective calls, each of which costs one evaluation or a gradient (up
   // to 2n + 1 with central differences); the harness's kStrict budget is the hard limit.
-  long maxeval = maxeval_;
+  long maxeval = options_.maxeval;
   bool maxeval_is_budget = false;
   if (maxeval <= 0) {
     maxeval = s.max_evaluations;
@@ -365,8 +338,8 @@ Optimiser::Outcome NloptOptimiser::DoMinimise(Harness& problem, std::uint64_t se
                       static_cast<int>(std::min<long>(maxeval, std::numeric_limits<int>::max())));
   }
 
-  std::vector<double> tol_g(problem.n_inequality(), constraint_tol_);
-  std::vector<double> tol_h(problem.n_equality(), constraint_tol_);
+  std::vector<double> tol_g(problem.n_inequality(), options_.constraint_tol);
+  std::vector<double> tol_h(problem.n_equality(), options_.constraint_tol);
   if (!tol_g.empty()) {
     nlopt_add_inequality_mconstraint(opt.get(), static_cast<unsigned>(tol_g.size()),
                                      ConstraintCallback<true>, &context, tol_g.data());
@@ -376,7 +349,7 @@ Optimiser::Outcome NloptOptimiser::DoMinimise(Harness& problem, std::uint64_t se
                                    ConstraintCallback<false>, &context, tol_h.data());
   }
   if (info_ == nullptr) {
-    OptHandle local(nlopt_create(FindAlgorithm(local_)->id, static_cast<unsigned>(n)));
+    OptHandle local(nlopt_create(FindAlgorithm(options_.local)->id, static_cast<unsigned>(n)));
     Configure(local.get(), problem, /*local=*/true);
     nlopt_set_local_optimizer(opt.get(), local.get());  // NLopt keeps a copy
   }

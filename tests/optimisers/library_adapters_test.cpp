@@ -104,12 +104,8 @@ TEST_P(EveryAdapter, DescribesItselfAndListsItsOptions) {
   EXPECT_EQ(optimiser->name(), GetParam());
   EXPECT_FALSE(optimiser->description().empty());
   EXPECT_EQ(optimiser->description().find('\n'), std::string::npos);
-  for (const OptionInfo& o : optimiser->Options()) {
-    // Every listed option can be set back to its listed value (unless "from stopping").
-    if (o.value == "stopping" || o.value == "ftol_rel" || o.value == "xtol_rel") continue;
-    EXPECT_NO_THROW(optimiser->SetOption(o.key, o.value)) << o.key << "=" << o.value;
-  }
-  EXPECT_THROW(optimiser->SetOption("no_such_option", "1"), OptionError);
+  // Its options round-trip as every optimiser's do (optimiser_test: EveryListedOptionRoundTrips).
+  EXPECT_FALSE(optimiser->Options().empty());
 }
 
 std::string AdapterName(const ::testing::TestParamInfo<std::string>& param) {

@@ -348,5 +348,37 @@ TEST(Registry, UnknownNameIsAnOptionErrorNamingIt) {
   }
 }
 
+// Every optimiser's options come from one option table (options.hpp): each listed default,
+// printed and set back, reads back as the same value (so the values a result file stores can be
+// given to --set again), every option is typed and explained, and an unknown key is refused as
+// "<owner>: <key>: unknown option ...".
+TEST(Registry, EveryListedOptionRoundTrips) {
+  for (const std::string& name : OptimiserNames()) {
+    const std::unique_ptr<Optimiser> optimiser = MakeOptimiser(name);
+    const std::vector<OptionInfo> before = optimiser->Options();
+    for (const OptionInfo& o : before) {
+      EXPECT_FALSE(o.type.empty()) << name << ": " << o.key;
+      EXPECT_FALSE(o.help.empty()) << name << ": " << o.key;
+      EXPECT_NO_THROW(optimiser->SetOption(o.key, o.value))
+          << name << ": " << o.key << "=" << o.value;
+    }
+    const std::vector<OptionInfo> after = optimiser->Options();
+    ASSERT_EQ(after.size(), before.size()) << name;
+    for (std::size_t i = 0; i < before.size(); ++i) {
+      EXPECT_EQ(after[i].key, before[i].key) << name;
+      EXPECT_EQ(after[i].value, before[i].value) << name << ": " << before[i].key;
+    }
+    EXPECT_EQ(optimiser->name(), name);
+    try {
+      optimiser->SetOption("no_such_option", "1");
+      ADD_FAILURE() << name << ": no exception";
+    } catch (const OptionError& e) {
+      EXPECT_EQ(e.key(), "no_such_option") << name;
+      EXPECT_TRUE(e.reason().starts_with("unknown option")) << name << ": " << e.what();
+      EXPECT_TRUE(name.starts_with(e.owner())) << name << ": " << e.what();
+    }
+  }
+}
+
 }  // namespace
 }  // namespace vsopt::optimisers
