@@ -1,19 +1,15 @@
-// The pagmo: family (optimisers/pagmo/) on the bound-constrained rows of the problem table with
-// finite bounds (hs005, hs038; docs/test_problems.md), scored at Summary.x_best against the
-// published optima; then, for every method: the harness's count against pagmo's own fevals
-// counter, the same history for the same seed, the budget (overshoot below one generation, or
-// none for the methods run under the strict budget), refusals with their reasons, and
-// constrained rows through pagmo's constraint handling.
+// The pagmo: family (optimisers/pagmo/), for every method: the harness's count against pagmo's
+// own fevals counter, the same history for the same seed, the budget (overshoot below one
+// generation, or none for the methods run under the strict budget), refusals with their reasons.
+// What each method reaches on the problem table is problem_table_test.cpp's (PagmoCases).
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <cctype>
-#include <cstdio>
 
 #include "optimisers/pagmo/pagmo_optimiser.hpp"
 #include "optimisers/registry.hpp"
 #include "tests/optimisers/library_test_support.hpp"
-#include "tests/optimisers/problem_table.hpp"
 
 namespace vsopt::optimisers {
 namespace {
@@ -21,7 +17,6 @@ namespace {
 using problems::MakeProblem;
 using testing::OptionsWithBudget;
 using testing::RecordingObserver;
-using testing::ScoreAt;
 
 bool IsWholeRun(const std::string& name) {
   return name == "pagmo:pso" || name == "pagmo:pso_gen" || name == "pagmo:bee_colony" ||
@@ -35,110 +30,6 @@ std::string Sanitised(std::string s) {
   }
   return s;
 }
-
-struct Case {
-  std::string optimiser;
-  std::string problem;
-  long budget;
-  double f_tolerance;  // on the relative error |f - f*| / max(1, |f*|)
-  double violation_tolerance = 1e-6;
-  std::vector<std::pair<std::string, std::string>> options = {};
-  std::string expected_failure = {};  // checked still to fail, with its reason
-};
-
-void PrintTo(const Case& k, std::ostream* os) {
-  *os << k.optimiser << " on " << k.problem << ", budget " << k.budget;
-}
-
-// What each method reaches on the finite-bound rows (seed 1) within a stated relative error,
-// hs005 (2 variables) at 3000 evaluations, hs038 (Wood's function, 4) at 20000; each tolerance is
-// the order of magnitude above what the method reached (optimisers/README.md has the numbers).
-// Known failures are listed with their reason and checked still to fail.
-std::vector<Case> Cases() {
-  const std::string wood_stall =
-      "stalls on Wood's function, away from the optimum at 20000 evaluations";
-  const std::vector<std::pair<std::string, std::string>> sga_mutating = {
-      {"m", "0.2"},       {"crossover", "sbx"}, {"mutation", "gaussian"},
-      {"param_m", "0.1"}, {"ftol", "0"},        {"xtol", "0"}};
-  std::vector<Case> c = {
-      {"pagmo:cmaes", "hs005", 3000, 1e-6},
-      {"pagmo:xnes",
-       "hs005",
-       3000,
-       1e-6,
-       1e-6,
-       {},
-       "with its default population (6 here) and sigma0 0.5 the distribution leaves the box and "
-       "the clamped samples pull it to a corner (f = -1.29)"},
-      {"pagmo:xnes", "hs005", 3000, 1e-6, 1e-6, {{"population", "20"}}},
-      {"pagmo:de", "hs005", 3000, 1e-6},
-      {"pagmo:sade", "hs005", 3000, 1e-6},
-      {"pagmo:de1220", "hs005", 3000, 1e-6},
-      {"pagmo:pso", "hs005", 3000, 1e-4},
-      {"pagmo:pso_gen", "hs005", 3000, 1e-4},
-      {"pagmo:sga",
-       "hs005",
-       3000,
-       1e-2,
-       1e-6,
-       {},
-       "with pagmo's defaults (mutation 0.02 per gene) the population collapses onto one point "
-       "within 5 generations (f spread 0)"},
-      {"pagmo:sga", "hs005", 3000, 1e-4, 1e-6, sga_mutating},
-      {"pagmo:gaco", "hs005", 3000, 1e-4},
-      {"pagmo:bee_colony", "hs005", 3000, 1e-6},
-      {"pagmo:simulated_annealing", "hs005", 3000, 1e-4},
-      {"pagmo:ihs", "hs005", 3000, 1e-6},
-      {"pagmo:compass_search", "hs005", 3000, 1e-3},
-      {"pagmo:cmaes", "hs038", 20000, 1e-6},
-      {"pagmo:xnes", "hs038", 20000, 1e-6},
-      {"pagmo:de", "hs038", 20000, 1e-6},
-      {"pagmo:sade", "hs038", 20000, 1e-6},
-      {"pagmo:de1220", "hs038", 20000, 1e-6},
-      {"pagmo:pso", "hs038", 20000, 1e-2, 1e-6, {}, wood_stall},
-      {"pagmo:pso_gen", "hs038", 20000, 1e-2, 1e-6, {}, wood_stall},
-      {"pagmo:sga", "hs038", 20000, 1e-2, 1e-6, sga_mutating, wood_stall},
-      {"pagmo:gaco", "hs038", 20000, 1e-2},
-      {"pagmo:bee_colony", "hs038", 20000, 1e-2, 1e-6, {}, wood_stall},
-      {"pagmo:simulated_annealing", "hs038", 20000, 2e-2},
-      {"pagmo:ihs", "hs038", 20000, 1e-2, 1e-6, {}, wood_stall},
-      // From (-3, -1, -3, -1) the compass steps (0.1 of the width 20, halved) land on the optimum
-      // (1, 1, 1, 1) exactly: a property of this start, not of the method.
-      {"pagmo:compass_search", "hs038", 20000, 1e-6},
-  };
-  return c;
-}
-
-class PagmoTable : public ::testing::TestWithParam<Case> {};
-
-TEST_P(PagmoTable, ReachesThePublishedOptimum) {
-  const Case& k = GetParam();
-  const std::unique_ptr<Objective> problem = MakeProblem(k.problem);
-  Harness harness(*problem, OptionsWithBudget(k.budget));
-  const std::unique_ptr<Optimiser> optimiser = MakeOptimiser(k.optimiser);
-  for (const auto& [key, value] : k.options) optimiser->SetOption(key, value);
-  const Summary s = optimiser->Minimise(harness, /*seed=*/1);
-  ASSERT_NE(s.status, Termination::kRefused) << s.message;
-  ASSERT_FALSE(s.x_best.empty()) << s.BriefReport();
-  const testing::Score score = ScoreAt(*problem, s.x_best);
-  std::printf("[pagmo-table] %-26s %-6s f=%-14.10g relerr=%-9.2e viol=%-9.2e evals=%-6ld %s\n",
-              k.optimiser.c_str(), k.problem.c_str(), score.f, score.relative_error,
-              score.violation, s.n_evaluations, std::string(ToString(s.status)).c_str());
-  if (!k.expected_failure.empty()) {
-    ASSERT_FALSE(score.relative_error <= k.f_tolerance && score.violation <= k.violation_tolerance)
-        << "expected failure now solved: remove it from the table";
-    GTEST_SKIP() << "expected failure: " << k.expected_failure;
-  }
-  EXPECT_LE(score.relative_error, k.f_tolerance) << s.BriefReport() << " " << s.message;
-  EXPECT_LE(score.violation, k.violation_tolerance) << s.BriefReport();
-}
-
-std::string CaseName(const ::testing::TestParamInfo<Case>& p) {
-  std::string options;
-  for (const auto& kv : p.param.options) options += "_" + kv.first;
-  return Sanitised(p.param.optimiser + "__" + p.param.problem + options);
-}
-INSTANTIATE_TEST_SUITE_P(Pagmo, PagmoTable, ::testing::ValuesIn(Cases()), CaseName);
 
 class EveryPagmoMethod : public ::testing::TestWithParam<std::string> {};
 
@@ -325,67 +216,6 @@ TEST(Pagmo, OptionsAreValidatedAndListed) {
   EXPECT_FALSE(MakeOptimiser("pagmo:compass_search")->capabilities().stochastic);
   EXPECT_TRUE(MakeOptimiser("pagmo:gaco")->capabilities().inequality_constraints);
 }
-
-// Constrained rows with finite bounds (hs071: an equality and an inequality; hs065), through
-// gaco's and ihs's own handling, and through pagmo's unconstrain and cstrs_self_adaptive around
-// the others. Stochastic methods meet an equality only to the harness's feasibility tolerance;
-// the f tolerance is what each reaches at the budget.
-struct ConstrainedCase {
-  std::string optimiser;
-  std::string problem;
-  std::string constraints;  // the option; "" keeps the method's default
-  long budget;
-  double f_tolerance;
-  double violation_tolerance;
-  std::string expected_failure = {};
-};
-
-std::string ConstrainedName(const ::testing::TestParamInfo<ConstrainedCase>& p) {
-  return Sanitised(p.param.optimiser + "__" + p.param.problem + "__" + p.param.constraints);
-}
-
-class PagmoConstrained : public ::testing::TestWithParam<ConstrainedCase> {};
-
-TEST_P(PagmoConstrained, ReachesTheOptimumFeasibly) {
-  const ConstrainedCase& k = GetParam();
-  const std::unique_ptr<Objective> problem = MakeProblem(k.problem);
-  Harness harness(*problem, OptionsWithBudget(k.budget));
-  const std::unique_ptr<Optimiser> optimiser = MakeOptimiser(k.optimiser);
-  if (!k.constraints.empty()) optimiser->SetOption("constraints", k.constraints);
-  const Summary s = optimiser->Minimise(harness, 1);
-  ASSERT_NE(s.status, Termination::kRefused) << s.message;
-  ASSERT_NE(s.status, Termination::kFailure) << s.message;
-  ASSERT_FALSE(s.x_best.empty());
-  const testing::Score score = ScoreAt(*problem, s.x_best);
-  std::printf(
-      "[pagmo-constrained] %-22s %-14s %-6s f=%-14.10g relerr=%-9.2e viol=%-9.2e evals=%ld\n",
-      k.optimiser.c_str(), k.constraints.c_str(), k.problem.c_str(), score.f, score.relative_error,
-      score.violation, s.n_evaluations);
-  if (!k.expected_failure.empty()) {
-    ASSERT_FALSE(score.relative_error <= k.f_tolerance && score.violation <= k.violation_tolerance)
-        << "expected failure now solved: remove it from the table";
-    GTEST_SKIP() << "expected failure: " << k.expected_failure;
-  }
-  EXPECT_LE(score.relative_error, k.f_tolerance) << s.BriefReport();
-  EXPECT_LE(score.violation, k.violation_tolerance) << s.BriefReport();
-}
-
-INSTANTIATE_TEST_SUITE_P(
-    Pagmo, PagmoConstrained,
-    ::testing::Values(
-        ConstrainedCase{"pagmo:gaco", "hs065", "", 5000, 1e-2, 1e-6},
-        ConstrainedCase{"pagmo:ihs", "hs065", "", 5000, 1e-2, 1e-6},
-        ConstrainedCase{"pagmo:de", "hs065", "self_adaptive", 5000, 1e-6, 1e-6},
-        ConstrainedCase{"pagmo:cmaes", "hs065", "kuri", 5000, 1e-5, 1e-6},
-        ConstrainedCase{"pagmo:sade", "hs071", "self_adaptive", 10000, 1e-2, 1e-6},
-        ConstrainedCase{"pagmo:compass_search", "hs065", "", 5000, 1e-2, 1e-6,
-                        "stops at a feasible point on the constraint (f = 5.75) where no compass "
-                        "direction stays feasible and improves"},
-        ConstrainedCase{"pagmo:gaco", "hs071", "", 10000, 1e-2, 1e-6,
-                        "its oracle penalty meets the equality only to 3e-2 in 10000 evaluations"},
-        ConstrainedCase{"pagmo:ihs", "hs071", "", 10000, 1e-2, 1e-6,
-                        "meets the equality to 1e-3 but far from the optimum (f = 33.6)"}),
-    ConstrainedName);
 
 }  // namespace
 }  // namespace vsopt::optimisers

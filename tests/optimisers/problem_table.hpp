@@ -38,13 +38,14 @@ struct TableCase {
   long budget = 0;                    // 0: none
   int threads = 0;                    // HarnessOptions::threads
   std::uint64_t seed = 0;
-  std::vector<std::pair<std::string, std::string>> options = {};
+  std::vector<std::pair<std::string, std::string>> options = {};  // set in this order
 };
 
-// "nlopt:LN_BOBYQA" on hs038 with exact gradients -> "nlopt_LN_BOBYQA__hs038_exact" (gtest
-// names take [A-Za-z0-9_]).
+// "nlopt:LN_BOBYQA" on hs038 with exact gradients -> "nlopt_LN_BOBYQA__hs038_exact", and the keys
+// of the options set: "pagmo_xnes__hs005_exact_population" (gtest names take [A-Za-z0-9_]).
 inline std::string CaseName(const TableCase& c) {
   std::string s = c.optimiser + "__" + c.problem + (c.exact ? "_exact" : "_fd");
+  for (const auto& option : c.options) s += "_" + option.first;
   for (char& ch : s) {
     if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
   }
@@ -56,6 +57,13 @@ inline std::string CaseParamName(const ::testing::TestParamInfo<TableCase>& info
 // What gtest prints for GetParam() instead of a byte dump.
 inline void PrintTo(const TableCase& c, std::ostream* os) {
   *os << c.optimiser << " on " << c.problem << (c.exact ? " (exact)" : " (fd)");
+  for (const auto& [key, value] : c.options) *os << " " << key << "=" << value;
+}
+// "m=0.2,crossover=sbx": the options of a case as its TABLE line gives them ("" for none).
+inline std::string OptionText(const TableCase& c) {
+  std::string s;
+  for (const auto& [key, value] : c.options) s += (s.empty() ? "" : ",") + key + "=" + value;
+  return s;
 }
 
 struct Score {
@@ -113,13 +121,19 @@ enum class Miss {
   kOtherLocalSolution,  // ends at the problem's other documented local solution: asserted
   kNotSolved,           // outside the tolerances: checked to run and to fail, then skipped
 };
+// A case is known by its optimiser, problem, gradients and options (TableCase::options, in order).
 struct ExpectedFailure {
   std::string optimiser;
   std::string problem;
   bool exact;
   Miss miss;
   std::string reason;
+  std::vector<std::pair<std::string, std::string>> options = {};
 };
+inline bool IsCaseOf(const ExpectedFailure& e, const TableCase& c) {
+  return e.optimiser == c.optimiser && e.problem == c.problem && e.exact == c.exact &&
+         e.options == c.options;
+}
 
 // The TABLE line of a case: key=value fields that problem_tables.py reads.
 inline std::string TableLine(const TableCase& c, const CaseResult& r, const ExpectedFailure* e) {
@@ -137,7 +151,7 @@ inline std::string TableLine(const TableCase& c, const CaseResult& r, const Expe
       all.begin();
   return "TABLE optimiser=" + c.optimiser + " problem=" + c.problem +
          " problem_index=" + std::to_string(index) + " gradient=" + (c.exact ? "exact" : "fd") +
-         " evaluations=" + std::to_string(s.n_evaluations) +
+         " options=" + OptionText(c) + " evaluations=" + std::to_string(s.n_evaluations) +
          " iterations=" + std::to_string(s.n_iterations) + " " + numbers +
          " status=" + std::string(ToString(s.status)) + " expected=" + expected;
 }
@@ -154,9 +168,8 @@ inline void WriteRow(const TableCase& c, const std::string& line) {
 // an expected failure, not within them (a listed case that starts to pass fails, so that the
 // table stays true) and, for kOtherLocalSolution, at that solution to the same tolerances.
 inline void CheckCase(const TableCase& c, const std::vector<ExpectedFailure>& failures) {
-  const auto it = std::find_if(failures.begin(), failures.end(), [&](const ExpectedFailure& e) {
-    return e.optimiser == c.optimiser && e.problem == c.problem && e.exact == c.exact;
-  });
+  const auto it = std::find_if(failures.begin(), failures.end(),
+                               [&](const ExpectedFailure& e) { return IsCaseOf(e, c); });
   const ExpectedFailure* expected = it == failures.end() ? nullptr : &*it;
   const CaseResult r = RunCase(c);
   WriteRow(c, TableLine(c, r, expected));

@@ -4,7 +4,9 @@
 // docs.optimiser_tables checks that they are).
 #include <gtest/gtest.h>
 
+#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "tests/optimisers/problem_table.hpp"
@@ -18,6 +20,12 @@ using testing::TableCase;
 
 const std::string kCrawl =
     "crawls along the curved valley of Rosenbrock's function: not solved in 5000 evaluations";
+const std::string kWoodStall =
+    "stalls on Wood's function, away from the optimum at 20000 evaluations";
+// sga with enough mutation not to collapse (its defaults collapse on hs005).
+const std::vector<std::pair<std::string, std::string>> kSgaMutating = {
+    {"m", "0.2"},       {"crossover", "sbx"}, {"mutation", "gaussian"},
+    {"param_m", "0.1"}, {"ftol", "0"},        {"xtol", "0"}};
 
 // Each with its reason; a listed case that reaches the optimum fails, so the list stays true.
 const std::vector<ExpectedFailure>& ExpectedFailures() {
@@ -40,6 +48,25 @@ const std::vector<ExpectedFailure>& ExpectedFailures() {
       // within the budget (on inequalities only, hs065, it does).
       {"nlopt:GN_ISRES", "hs071", true, Miss::kNotSolved,
        "stochastic ranking does not reach hs071's equality within 5000 evaluations"},
+      // pagmo (optimisers/pagmo/README.md), seed 1.
+      {"pagmo:xnes", "hs005", true, Miss::kNotSolved,
+       "with its default population (6 here) and sigma0 0.5 the distribution leaves the box and "
+       "the clamped samples pull it to a corner (f = -1.29)"},
+      {"pagmo:sga", "hs005", true, Miss::kNotSolved,
+       "with pagmo's defaults (mutation 0.02 per gene) the population collapses onto one point "
+       "within 5 generations (f spread 0)"},
+      {"pagmo:pso", "hs038", true, Miss::kNotSolved, kWoodStall},
+      {"pagmo:pso_gen", "hs038", true, Miss::kNotSolved, kWoodStall},
+      {"pagmo:sga", "hs038", true, Miss::kNotSolved, kWoodStall, kSgaMutating},
+      {"pagmo:bee_colony", "hs038", true, Miss::kNotSolved, kWoodStall},
+      {"pagmo:ihs", "hs038", true, Miss::kNotSolved, kWoodStall},
+      {"pagmo:compass_search", "hs065", true, Miss::kNotSolved,
+       "stops at a feasible point on the constraint (f = 5.75) where no compass direction stays "
+       "feasible and improves"},
+      {"pagmo:gaco", "hs071", true, Miss::kNotSolved,
+       "its oracle penalty meets the equality only to 3e-2 in 10000 evaluations"},
+      {"pagmo:ihs", "hs071", true, Miss::kNotSolved,
+       "meets the equality to 1e-3 but far from the optimum (f = 33.6)"},
   };
   return failures;
 }
@@ -123,6 +150,67 @@ std::vector<TableCase> AdapterCases() {
   return c;
 }
 
+// The pagmo: family (optimisers/pagmo/), one thread, seed 1. The finite-bound rows: hs005 (2
+// variables) at 3000 evaluations, hs038 (Wood's function, 4) at 20000, each tolerance the order of
+// magnitude above what the method reached. The constrained rows (hs065; hs071 with an equality)
+// through gaco's and ihs's own handling and through pagmo's unconstrain (kuri) and
+// cstrs_self_adaptive around the others; the stochastic methods meet an equality only to the
+// harness's feasibility tolerance, and the f tolerance is what each reaches at the budget.
+std::vector<TableCase> PagmoCases() {
+  std::vector<TableCase> c;
+  const auto add = [&c](const std::string& method, const std::string& problem, long budget,
+                        double f_tolerance,
+                        std::vector<std::pair<std::string, std::string>> options = {}) {
+    c.push_back(TableCase{.optimiser = "pagmo:" + method,
+                          .problem = problem,
+                          .f_tolerance = f_tolerance,
+                          .violation_tolerance = 1e-6,
+                          .budget = budget,
+                          .threads = 1,
+                          .seed = 1,
+                          .options = std::move(options)});
+  };
+  add("cmaes", "hs005", 3000, 1e-6);
+  add("xnes", "hs005", 3000, 1e-6);
+  add("xnes", "hs005", 3000, 1e-6, {{"population", "20"}});
+  for (const char* m : {"de", "sade", "de1220"}) add(m, "hs005", 3000, 1e-6);
+  for (const char* m : {"pso", "pso_gen"}) add(m, "hs005", 3000, 1e-4);
+  add("sga", "hs005", 3000, 1e-2);
+  add("sga", "hs005", 3000, 1e-4, kSgaMutating);
+  add("gaco", "hs005", 3000, 1e-4);
+  add("bee_colony", "hs005", 3000, 1e-6);
+  add("simulated_annealing", "hs005", 3000, 1e-4);
+  add("ihs", "hs005", 3000, 1e-6);
+  add("compass_search", "hs005", 3000, 1e-3);
+  for (const char* m : {"cmaes", "xnes", "de", "sade", "de1220"}) add(m, "hs038", 20000, 1e-6);
+  for (const char* m : {"pso", "pso_gen"}) add(m, "hs038", 20000, 1e-2);
+  add("sga", "hs038", 20000, 1e-2, kSgaMutating);
+  for (const char* m : {"gaco", "bee_colony"}) add(m, "hs038", 20000, 1e-2);
+  add("simulated_annealing", "hs038", 20000, 2e-2);
+  add("ihs", "hs038", 20000, 1e-2);
+  // From (-3, -1, -3, -1) the compass steps (0.1 of the width 20, halved) land on the optimum
+  // (1, 1, 1, 1) exactly: a property of this start, not of the method.
+  add("compass_search", "hs038", 20000, 1e-6);
+  add("gaco", "hs065", 5000, 1e-2);
+  add("ihs", "hs065", 5000, 1e-2);
+  add("de", "hs065", 5000, 1e-6, {{"constraints", "self_adaptive"}});
+  add("cmaes", "hs065", 5000, 1e-5, {{"constraints", "kuri"}});
+  add("sade", "hs071", 10000, 1e-2, {{"constraints", "self_adaptive"}});
+  add("compass_search", "hs065", 5000, 1e-2);
+  add("gaco", "hs071", 10000, 1e-2);
+  add("ihs", "hs071", 10000, 1e-2);
+  return c;
+}
+
+std::vector<TableCase> AllCases() {
+  std::vector<TableCase> all;
+  for (const auto& family :
+       {SnymanCases("lfopc"), SnymanCases("dynamic-q"), AdapterCases(), PagmoCases()}) {
+    all.insert(all.end(), family.begin(), family.end());
+  }
+  return all;
+}
+
 class ProblemTable : public ::testing::TestWithParam<TableCase> {};
 
 TEST_P(ProblemTable, SolvesOrFailsAsExpected) {
@@ -135,20 +223,21 @@ INSTANTIATE_TEST_SUITE_P(DynamicQ, ProblemTable, ::testing::ValuesIn(SnymanCases
                          testing::CaseParamName);
 INSTANTIATE_TEST_SUITE_P(Adapters, ProblemTable, ::testing::ValuesIn(AdapterCases()),
                          testing::CaseParamName);
+INSTANTIATE_TEST_SUITE_P(Pagmo, ProblemTable, ::testing::ValuesIn(PagmoCases()),
+                         testing::CaseParamName);
 
-// Every expected failure is a case of the table (a row for a case that no longer runs is stale).
-TEST(ProblemTable, EveryExpectedFailureIsACase) {
-  std::vector<TableCase> all = SnymanCases("lfopc");
-  for (auto family : {SnymanCases("dynamic-q"), AdapterCases()}) {
-    all.insert(all.end(), family.begin(), family.end());
-  }
+// Every expected failure is a case of the table (a row for a case that no longer runs is stale),
+// and no two cases share a name (a name is a case's row file and its test).
+TEST(ProblemTable, EveryExpectedFailureIsACaseAndEveryCaseHasItsOwnName) {
+  const std::vector<TableCase> all = AllCases();
   for (const ExpectedFailure& e : ExpectedFailures()) {
     EXPECT_TRUE(std::any_of(all.begin(), all.end(),
-                            [&](const TableCase& c) {
-                              return c.optimiser == e.optimiser && c.problem == e.problem &&
-                                     c.exact == e.exact;
-                            }))
+                            [&](const TableCase& c) { return testing::IsCaseOf(e, c); }))
         << e.optimiser << " " << e.problem;
+  }
+  std::set<std::string> names;
+  for (const TableCase& c : all) {
+    EXPECT_TRUE(names.insert(testing::CaseName(c)).second) << testing::CaseName(c);
   }
 }
 

@@ -24,6 +24,7 @@ MARK = "<!-- problem_tables.py {} {} -->"
 
 def parse(line):
     fields = dict(part.split("=", 1) for part in line.split()[1:])
+    fields.setdefault("options", "")  # "m=0.2,crossover=sbx": the options the case set
     for key in ("evaluations", "iterations", "problem_index"):
         fields[key] = int(fields[key])
     for key in ("f", "relative_error", "violation"):
@@ -76,24 +77,39 @@ def snyman_table(rows):
     return out
 
 
-def adapter_table(rows):
-    """Every other optimiser on the problems it runs: relative error / evaluations."""
-    rows = [r for r in rows if r["optimiser"] not in ("lfopc", "dynamic-q")]
+def method_table(rows, with_options):
+    """One line per optimiser (and options set), one column per problem: relative error /
+    evaluations, † for an expected failure."""
     problems = sorted({(r["problem_index"], r["problem"]) for r in rows})
-    cell = {(r["optimiser"], r["problem"]): r for r in rows}
-    out = ["| optimiser | " + " | ".join(p for _, p in problems) + " |",
-           "|---|" + "---|" * len(problems)]
-    for optimiser in sorted({r["optimiser"] for r in rows}):
-        line = [optimiser]
+    cell = {(r["optimiser"], r["options"], r["problem"]): r for r in rows}
+    out = ["| optimiser | " + ("options | " if with_options else "") +
+           " | ".join(p for _, p in problems) + " |",
+           "|---|" + ("---|" if with_options else "") + "---|" * len(problems)]
+    for optimiser, options in sorted({(r["optimiser"], r["options"]) for r in rows}):
+        line = [optimiser] + ([options.replace(",", ", ")] if with_options else [])
         for _, problem in problems:
-            r = cell.get((optimiser, problem))
+            r = cell.get((optimiser, options, problem))
             line.append("" if r is None else f"{r['relative_error']:.1e} / {r['evaluations']}" +
                         (" †" if r["expected"] != "none" else ""))
         out.append("| " + " | ".join(line) + " |")
     return out
 
 
-TABLES = {"lfopc-dynamic-q": snyman_table, "adapters": adapter_table}
+def adapter_table(rows):
+    """The library adapters (NLopt, Ipopt, Ceres) on the problems each runs."""
+    rows = [dict(r, options="") for r in rows
+            if r["optimiser"] not in ("lfopc", "dynamic-q") and
+            not r["optimiser"].startswith("pagmo:")]
+    return method_table(rows, with_options=False)
+
+
+def pagmo_table(rows):
+    """The pagmo methods, a line per method and options set."""
+    return method_table([r for r in rows if r["optimiser"].startswith("pagmo:")],
+                        with_options=True)
+
+
+TABLES = {"lfopc-dynamic-q": snyman_table, "adapters": adapter_table, "pagmo": pagmo_table}
 
 
 def with_tables(text, rows):
