@@ -10,6 +10,7 @@
 
 #include "model/absorbed_power.hpp"
 #include "model/comfort_measures.hpp"
+#include "model/format.hpp"
 #include "model/streaming_criteria.hpp"
 #include "model/weighting.hpp"
 
@@ -168,8 +169,8 @@ Criteria ComputeCriteria(const Response& response, const CriteriaWindow& window)
   const auto i0 = static_cast<std::size_t>(first - response.time.begin());
   const auto i1 = static_cast<std::size_t>(last - response.time.begin());
   if (i1 <= i0) {
-    throw std::invalid_argument("ComputeCriteria: window [" + std::to_string(window.start_s) +
-                                ", " + std::to_string(window.end_s) +
+    throw std::invalid_argument("ComputeCriteria: window [" + FormatShortest(window.start_s) +
+                                ", " + FormatShortest(window.end_s) +
                                 "] s holds no sample of the run");
   }
   const std::size_t m = i1 - i0;

@@ -4,6 +4,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "model/format.hpp"
+
 namespace vsopt::model {
 namespace {
 
@@ -149,7 +151,7 @@ StaticEquilibrium SolveStaticEquilibrium(const Vehicle& vehicle) {
   }
   if (!(norm(r1, r2) <= tolerance * 10.0)) {
     throw StaticEquilibriumError(
-        -1, "static equilibrium not found (residual " + std::to_string(norm(r1, r2)) + " N)");
+        -1, "static equilibrium not found (residual " + FormatRounded(norm(r1, r2)) + " N)");
   }
   evaluate(a, b, r1, r2);
   StaticEquilibrium eq;

@@ -9,6 +9,7 @@
 
 #include "model/dynamics.hpp"
 #include "model/envelope_kernel.hpp"
+#include "model/format.hpp"
 #include "model/time_loops.hpp"
 
 namespace vsopt::model {
@@ -82,7 +83,7 @@ RoadProfile DiscEnvelope(const RoadProfile& road, double radius_m) {
     if (candidate > e[i]) e[i] = candidate;
   }
   return RoadProfile(road.start_m() - static_cast<double>(extra) * dx, dx, std::move(envelope),
-                     road.description() + ", disc envelope R = " + std::to_string(radius_m) + " m");
+                     road.description() + ", disc envelope R = " + FormatShortest(radius_m) + " m");
 }
 
 PreparedRoad::PreparedRoad(RoadProfile road, const Vehicle& vehicle) : road_(std::move(road)) {
@@ -101,7 +102,7 @@ const RoadProfile& PreparedRoad::ForTyre(TyreModel model, double radius_m) const
     if (r == radius_m) return envelope;
   }
   throw std::invalid_argument("PreparedRoad: no disc envelope for radius " +
-                              std::to_string(radius_m) +
+                              FormatShortest(radius_m) +
                               " m (prepare the road with the vehicle it is used for)");
 }
 
@@ -218,11 +219,11 @@ std::optional<std::string> Divergence(double t_next_s, int dofs, const DynamicSt
   for (int j = 0; j < dofs; ++j) {
     const double q = state.q[j], v = state.v[j];
     if (!std::isfinite(q) || !std::isfinite(v)) {
-      return "simulation diverged at t = " + std::to_string(t_next_s) + " s: a state is not finite";
+      return "simulation diverged at t = " + FormatShortest(t_next_s) + " s: a state is not finite";
     }
     const double bound = j == 1 ? kMaxPitch : kMaxTravel;
     if (std::abs(q) > bound) {
-      return "simulation diverged at t = " + std::to_string(t_next_s) + " s: " +
+      return "simulation diverged at t = " + FormatShortest(t_next_s) + " s: " +
              (j == 0   ? std::string("body bounce")
               : j == 1 ? std::string("body pitch")
                        : "wheel " + std::to_string(j - 1) + " travel") +

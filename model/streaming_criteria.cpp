@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "model/comfort_measures.hpp"
+#include "model/format.hpp"
 
 namespace vsopt::model {
 namespace {
@@ -56,8 +57,8 @@ CriteriaPlan::CriteriaPlan(int n_axles, double dt_s, int output_every, std::size
   const std::size_t stop =
       FirstNotBefore(samples, dt_s, output_every, [end](double t) { return !(end < t); });
   if (stop <= first_) {
-    throw std::invalid_argument("ComputeCriteria: window [" + std::to_string(window.start_s) +
-                                ", " + std::to_string(window.end_s) +
+    throw std::invalid_argument("ComputeCriteria: window [" + FormatShortest(window.start_s) +
+                                ", " + FormatShortest(window.end_s) +
                                 "] s holds no sample of the run");
   }
   count_ = stop - first_;

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "model/absorbed_power.hpp"
+#include "model/format.hpp"
 
 namespace vsopt::model {
 
@@ -112,7 +113,7 @@ WeightingFilter::WeightingFilter(std::string name, std::vector<AnalogStage> stag
       sample_rate_hz_(sample_rate_hz) {
   if (!std::isfinite(sample_rate_hz) || sample_rate_hz < kMinSampleRateHz * (1.0 - 1e-9)) {
     throw std::invalid_argument("WeightingFilter " + name_ + ": sample rate " +
-                                std::to_string(sample_rate_hz) +
+                                FormatShortest(sample_rate_hz) +
                                 " Hz is below the 1 kHz the 100 Hz band limit needs");
   }
   if (!std::isfinite(gain)) throw std::invalid_argument("WeightingFilter: gain is not finite");

@@ -8,6 +8,7 @@
 #include <unordered_set>
 
 #include "optimisers/finite_difference.hpp"
+#include "optimisers/format.hpp"
 #include "optimisers/parallel_for.hpp"
 
 namespace vsopt::optimisers {
@@ -19,12 +20,6 @@ constexpr double kEps = std::numeric_limits<double>::epsilon();
 std::string KeyOf(const Eigen::VectorXd& x) {
   return std::string(reinterpret_cast<const char*>(x.data()),
                      static_cast<std::size_t>(x.size()) * sizeof(double));
-}
-
-std::string Num(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.17g", v);
-  return buffer;
 }
 
 }  // namespace
@@ -120,16 +115,17 @@ Harness::Harness(const Objective& objective, HarnessOptions options)
     const Variable& v = vars[static_cast<std::size_t>(i)];
     const std::string what = objective_.name() + ": variable '" + v.name + "': ";
     if (std::isnan(v.lower) || std::isnan(v.upper) || v.lower > v.upper) {
-      throw std::invalid_argument(what + "needs lower <= upper, got [" + Num(v.lower) + ", " +
-                                  Num(v.upper) + "]");
+      throw std::invalid_argument(what + "needs lower <= upper, got [" + FormatShortest(v.lower) +
+                                  ", " + FormatShortest(v.upper) + "]");
     }
     if (!std::isfinite(v.initial) || v.initial < v.lower || v.initial > v.upper) {
-      throw std::invalid_argument(what + "initial value " + Num(v.initial) +
-                                  " must be finite and inside [" + Num(v.lower) + ", " +
-                                  Num(v.upper) + "]");
+      throw std::invalid_argument(what + "initial value " + FormatShortest(v.initial) +
+                                  " must be finite and inside [" + FormatShortest(v.lower) + ", " +
+                                  FormatShortest(v.upper) + "]");
     }
     if (!std::isfinite(v.fd_step) || v.fd_step < 0.0) {
-      throw std::invalid_argument(what + "fd_step must be finite and >= 0, got " + Num(v.fd_step));
+      throw std::invalid_argument(what + "fd_step must be finite and >= 0, got " +
+                                  FormatShortest(v.fd_step));
     }
     lower_(i) = v.lower;
     upper_(i) = v.upper;
@@ -221,7 +217,7 @@ std::string Harness::BudgetMessage(long n_new) const {
 void Harness::CheckTimeLimit() const {
   const double limit = options_.stopping.max_time_s;
   if (limit > 0.0 && std::isfinite(limit) && elapsed_s() >= limit) {
-    throw TimeLimitReached("time limit of " + Num(limit) + " s reached");
+    throw TimeLimitReached("time limit of " + FormatShortest(limit) + " s reached");
   }
 }
 
@@ -316,7 +312,7 @@ PointValues Harness::ToPointValues(const Evaluation& e) const {
   double violation = 0.0;
   if (pv.g.size() > 0) violation = std::max(violation, pv.g.maxCoeff());
   if (pv.h.size() > 0) violation = std::max(violation, pv.h.cwiseAbs().maxCoeff());
-  pv.constraint_violation = violation;
+  pv.violation_without_bounds = violation;
   return pv;
 }
 
@@ -329,7 +325,7 @@ PointValues Harness::Record(const Eigen::VectorXd& x, std::string key, Evaluatio
   row.f = pv.f;
   row.objectives.assign(pv.objectives.data(), pv.objectives.data() + pv.objectives.size());
   // The bounds count in the row's violation (and so in the best point), not in pv.
-  double violation = pv.constraint_violation;
+  double violation = pv.violation_without_bounds;
   for (Eigen::Index i = 0; i < x.size(); ++i) {
     violation = std::max({violation, lower_(i) - x(i), x(i) - upper_(i)});
   }

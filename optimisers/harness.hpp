@@ -113,8 +113,8 @@ struct PointValues {
   Eigen::VectorXd residuals;   // the objective's least-squares residuals (empty when none)
   bool ok = true;
   // max(0, max g, max |h|): the constraints only; the bounds are the optimiser's business (each
-  // treats them its own way), so they are left out here but not in HistoryRow.
-  double constraint_violation = 0.0;
+  // treats them its own way), so they are left out here, not in HistoryRow::constraint_violation.
+  double violation_without_bounds = 0.0;
 };
 struct PointGradients {
   Eigen::VectorXd df;  // n

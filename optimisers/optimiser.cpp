@@ -5,17 +5,17 @@
 #include <cstdio>
 #include <sstream>
 
+#include "optimisers/format.hpp"
 #include "optimisers/summary_fields.hpp"
 
 namespace vsopt::optimisers {
 
 namespace {
 
-std::string Num(double v, const char* format = "%.10g") {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, format, v);
-  return buffer;
-}
+// Significant digits of the numbers in the reports for people (BriefReport, FullReport); messages
+// and files take the shortest round-trip text (FormatShortest).
+constexpr int kReportDigits = 10;
+std::string ReportNumber(double v) { return FormatSignificant(v, kReportDigits); }
 
 }  // namespace
 
@@ -37,10 +37,10 @@ std::string Describe(const Capabilities& c) {
 
 std::optional<std::string> Optimiser::DoRefusal(const Harness&) const { return std::nullopt; }
 
-std::optional<std::string> Optimiser::Refusal(const Harness& problem) const {
+std::optional<std::string> Optimiser::Refusal(const Harness& harness) const {
   const Capabilities c = capabilities();
-  const Objective& objective = problem.objective();
-  if (objective.multi_objective() && !c.multi_objective && problem.options().weights.empty()) {
+  const Objective& objective = harness.objective();
+  if (objective.multi_objective() && !c.multi_objective && harness.options().weights.empty()) {
     std::string names;
     for (const std::string& n : objective.objective_names())
       names += (names.empty() ? "" : ", ") + n;
@@ -52,41 +52,41 @@ std::optional<std::string> Optimiser::Refusal(const Harness& problem) const {
   if (!objective.multi_objective() && c.multi_objective) {
     return name() + " is multi-objective and " + objective.name() + " has one objective";
   }
-  if (problem.n_inequality() > 0 && !c.inequality_constraints) {
+  if (harness.n_inequality() > 0 && !c.inequality_constraints) {
     return name() + " does not take inequality constraints (the problem has " +
-           std::to_string(problem.n_inequality()) + ")";
+           std::to_string(harness.n_inequality()) + ")";
   }
-  if (problem.n_equality() > 0 && !c.equality_constraints) {
+  if (harness.n_equality() > 0 && !c.equality_constraints) {
     return name() + " does not take equality constraints (the problem has " +
-           std::to_string(problem.n_equality()) + ")";
+           std::to_string(harness.n_equality()) + ")";
   }
   if (c.needs_finite_bounds) {
-    for (int i = 0; i < problem.dimension(); ++i) {
-      if (!std::isfinite(problem.lower()(i)) || !std::isfinite(problem.upper()(i))) {
+    for (int i = 0; i < harness.dimension(); ++i) {
+      if (!std::isfinite(harness.lower()(i)) || !std::isfinite(harness.upper()(i))) {
         return name() + " needs finite bounds on every variable; '" +
-               problem.objective().variables()[static_cast<std::size_t>(i)].name + "' has [" +
-               Num(problem.lower()(i)) + ", " + Num(problem.upper()(i)) + "]";
+               harness.objective().variables()[static_cast<std::size_t>(i)].name + "' has [" +
+               FormatShortest(harness.lower()(i)) + ", " + FormatShortest(harness.upper()(i)) + "]";
       }
     }
   }
-  return DoRefusal(problem);
+  return DoRefusal(harness);
 }
 
-Summary NewSummary(const Harness& problem, std::string optimiser, std::uint64_t seed) {
-  const Objective& objective = problem.objective();
+Summary NewSummary(const Harness& harness, std::string optimiser, std::uint64_t seed) {
+  const Objective& objective = harness.objective();
   Summary s;
   s.optimiser = std::move(optimiser);
   s.problem = objective.name();
   s.seed = seed;
   for (const Variable& v : objective.variables()) s.variable_names.push_back(v.name);
-  s.lower.assign(problem.lower().data(), problem.lower().data() + problem.dimension());
-  s.upper.assign(problem.upper().data(), problem.upper().data() + problem.dimension());
-  s.x_initial.assign(problem.initial().data(), problem.initial().data() + problem.dimension());
+  s.lower.assign(harness.lower().data(), harness.lower().data() + harness.dimension());
+  s.upper.assign(harness.upper().data(), harness.upper().data() + harness.dimension());
+  s.x_initial.assign(harness.initial().data(), harness.initial().data() + harness.dimension());
   s.criterion_names = objective.criterion_names();
   if (objective.multi_objective()) s.objective_names = objective.objective_names();
-  s.weights = problem.options().weights;
-  s.budget = problem.options().stopping.max_evaluations;
-  s.settings = HarnessSettings(problem.options());
+  s.weights = harness.options().weights;
+  s.budget = harness.options().stopping.max_evaluations;
+  s.settings = HarnessSettings(harness.options());
   return s;
 }
 
@@ -101,43 +101,43 @@ std::vector<std::pair<std::string, std::string>> HarnessSettings(const HarnessOp
   return settings;
 }
 
-void FinishSummary(const Harness& problem, Summary* summary) {
+void FinishSummary(const Harness& harness, Summary* summary) {
   Summary& s = *summary;
   // f_initial: the value at x0 as the harness recorded it (absent only when refused).
-  for (const HistoryRow& row : problem.history().rows) {
+  for (const HistoryRow& row : harness.history().rows) {
     if (row.x == s.x_initial) {
       s.f_initial = row.f;
       break;
     }
   }
-  if (problem.has_best()) {
-    const HistoryRow& b = problem.best();
+  if (harness.has_best()) {
+    const HistoryRow& b = harness.best();
     s.x_best = b.x;
     s.f_best = b.f;
     s.max_constraint_violation = b.constraint_violation;
     s.criteria_best = b.criteria;
   }
-  s.n_evaluations = problem.n_evaluations();
-  s.n_gradient_evaluations = problem.n_gradient_evaluations();
-  s.n_iterations = problem.iteration();
-  s.n_failed_evaluations = problem.n_failed_evaluations();
-  s.n_cache_hits = problem.n_cache_hits();
-  s.budget_overshoot = problem.budget_overshoot();
-  s.evaluation_time_s = problem.evaluation_time_s();
-  s.iterations = problem.iterations();
-  s.history = problem.history();
-  if (problem.objective().multi_objective()) {
-    s.front = FrontOf(s.history, problem.options().feasibility_tolerance,
-                      problem.objective().reference_point(), s.x_initial);
+  s.n_evaluations = harness.n_evaluations();
+  s.n_gradient_evaluations = harness.n_gradient_evaluations();
+  s.n_iterations = harness.iteration();
+  s.n_failed_evaluations = harness.n_failed_evaluations();
+  s.n_cache_hits = harness.n_cache_hits();
+  s.budget_overshoot = harness.budget_overshoot();
+  s.evaluation_time_s = harness.evaluation_time_s();
+  s.iterations = harness.iterations();
+  s.history = harness.history();
+  if (harness.objective().multi_objective()) {
+    s.front = FrontOf(s.history, harness.options().feasibility_tolerance,
+                      harness.objective().reference_point(), s.x_initial);
   }
 }
 
-Summary Optimiser::Minimise(Harness& problem, std::uint64_t seed) {
+Summary Optimiser::Minimise(Harness& harness, std::uint64_t seed) {
   const auto t0 = std::chrono::steady_clock::now();
-  Summary s = NewSummary(problem, name(), seed);
+  Summary s = NewSummary(harness, name(), seed);
   for (OptionInfo& o : Options()) s.options.emplace_back(std::move(o.key), std::move(o.value));
 
-  if (std::optional<std::string> why = Refusal(problem)) {
+  if (std::optional<std::string> why = Refusal(harness)) {
     s.status = Termination::kRefused;
     s.message = *why;
   } else {
@@ -145,8 +145,8 @@ Summary Optimiser::Minimise(Harness& problem, std::uint64_t seed) {
       // The initial point is evaluated first so that f_initial is always known; the cache makes
       // the optimiser's own evaluation of x0 free (this costs one evaluation of the budget only
       // for methods that never evaluate x0).
-      problem.Evaluate(problem.initial(), EvaluationKind::kValue);
-      const Outcome outcome = DoMinimise(problem, seed);
+      harness.Evaluate(harness.initial(), EvaluationKind::kValue);
+      const Outcome outcome = DoMinimise(harness, seed);
       s.status = outcome.termination;
       s.message = outcome.message;
       if (s.status == Termination::kNotRun) {
@@ -164,7 +164,7 @@ Summary Optimiser::Minimise(Harness& problem, std::uint64_t seed) {
       s.message = std::string("evaluation failed: ") + e.what();
     }
   }
-  FinishSummary(problem, &s);
+  FinishSummary(harness, &s);
   s.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return s;
 }
@@ -172,10 +172,11 @@ Summary Optimiser::Minimise(Harness& problem, std::uint64_t seed) {
 std::string Summary::BriefReport() const {
   std::string out = optimiser + " on " + problem + ": " + std::string(ToString(status));
   if (status == Termination::kRefused) return out + " (" + message + ")";
-  out += ", f_best " + Num(f_best) + " (initial " + Num(f_initial) + "), violation " +
-         Num(max_constraint_violation, "%.3g") + ", " + std::to_string(n_evaluations) +
-         " evaluations, " + std::to_string(n_gradient_evaluations) + " gradients, " +
-         std::to_string(n_iterations) + " iterations, " + Num(wall_time_s, "%.3g") + " s";
+  out += ", f_best " + ReportNumber(f_best) + " (initial " + ReportNumber(f_initial) +
+         "), violation " + FormatSignificant(max_constraint_violation, 3) + ", " +
+         std::to_string(n_evaluations) + " evaluations, " + std::to_string(n_gradient_evaluations) +
+         " gradients, " + std::to_string(n_iterations) + " iterations, " +
+         FormatSignificant(wall_time_s, 3) + " s";
   return out;
 }
 
@@ -186,7 +187,7 @@ std::string Summary::FullReport() const {
   for (const SummaryField& f : SummaryFields()) {
     if (LabelsAnotherField(f)) continue;  // shown with the values it names
     out << f.name << ":" << std::string(f.name.size() < 25 ? 25 - f.name.size() : 1, ' ')
-        << FieldText(*this, f, [](double v) { return Num(v); }) << "\n";
+        << FieldText(*this, f, [](double v) { return ReportNumber(v); }) << "\n";
   }
   if (!objective_names.empty()) {
     out << "objectives:               ";
@@ -195,13 +196,13 @@ std::string Summary::FullReport() const {
     }
     if (!weights.empty()) {
       out << " (weighted sum, weights";
-      for (const double w : weights) out << " " << Num(w);
+      for (const double w : weights) out << " " << ReportNumber(w);
       out << ")";
     }
     out << "\nfront:                    " << front.f.size() << " points, hypervolume "
-        << Num(front.hypervolume) << " from (";
+        << ReportNumber(front.hypervolume) << " from (";
     for (std::size_t i = 0; i < front.reference_point.size(); ++i) {
-      out << (i > 0 ? ", " : "") << Num(front.reference_point[i]);
+      out << (i > 0 ? ", " : "") << ReportNumber(front.reference_point[i]);
     }
     out << ")\n";
   }

@@ -81,13 +81,13 @@ struct Summary {
   std::string FullReport() const;   // several lines, for people: every field of SummaryFields()
 };
 
-// A summary of a run on `problem` by `optimiser` before it starts: the names, the box, the start,
+// A summary of a run on `harness` by `optimiser` before it starts: the names, the box, the start,
 // the budget and the harness's settings (HarnessSettings).
-Summary NewSummary(const Harness& problem, std::string optimiser, std::uint64_t seed);
+Summary NewSummary(const Harness& harness, std::string optimiser, std::uint64_t seed);
 // What the harness knows after the run into `summary`: f_initial, the best point, the counts, the
 // times, the iterations and the history (not wall_time_s). Optimiser::Minimise calls it, and so
 // do runs driven from outside an Optimiser (the Python module's vsopt.Run, docs/interface.md §13).
-void FinishSummary(const Harness& problem, Summary* summary);
+void FinishSummary(const Harness& harness, Summary* summary);
 // Every harness and stopping setting of `options` but the budget and the weights, as
 // "harness.<key>" / "stop.<key>" -> value in table order: what `--set` would set them with.
 std::vector<std::pair<std::string, std::string>> HarnessSettings(const HarnessOptions& options);
@@ -106,22 +106,22 @@ class Optimiser {
 
   // Why this optimiser cannot take the problem (constraints it does not accept, missing finite
   // bounds, ...), or nullopt when it can.
-  std::optional<std::string> Refusal(const Harness& problem) const;
+  std::optional<std::string> Refusal(const Harness& harness) const;
 
   // Refuses (kRefused, no evaluation) or runs DoMinimise; then fills the summary from the
   // harness: counts, best point, history, times, options. Optimisers never count by themselves.
-  Summary Minimise(Harness& problem, std::uint64_t seed);
+  Summary Minimise(Harness& harness, std::uint64_t seed);
 
  protected:
   // Extra refusal reasons beyond the capabilities.
-  virtual std::optional<std::string> DoRefusal(const Harness& problem) const;
+  virtual std::optional<std::string> DoRefusal(const Harness& harness) const;
   // Runs the method on the harness; returns the termination and a message. A BudgetExhausted
   // thrown by the harness ends the run (Minimise catches it: kMaxEvaluations).
   struct Outcome {
     Termination termination = Termination::kNotRun;
     std::string message;
   };
-  virtual Outcome DoMinimise(Harness& problem, std::uint64_t seed) = 0;
+  virtual Outcome DoMinimise(Harness& harness, std::uint64_t seed) = 0;
 };
 
 }  // namespace vsopt::optimisers

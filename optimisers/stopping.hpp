@@ -68,6 +68,8 @@ struct IterationRecord {
   long iteration = -1;
   long evaluations = -1;                                // harness count at the end of the iteration
   double f = std::numeric_limits<double>::quiet_NaN();  // the optimiser's current point
+  // At the optimiser's current point, as it measures it: the constraints only (most take
+  // PointValues::violation_without_bounds; Ipopt its inf_pr), not the bounds as HistoryRow's.
   double constraint_violation = std::numeric_limits<double>::quiet_NaN();
   double step_norm = std::numeric_limits<double>::quiet_NaN();
   std::string note;  // e.g. "phase 1", "move limit 0.05", "negative curvature kept"

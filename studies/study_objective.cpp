@@ -44,7 +44,8 @@ model::Criteria CombineRealisations(std::span<const model::Criteria> realisation
   return out;
 }
 
-struct StudyObjective::Outcome {
+// One design through every case: its criteria per case, or why it failed.
+struct StudyObjective::DesignRun {
   bool ok = false;
   std::string failure_reason;
   std::vector<model::Criteria> criteria;  // per case
@@ -138,7 +139,7 @@ StudyObjective::StudyObjective(Study study) : study_(std::move(study)) {
   }
   if (any_normalised) {
     const std::vector<double> x0 = study_.initial();
-    const Outcome initial = Run(x0);
+    const DesignRun initial = Run(x0);
     if (!initial.ok) {
       throw InputError(
           file, "objective",
@@ -211,9 +212,9 @@ std::optional<std::string> StudyObjective::NonFinite(std::size_t case_index,
   return std::nullopt;
 }
 
-StudyObjective::Outcome StudyObjective::Run(std::span<const double> x,
-                                            const CaseResponse& keep) const {
-  Outcome out;
+StudyObjective::DesignRun StudyObjective::Run(std::span<const double> x,
+                                              const CaseResponse& keep) const {
+  DesignRun out;
   model::Vehicle vehicle;
   if (auto why = DesignAt(x, vehicle)) {
     out.failure_reason = std::move(*why);
@@ -255,16 +256,16 @@ StudyObjective::Outcome StudyObjective::Run(std::span<const double> x,
   return out;
 }
 
-std::vector<StudyObjective::Outcome> StudyObjective::RunBatch(
+std::vector<StudyObjective::DesignRun> StudyObjective::RunBatch(
     std::span<const std::vector<double>> xs) const {
   // A lockstep vector costs about 2.4 scalar runs here (AVX-512) whatever its lanes carry
   // (bench/README.md): fewer than 3 designs run the scalar loop, with the same values.
   if (xs.size() < 3) {
-    std::vector<Outcome> few;
+    std::vector<DesignRun> few;
     for (const std::vector<double>& x : xs) few.push_back(Run(x));
     return few;
   }
-  std::vector<Outcome> out(xs.size());
+  std::vector<DesignRun> out(xs.size());
   std::vector<model::Vehicle> vehicles(xs.size());
   std::vector<std::size_t> running;  // designs that have not failed, in order
   for (std::size_t k = 0; k < xs.size(); ++k) {
@@ -290,7 +291,7 @@ std::vector<StudyObjective::Outcome> StudyObjective::RunBatch(
       std::vector<std::size_t> still;
       still.reserve(running.size());
       for (std::size_t j = 0; j < running.size(); ++j) {
-        Outcome& o = out[running[j]];
+        DesignRun& o = out[running[j]];
         const model::LockstepResult& r = results[j];
         switch (r.status) {
           case model::LockstepResult::Status::kOk:
@@ -312,7 +313,7 @@ std::vector<StudyObjective::Outcome> StudyObjective::RunBatch(
     std::vector<std::size_t> still;
     still.reserve(running.size());
     for (std::size_t k : running) {
-      Outcome& o = out[k];
+      DesignRun& o = out[k];
       o.criteria.push_back(CombineRealisations(realisations[k], c.statistic, c.k));
       if (auto why = NonFinite(i, o.criteria.back())) {
         o.failure_reason = std::move(*why);
@@ -345,13 +346,13 @@ std::vector<StudyEvaluation> StudyObjective::EvaluateStudies(
   }
   std::vector<StudyEvaluation> out(xs.size());
   optimisers::ParallelParts(xs.size(), threads, [&](std::size_t begin, std::size_t end) {
-    std::vector<Outcome> runs = RunBatch(xs.subspan(begin, end - begin));
+    std::vector<DesignRun> runs = RunBatch(xs.subspan(begin, end - begin));
     for (std::size_t k = 0; k < runs.size(); ++k) out[begin + k] = Account(std::move(runs[k]));
   });
   return out;
 }
 
-StudyEvaluation StudyObjective::Account(Outcome run) const {
+StudyEvaluation StudyObjective::Account(DesignRun run) const {
   StudyEvaluation out;
   out.simulated_time_s = run.simulated_time_s;
   const optimisers::Evaluation e = Assemble(std::move(run));
@@ -382,14 +383,14 @@ optimisers::Evaluation StudyObjective::DoEvaluate(std::span<const double> x) con
 
 std::vector<optimisers::Evaluation> StudyObjective::DoEvaluateBatch(
     std::span<const std::vector<double>> xs) const {
-  std::vector<Outcome> runs = RunBatch(xs);
+  std::vector<DesignRun> runs = RunBatch(xs);
   std::vector<optimisers::Evaluation> out;
   out.reserve(runs.size());
-  for (Outcome& run : runs) out.push_back(Assemble(std::move(run)));
+  for (DesignRun& run : runs) out.push_back(Assemble(std::move(run)));
   return out;
 }
 
-optimisers::Evaluation StudyObjective::Assemble(Outcome run) const {
+optimisers::Evaluation StudyObjective::Assemble(DesignRun run) const {
   if (!run.ok) return optimisers::Evaluation::Failed(std::move(run.failure_reason));
   optimisers::Evaluation e;
   std::vector<double> goals(std::max<std::size_t>(1, objective_names_.size()), 0.0);

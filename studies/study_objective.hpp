@@ -103,10 +103,10 @@ class StudyObjective final : public optimisers::Objective {
       std::span<const std::vector<double>> xs) const override;
 
  private:
-  struct Outcome;
-  Outcome Run(std::span<const double> x, const CaseResponse& keep = {}) const;
-  // Run for several designs, case by case in lockstep; the same outcomes as Run's, in order.
-  std::vector<Outcome> RunBatch(std::span<const std::vector<double>> xs) const;
+  struct DesignRun;
+  DesignRun Run(std::span<const double> x, const CaseResponse& keep = {}) const;
+  // Run for several designs, case by case in lockstep; the same runs as Run's, in order.
+  std::vector<DesignRun> RunBatch(std::span<const std::vector<double>> xs) const;
   // The design of `x` or why it is invalid (Run's first check).
   std::optional<std::string> DesignAt(std::span<const double> x, model::Vehicle& vehicle) const;
   // "case \"<name>\"" and, for a case with seeds, ", seed <s>" of realisation r (messages).
@@ -114,9 +114,9 @@ class StudyObjective final : public optimisers::Objective {
   // The criteria of case i, or why the design failed there (not finite).
   std::optional<std::string> NonFinite(std::size_t case_index,
                                        const model::Criteria& criteria) const;
-  StudyEvaluation Account(Outcome run) const;
+  StudyEvaluation Account(DesignRun run) const;
   std::string TermKey(std::size_t t) const;  // "objective[2]", "objectives[1].terms[2]" (messages)
-  optimisers::Evaluation Assemble(Outcome run) const;  // objective, constraints, criteria
+  optimisers::Evaluation Assemble(DesignRun run) const;  // objective, constraints, criteria
 
   Study study_;
   std::vector<Target> targets_;

@@ -201,34 +201,34 @@ class CeresOptimiser final : public Optimiser {
   std::vector<OptionInfo> Options() const override { return CeresTable().List(options_); }
 
  protected:
-  Outcome DoMinimise(Harness& problem, std::uint64_t seed) override;
+  Outcome DoMinimise(Harness& harness, std::uint64_t seed) override;
 
  private:
   std::string variant_;
   CeresOptions options_;
 };
 
-Optimiser::Outcome CeresOptimiser::DoMinimise(Harness& problem, std::uint64_t) {
+Optimiser::Outcome CeresOptimiser::DoMinimise(Harness& harness, std::uint64_t) {
   // Ceres has no evaluation limit: stopped at an iteration boundary, the overshoot recorded.
-  adapters::BudgetModeScope scope(problem, BudgetMode::kIterationBoundary);
-  const StoppingCriteria& stopping = problem.stopping();
-  const int n = problem.dimension();
+  adapters::BudgetModeScope scope(harness, BudgetMode::kIterationBoundary);
+  const StoppingCriteria& stopping = harness.stopping();
+  const int n = harness.dimension();
 
-  std::vector<double> x(problem.initial().data(), problem.initial().data() + n);
+  std::vector<double> x(harness.initial().data(), harness.initial().data() + n);
   ceres::Problem::Options problem_options;
   ceres::Problem ceres_problem(problem_options);
-  auto* cost = new HarnessCostFunction(problem, options_.f_lower);  // owned by ceres_problem
+  auto* cost = new HarnessCostFunction(harness, options_.f_lower);  // owned by ceres_problem
   ceres_problem.AddResidualBlock(cost, nullptr, x.data());
   for (int i = 0; i < n; ++i) {
-    if (std::isfinite(problem.lower()[i])) {
-      ceres_problem.SetParameterLowerBound(x.data(), i, problem.lower()[i]);
+    if (std::isfinite(harness.lower()[i])) {
+      ceres_problem.SetParameterLowerBound(x.data(), i, harness.lower()[i]);
     }
-    if (std::isfinite(problem.upper()[i])) {
-      ceres_problem.SetParameterUpperBound(x.data(), i, problem.upper()[i]);
+    if (std::isfinite(harness.upper()[i])) {
+      ceres_problem.SetParameterUpperBound(x.data(), i, harness.upper()[i]);
     }
   }
 
-  HarnessIterationCallback callback(problem, *cost);
+  HarnessIterationCallback callback(harness, *cost);
   ceres::Solver::Options options;
   options.minimizer_type = ceres::TRUST_REGION;  // bounds need it in Ceres 2.1
   const CeresOptions& o = options_;
@@ -284,7 +284,7 @@ Optimiser::Outcome CeresOptimiser::DoMinimise(Harness& problem, std::uint64_t) {
               message};
     case ceres::USER_SUCCESS:
       if (callback.stopped_by_harness()) {
-        return {problem.StopReason(), message + " (harness: stop at iteration boundary)"};
+        return {harness.StopReason(), message + " (harness: stop at iteration boundary)"};
       }
       return {Termination::kConverged, message};
     default:

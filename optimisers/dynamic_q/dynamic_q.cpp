@@ -153,7 +153,7 @@ Optimiser::Outcome DynamicQ::DoMinimise(Harness& harness, std::uint64_t /*seed*/
   Eigen::VectorXd z = problem.ToScaled(harness.initial());
   lfopc::ConstrainedValues current, trial;
   problem.Evaluate(z, &current);
-  double current_violation = problem.last().constraint_violation;
+  double current_violation = problem.last().violation_without_bounds;
   Eigen::MatrixXd curvature = Eigen::MatrixXd::Zero(1 + n_g + n_h, n);  // zero at k = 0
   double merit_weight = 0.0;
   auto merit = [&](const lfopc::ConstrainedValues& v) { return v.f + merit_weight * Violation(v); };
@@ -204,7 +204,7 @@ Optimiser::Outcome DynamicQ::DoMinimise(Harness& harness, std::uint64_t /*seed*/
     if (!hold.empty()) z_trial = z_trial.cwiseMax(hold.lower).cwiseMin(hold.upper);
     const Eigen::VectorXd dz = z_trial - z;
     problem.Evaluate(z_trial, &trial);
-    const double trial_violation = problem.last().constraint_violation;
+    const double trial_violation = problem.last().violation_without_bounds;
     const double step = dz.norm();
     double reference = merit(current);
     for (double m : recent) reference = std::max(reference, m);

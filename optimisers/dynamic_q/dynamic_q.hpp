@@ -61,7 +61,7 @@ class DynamicQ final : public Optimiser {
   const DynamicQOptions& options() const { return options_; }
 
  protected:
-  Outcome DoMinimise(Harness& problem, std::uint64_t seed) override;
+  Outcome DoMinimise(Harness& harness, std::uint64_t seed) override;
 
  private:
   DynamicQOptions options_;

@@ -299,17 +299,17 @@ class IpoptOptimiser final : public Optimiser {
   std::vector<OptionInfo> Options() const override { return IpoptTable().List(options_); }
 
  protected:
-  Outcome DoMinimise(Harness& problem, std::uint64_t seed) override;
+  Outcome DoMinimise(Harness& harness, std::uint64_t seed) override;
 
  private:
   IpoptOptions options_;
 };
 
-Optimiser::Outcome IpoptOptimiser::DoMinimise(Harness& problem, std::uint64_t) {
+Optimiser::Outcome IpoptOptimiser::DoMinimise(Harness& harness, std::uint64_t) {
   // Ipopt has no evaluation limit (docs/algorithms.md): evaluations go on past the budget and the
   // intermediate callback stops it at the next iteration; the harness records the overshoot.
-  adapters::BudgetModeScope scope(problem, BudgetMode::kIterationBoundary);
-  const StoppingCriteria& stopping = problem.stopping();
+  adapters::BudgetModeScope scope(harness, BudgetMode::kIterationBoundary);
+  const StoppingCriteria& stopping = harness.stopping();
 
   std::lock_guard<std::mutex> lock(IpoptMutex());
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication();
@@ -340,7 +340,7 @@ Optimiser::Outcome IpoptOptimiser::DoMinimise(Harness& problem, std::uint64_t) {
     throw OptionError("ipopt: initialisation failed (" + StatusName(status) + ")");
   }
 
-  Ipopt::SmartPtr<HarnessTnlp> tnlp = new HarnessTnlp(problem);
+  Ipopt::SmartPtr<HarnessTnlp> tnlp = new HarnessTnlp(harness);
   status = app->OptimizeTNLP(Ipopt::GetRawPtr(tnlp));
   tnlp->error().RethrowIfAny();
 
@@ -358,7 +358,7 @@ Optimiser::Outcome IpoptOptimiser::DoMinimise(Harness& problem, std::uint64_t) {
       return {Termination::kXTolerance, message};
     case Ipopt::User_Requested_Stop:
       if (tnlp->stopped_by_harness()) {
-        return {problem.StopReason(), message + " (harness: stop at iteration boundary)"};
+        return {harness.StopReason(), message + " (harness: stop at iteration boundary)"};
       }
       return {Termination::kFailure, message};
     case Ipopt::Maximum_Iterations_Exceeded:

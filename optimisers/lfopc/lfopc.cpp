@@ -44,7 +44,7 @@ Optimiser::Outcome Lfopc::DoMinimise(Harness& harness, std::uint64_t /*seed*/) {
     record.iteration = harness.iteration();
     record.evaluations = harness.n_evaluations();
     record.f = problem.last().f;
-    record.constraint_violation = problem.last().constraint_violation;
+    record.constraint_violation = problem.last().violation_without_bounds;
     record.step_norm = step;  // scaled variables
     if (phase != current_phase) record.note = "phase " + std::to_string(phase);
     current_phase = phase;

@@ -27,7 +27,7 @@ class Lfopc final : public Optimiser {
   const LfopcOptions& options() const { return options_; }
 
  protected:
-  Outcome DoMinimise(Harness& problem, std::uint64_t seed) override;
+  Outcome DoMinimise(Harness& harness, std::uint64_t seed) override;
 
  private:
   LfopcOptions options_;

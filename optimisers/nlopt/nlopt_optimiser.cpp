@@ -193,7 +193,7 @@ double ObjectiveCallback(unsigned n, const double* x, double* grad, void* data) 
     record.iteration = c->harness->iteration();
     record.evaluations = c->harness->n_evaluations();
     record.f = f;
-    record.constraint_violation = c->cache->values().constraint_violation;
+    record.constraint_violation = c->cache->values().violation_without_bounds;
     c->harness->EndIteration(std::move(record));
     return f;
   } catch (...) {
@@ -265,26 +265,26 @@ class NloptOptimiser final : public Optimiser {
   std::vector<OptionInfo> Options() const override { return TableFor(info_).List(options_); }
 
  protected:
-  std::optional<std::string> DoRefusal(const Harness& problem) const override {
+  std::optional<std::string> DoRefusal(const Harness& harness) const override {
     const bool global = info_ != nullptr && info_->name.starts_with("GN_");
-    const StoppingCriteria& s = problem.stopping();
+    const StoppingCriteria& s = harness.stopping();
     if (global && s.max_evaluations <= 0 && s.max_time_s <= 0.0 && options_.maxeval <= 0) {
       return name() + " stops only at an evaluation or time limit (it ignores ftol, xtol and " +
              "stopval): give it a budget";
     }
     return std::nullopt;
   }
-  Outcome DoMinimise(Harness& problem, std::uint64_t seed) override;
+  Outcome DoMinimise(Harness& harness, std::uint64_t seed) override;
 
  private:
-  void Configure(nlopt_opt opt, const Harness& problem, bool local) const;
+  void Configure(nlopt_opt opt, const Harness& harness, bool local) const;
 
   const AlgorithmInfo* info_;  // nullptr: AUGLAG
   NloptOptions options_;
 };
 
-void NloptOptimiser::Configure(nlopt_opt opt, const Harness& problem, bool local) const {
-  const StoppingCriteria& s = problem.stopping();
+void NloptOptimiser::Configure(nlopt_opt opt, const Harness& harness, bool local) const {
+  const StoppingCriteria& s = harness.stopping();
   const NloptOptions& o = options_;
   double ftol = o.ftol_rel.value_or(s.f_tolerance_rel);
   double xtol = o.xtol_rel.value_or(s.x_tolerance_rel);
@@ -301,23 +301,23 @@ void NloptOptimiser::Configure(nlopt_opt opt, const Harness& problem, bool local
   if (o.population > 0) nlopt_set_population(opt, static_cast<unsigned>(o.population));
 }
 
-Optimiser::Outcome NloptOptimiser::DoMinimise(Harness& problem, std::uint64_t seed) {
-  const int n = problem.dimension();
-  const StoppingCriteria& s = problem.stopping();
+Optimiser::Outcome NloptOptimiser::DoMinimise(Harness& harness, std::uint64_t seed) {
+  const int n = harness.dimension();
+  const StoppingCriteria& s = harness.stopping();
   const nlopt_algorithm id = info_ != nullptr ? info_->id : NLOPT_AUGLAG;
   OptHandle opt(nlopt_create(id, static_cast<unsigned>(n)));
   if (!opt) throw std::runtime_error(name() + ": nlopt_create failed");
 
-  PointCache cache(problem);
+  PointCache cache(harness);
   CallbackContext context;
-  context.harness = &problem;
+  context.harness = &harness;
   context.opt = opt.get();
   context.cache = &cache;
 
-  nlopt_set_lower_bounds(opt.get(), problem.lower().data());
-  nlopt_set_upper_bounds(opt.get(), problem.upper().data());
+  nlopt_set_lower_bounds(opt.get(), harness.lower().data());
+  nlopt_set_upper_bounds(opt.get(), harness.upper().data());
   nlopt_set_min_objective(opt.get(), ObjectiveCallback, &context);
-  Configure(opt.get(), problem, /*local=*/false);
+  Configure(opt.get(), harness, /*local=*/false);
   const double stopval = options_.stopval.value_or(s.f_target);
   if (stopval > -kInfinity) nlopt_set_stopval(opt.get(), stopval);
   if (s.max_time_s > 0.0) nlopt_set_maxtime(opt.get(), s.max_time_s);
@@ -338,8 +338,8 @@ Optimiser::Outcome NloptOptimiser::DoMinimise(Harness& problem, std::uint64_t se
                       static_cast<int>(std::min<long>(maxeval, std::numeric_limits<int>::max())));
   }
 
-  std::vector<double> tol_g(problem.n_inequality(), options_.constraint_tol);
-  std::vector<double> tol_h(problem.n_equality(), options_.constraint_tol);
+  std::vector<double> tol_g(harness.n_inequality(), options_.constraint_tol);
+  std::vector<double> tol_h(harness.n_equality(), options_.constraint_tol);
   if (!tol_g.empty()) {
     nlopt_add_inequality_mconstraint(opt.get(), static_cast<unsigned>(tol_g.size()),
                                      ConstraintCallback<true>, &context, tol_g.data());
@@ -350,15 +350,15 @@ Optimiser::Outcome NloptOptimiser::DoMinimise(Harness& problem, std::uint64_t se
   }
   if (info_ == nullptr) {
     OptHandle local(nlopt_create(FindAlgorithm(options_.local)->id, static_cast<unsigned>(n)));
-    Configure(local.get(), problem, /*local=*/true);
+    Configure(local.get(), harness, /*local=*/true);
     nlopt_set_local_optimizer(opt.get(), local.get());  // NLopt keeps a copy
   }
 
   // NLopt's random generator is per thread: seed it for every run (stochastic or not, harmless).
   nlopt_srand(static_cast<unsigned long>(seed));
-  problem.set_budget_mode(BudgetMode::kStrict);
+  harness.set_budget_mode(BudgetMode::kStrict);
 
-  std::vector<double> x(problem.initial().data(), problem.initial().data() + n);
+  std::vector<double> x(harness.initial().data(), harness.initial().data() + n);
   double f = 0.0;
   const nlopt_result r = nlopt_optimize(opt.get(), x.data(), &f);
   // A BudgetExhausted, EvaluationAborted or any other exception from a callback: re-thrown now
@@ -378,7 +378,7 @@ Optimiser::Outcome NloptOptimiser::DoMinimise(Harness& problem, std::uint64_t se
     case NLOPT_MAXEVAL_REACHED:
       // NLopt also counts the calls the harness answers from its cache (not evaluations), so
       // its maxeval, set to the budget, can be reached first: still the budget.
-      return {maxeval_is_budget || (s.max_evaluations > 0 && problem.evaluations_left() <= 0)
+      return {maxeval_is_budget || (s.max_evaluations > 0 && harness.evaluations_left() <= 0)
                   ? Termination::kMaxEvaluations
                   : Termination::kMaxIterations,
               code + " (" + std::to_string(context.objective_calls) + " objective calls)"};

@@ -538,9 +538,9 @@ int PagmoOptimiser::DefaultPopulation(int dimension, int n_objectives) const {
   return std::max(a.min_population, 20);
 }
 
-std::optional<std::string> PagmoOptimiser::DoRefusal(const Harness& problem) const {
+std::optional<std::string> PagmoOptimiser::DoRefusal(const Harness& harness) const {
   const Algorithm& a = *Find(algorithm_);
-  const StoppingCriteria& s = problem.stopping();
+  const StoppingCriteria& s = harness.stopping();
   const bool has_budget = s.max_evaluations > 0;
   const bool has_length = a.kind == Kind::kGenerational
                               ? options_.generations > 0 || s.max_iterations > 0
@@ -555,8 +555,8 @@ std::optional<std::string> PagmoOptimiser::DoRefusal(const Harness& problem) con
             : algorithm_ == "simulated_annealing" ? "bin_size"
                                                   : "generations");
   }
-  const int k = static_cast<int>(problem.objective().objective_names().size());
-  const int population = DefaultPopulation(problem.dimension(), k);
+  const int k = static_cast<int>(harness.objective().objective_names().size());
+  const int population = DefaultPopulation(harness.dimension(), k);
   if (population < a.min_population) {
     return name() + " needs a population of at least " + std::to_string(a.min_population) +
            ", got " + std::to_string(population);
@@ -586,7 +586,7 @@ std::optional<std::string> PagmoOptimiser::DoRefusal(const Harness& problem) con
     return name() + ": ker (" + std::to_string(options_.ker) +
            ") must not exceed the population (" + std::to_string(population) + ")";
   }
-  if (problem.n_inequality() + problem.n_equality() > 0 && options_.constraints == "native" &&
+  if (harness.n_inequality() + harness.n_equality() > 0 && options_.constraints == "native" &&
       !a.native_constraints) {
     return name() + " has no constraint handling of its own";
   }

@@ -89,8 +89,8 @@ class PagmoOptimiser final : public Optimiser {
   static unsigned AlgorithmSeed(std::uint64_t seed);
 
  protected:
-  std::optional<std::string> DoRefusal(const Harness& problem) const override;
-  Outcome DoMinimise(Harness& problem, std::uint64_t seed) override;
+  std::optional<std::string> DoRefusal(const Harness& harness) const override;
+  Outcome DoMinimise(Harness& harness, std::uint64_t seed) override;
 
  private:
   std::string algorithm_;

@@ -803,7 +803,7 @@ PYBIND11_MODULE(_core, m) {
             const auto parsed = optimisers::ParseEvaluationKind(kind);
             if (!parsed) throw std::invalid_argument("Run.evaluate: unknown kind '" + kind + "'");
             const optimisers::PointValues v = r.Values(x, *parsed);
-            return py::make_tuple(v.f, r.Constraints(v), v.ok, v.constraint_violation);
+            return py::make_tuple(v.f, r.Constraints(v), v.ok, v.violation_without_bounds);
           },
           py::arg("x"), py::arg("kind") = "value")
       .def("gradient",

@@ -78,7 +78,7 @@ void ExpectSameValues(const PointValues& a, const PointValues& b) {
   EXPECT_EQ(a.g, b.g);
   EXPECT_EQ(a.h, b.h);
   EXPECT_EQ(a.residuals, b.residuals);
-  EXPECT_TRUE(SameBits(a.constraint_violation, b.constraint_violation));
+  EXPECT_TRUE(SameBits(a.violation_without_bounds, b.violation_without_bounds));
 }
 
 void ExpectSameHistory(const Harness& a, const Harness& b) {

@@ -112,7 +112,7 @@ TEST(Harness, HistoryRowHoldsWhatWasEvaluated) {
   EXPECT_DOUBLE_EQ(pv.g(0), -1.0);
   EXPECT_DOUBLE_EQ(pv.h(0), 0.75);
   EXPECT_DOUBLE_EQ(rows[0].constraint_violation, 0.75);
-  EXPECT_DOUBLE_EQ(pv.constraint_violation, 0.75);
+  EXPECT_DOUBLE_EQ(pv.violation_without_bounds, 0.75);
   // g = 4 + 1 - 1 = 4, h = 1: violation 4.
   EXPECT_DOUBLE_EQ(rows[1].constraint_violation, 4.0);
   ASSERT_EQ(h.iterations().size(), 1u);
@@ -249,10 +249,10 @@ TEST(Harness, BoundViolationCountsInTheBestPointRule) {
   TestObjective obj3({.n = 2, .lower = -1.0, .upper = 1.0, .initial = 0.0, .constraints = true});
   Harness h3(obj3, {});
   const PointValues a = h3.Evaluate(X({-1.5, -1.5}));  // g = -0.25, h = 0; 0.5 below the bound
-  EXPECT_EQ(a.constraint_violation, 0.0);
+  EXPECT_EQ(a.violation_without_bounds, 0.0);
   EXPECT_DOUBLE_EQ(h3.history().rows[0].constraint_violation, 0.5);
   const PointValues b = h3.Evaluate(X({1.2, 1.2}));  // g = 1.64, h = 0; 0.2 above the bound
-  EXPECT_DOUBLE_EQ(b.constraint_violation, 1.64);
+  EXPECT_DOUBLE_EQ(b.violation_without_bounds, 1.64);
   EXPECT_DOUBLE_EQ(h3.history().rows[1].constraint_violation, 1.64);
 }
 

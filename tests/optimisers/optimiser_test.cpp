@@ -47,19 +47,19 @@ class Descent : public Optimiser {
 
  protected:
   std::optional<std::string> DoRefusal(const Harness&) const override { return extra_refusal; }
-  Outcome DoMinimise(Harness& problem, std::uint64_t) override {
+  Outcome DoMinimise(Harness& harness, std::uint64_t) override {
     if (return_nothing) return {};
-    Eigen::VectorXd x = problem.initial();
+    Eigen::VectorXd x = harness.initial();
     if (start_elsewhere) x.array() += 0.5;
     for (long k = 0; k < options_.max_steps; ++k) {
       PointGradients g;
-      const PointValues v = problem.EvaluateWithGradient(x, &g);
-      if (g.df.norm() < problem.stopping().gradient_tolerance) {
+      const PointValues v = harness.EvaluateWithGradient(x, &g);
+      if (g.df.norm() < harness.stopping().gradient_tolerance) {
         return {Termination::kGradientTolerance, "gradient small"};
       }
       x -= options_.step * g.df;
-      problem.EndIteration({.f = v.f,
-                            .constraint_violation = v.constraint_violation,
+      harness.EndIteration({.f = v.f,
+                            .constraint_violation = v.violation_without_bounds,
                             .step_norm = options_.step * g.df.norm(),
                             .note = "step"});
     }
