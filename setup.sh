@@ -25,6 +25,7 @@ packages=(
   slurm-wlm munge
   libopenmpi-dev openmpi-bin  # vsopt optimise --mpi (tests/cli/mpi_optimise_test.sh, slurm_mpi_test.sh)
   chromium  # headless: the HTML report's browser test (tests/python/test_report_browser.py)
+  clang-14 libclang-rt-14-dev  # the libFuzzer targets the test suite runs (fuzz/README.md)
 )
 
 case "$mode" in

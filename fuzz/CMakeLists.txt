@@ -1,7 +1,8 @@
 # libFuzzer targets for the file readers (fuzz/README.md), built only with -DVSOPT_FUZZ=ON and
-# Debian's clang (clang-14): the model sources again, instrumented for coverage and under ASan and
-# UBSan, so that the normal build and CI are not slowed. CTest runs each target for a bounded
-# time on its committed seed corpus (fuzz.<target>).
+# Debian's clang (clang-14), in a build of their own: the readers' sources again, instrumented
+# for coverage and under ASan and UBSan. The test build makes one in <build>/fuzz-build
+# (tests/CMakeLists.txt); CTest runs each target for a bounded time on its committed seed corpus
+# (fuzz.<target>).
 if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
   message(FATAL_ERROR "vsopt: VSOPT_FUZZ needs clang (libFuzzer): configure a separate build with "
                       "-DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 -DVSOPT_FUZZ=ON")
@@ -24,16 +25,28 @@ add_library(vsopt_studies_fuzz STATIC ${studies_readers})
 target_link_libraries(vsopt_studies_fuzz PUBLIC vsopt_model_fuzz vsopt_optimisers vsopt_results)
 target_compile_options(vsopt_studies_fuzz PRIVATE ${fuzz_flags} -fsanitize=fuzzer-no-link)
 
-# target -> the library it reads with and its seed corpus (fuzz/corpus/<corpus>)
-set(fuzz_targets toml_reader:vsopt_model_fuzz:toml vehicle_file:vsopt_model_fuzz:vehicle
-                 road_table:vsopt_model_fuzz:road_table study_file:vsopt_studies_fuzz:study
-                 suite_file:vsopt_studies_fuzz:suite)
-foreach(entry ${fuzz_targets})
+# The result-file reader (results/), instrumented: the target edits valid files through HDF5's
+# API, so it is our checks on top of HDF5 that it explores, not HDF5's parser.
+pkg_check_modules(NETTLE REQUIRED IMPORTED_TARGET nettle)
+file(GLOB results_sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/results/*.cpp)
+add_library(vsopt_results_fuzz STATIC ${results_sources})
+target_include_directories(vsopt_results_fuzz PUBLIC ${PROJECT_SOURCE_DIR})
+target_include_directories(vsopt_results_fuzz SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIRS})
+target_link_libraries(vsopt_results_fuzz PUBLIC vsopt_model_fuzz vsopt_optimisers
+                      ${HDF5_C_LIBRARIES} PRIVATE PkgConfig::NETTLE)
+target_compile_definitions(vsopt_results_fuzz PUBLIC ${HDF5_C_DEFINITIONS}
+                           PRIVATE VSOPT_VERSION="${PROJECT_VERSION}")
+target_compile_options(vsopt_results_fuzz PRIVATE ${fuzz_flags} -fsanitize=fuzzer-no-link)
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/targets.cmake)
+set(fuzz_executables)
+foreach(entry ${VSOPT_FUZZ_TARGETS})
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 target)
   list(GET parts 1 library)
   list(GET parts 2 corpus)
   add_executable(fuzz_${target} ${target}_fuzzer.cpp)
+  list(APPEND fuzz_executables fuzz_${target})
   target_link_libraries(fuzz_${target} PRIVATE ${library})
   target_compile_options(fuzz_${target} PRIVATE ${fuzz_flags} -fsanitize=fuzzer)
   target_compile_definitions(fuzz_${target} PRIVATE VSOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -45,3 +58,5 @@ foreach(entry ${fuzz_targets})
                    sh -c "rm -rf '${work}' && cp -r '${CMAKE_CURRENT_SOURCE_DIR}/corpus/${corpus}' '${work}' && exec '$<TARGET_FILE:fuzz_${target}>' -max_total_time=${VSOPT_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048 '${work}'")
   set_tests_properties(fuzz.${target} PROPERTIES TIMEOUT 300)
 endforeach()
+# Every target, for the test suite's build of them (tests/CMakeLists.txt).
+add_custom_target(fuzz_all DEPENDS ${fuzz_executables})

@@ -174,3 +174,54 @@ foreach(python_test ${python_tests})
   set_tests_properties(python.${name} PROPERTIES TIMEOUT 300 ENVIRONMENT
     "PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg;VSOPT_BIN=$<TARGET_FILE:vsopt>;VSOPT_SOURCE_DIR=${PROJECT_SOURCE_DIR};VSOPT_TEST_OUT=${CMAKE_CURRENT_BINARY_DIR}/python/${name}")
 endforeach()
+
+# The libFuzzer targets of the file readers (fuzz/), run for a bounded time by the test suite:
+# Debian's clang builds them in a build of their own, <build>/fuzz-build (the readers compiled
+# again with coverage instrumentation, ASan and UBSan), at every build of this one, and each
+# fuzz.<target> runs its target's own CTest entry there (VSOPT_FUZZ_SECONDS on a copy of its seed
+# corpus). Where clang-14 or its libFuzzer runtime (libclang-rt-14-dev) is missing, one entry says
+# so and is skipped.
+set(VSOPT_FUZZ_SECONDS 20 CACHE STRING "How long the test suite runs each fuzz target (seconds)")
+find_program(VSOPT_FUZZ_CXX clang++-14)
+find_program(VSOPT_FUZZ_CC clang-14)
+file(GLOB VSOPT_LIBFUZZER /usr/lib/llvm-14/lib/clang/*/lib/linux/libclang_rt.fuzzer-x86_64.a)
+if(VSOPT_FUZZ_CXX AND VSOPT_FUZZ_CC AND VSOPT_LIBFUZZER AND NOT VSOPT_FUZZ)
+  include(ExternalProject)
+  set(fuzz_build ${PROJECT_BINARY_DIR}/fuzz-build)
+  set(fuzz_launchers)
+  if(CMAKE_CXX_COMPILER_LAUNCHER)
+    list(APPEND fuzz_launchers -DCMAKE_CXX_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}
+         -DCMAKE_C_COMPILER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER})
+  endif()
+  # Under make, $(MAKE) shares this build's job slots (-j); other generators build it themselves.
+  if(CMAKE_GENERATOR MATCHES "Make")
+    set(fuzz_build_command $(MAKE) fuzz_all)
+  else()
+    set(fuzz_build_command ${CMAKE_COMMAND} --build ${fuzz_build} --target fuzz_all)
+  endif()
+  ExternalProject_Add(vsopt_fuzz_build
+    SOURCE_DIR ${PROJECT_SOURCE_DIR}
+    BINARY_DIR ${fuzz_build}
+    CMAKE_ARGS -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_C_COMPILER=${VSOPT_FUZZ_CC}
+               -DCMAKE_CXX_COMPILER=${VSOPT_FUZZ_CXX} -DVSOPT_FUZZ=ON -DVSOPT_BUILD_TESTS=OFF
+               -DVSOPT_BUILD_BENCH=OFF -DVSOPT_MPI=OFF -DVSOPT_FUZZ_SECONDS=${VSOPT_FUZZ_SECONDS}
+               ${fuzz_launchers}
+    # Only the fuzz targets and what they link.
+    BUILD_COMMAND ${fuzz_build_command}
+    INSTALL_COMMAND ""
+    BUILD_ALWAYS ON)
+  include(${PROJECT_SOURCE_DIR}/fuzz/targets.cmake)
+  foreach(entry ${VSOPT_FUZZ_TARGETS})
+    string(REPLACE ":" ";" parts ${entry})
+    list(GET parts 0 target)
+    # --no-tests=error: a target missing from the fuzz build fails here rather than passing.
+    add_test(NAME fuzz.${target}
+             COMMAND ${CMAKE_CTEST_COMMAND} --test-dir ${fuzz_build} -R "^fuzz\\.${target}$"
+                     --no-tests=error --output-on-failure)
+    set_tests_properties(fuzz.${target} PROPERTIES TIMEOUT 600 LABELS fuzz)
+  endforeach()
+elseif(NOT VSOPT_FUZZ)
+  add_test(NAME fuzz.not_built
+           COMMAND sh -c "echo 'fuzz: skipped: the fuzz targets need clang-14 and its libFuzzer runtime (apt-get install clang-14 libclang-rt-14-dev; ./setup.sh installs them)'; exit 77")
+  set_tests_properties(fuzz.not_built PROPERTIES SKIP_RETURN_CODE 77)
+endif()
