@@ -254,8 +254,8 @@ TEST(CompareTest, RunsOfOtherSettingsAreNotComparedAndNamed) {
   EXPECT_EQ(Only(same).verdict, Verdict::kOk);
 }
 
-// A baseline written before the provenance existed (results/reference/ci.h5): what it does not
-// record is unknown, said so, and not a difference.
+// A baseline written before the provenance existed (as results/reference/ci.h5 was until 24 Dec
+// 2026): what it does not record is unknown, said so, and not a difference.
 TEST(CompareTest, ProvenanceAbsentFromTheBaselineIsUnknownNotDiffering) {
   const RunRecord old = MakeRun("lfopc", 17.0, 100);  // budget -1, no settings or inputs
   RunRecord cand = WithProvenance(old);

@@ -66,10 +66,18 @@ def shift_x_best(run):
     replace("x_best", x)(run)
 
 
+def new_group(run, name):
+    """The group `name` of the run, empty: the one the baseline recorded, if any, is replaced."""
+    if name in run:
+        del run[name]
+    return run.create_group(name)
+
+
 def add_inputs(role, path, text, sha=None):
-    """An inputs/ group of one file (docs/results_schema.md, "Provenance")."""
+    """An inputs/ group of one file (docs/results_schema.md, "Provenance"), in place of the
+    run's own."""
     def edit(run):
-        g = run.require_group("inputs")
+        g = new_group(run, "inputs")
         g.attrs["command_line"] = "vsopt optimise --problem hs071"
         digest = sha if sha is not None else hashlib.sha256(text.encode()).hexdigest()
         for key, value in (("role", role), ("path", path), ("sha256", digest), ("text", text)):
@@ -85,7 +93,7 @@ def add_settings(key, value):
 
 def add_known_optimum(x):
     def edit(run):
-        g = run.create_group("known_optimum")
+        g = new_group(run, "known_optimum")
         g.attrs["f"] = 17.0140173
         g.attrs["source"] = "Hock and Schittkowski (1981), problem 71"
         g["x"] = np.asarray(x, float)
@@ -93,7 +101,7 @@ def add_known_optimum(x):
 
 
 def add_suite(run):
-    g = run.create_group("suite")
+    g = new_group(run, "suite")
     g.attrs["name"] = "ci"
     g.attrs["budget"] = 100
     g["seeds"] = np.array([1], np.int64)
