@@ -184,6 +184,7 @@ std::string Summary::FullReport() const {
   std::ostringstream out;
   out << "optimiser:                " << optimiser << "\n";
   out << "seed:                     " << seed << "\n";
+  if (budget >= 0) out << "budget:                   " << budget << " evaluations\n";
   for (const SummaryField& f : SummaryFields()) {
     if (LabelsAnotherField(f)) continue;  // shown with the values it names
     out << f.name << ":" << std::string(f.name.size() < 25 ? 25 - f.name.size() : 1, ' ')
@@ -209,6 +210,13 @@ std::string Summary::FullReport() const {
   if (!options.empty()) {
     out << "options:                 ";
     for (const auto& [key, value] : options) out << " " << key << "=" << value;
+    out << "\n";
+  }
+  // The harness and stopping settings the run resolved, defaults included (what a result file's
+  // settings/ group holds), so that a report says what the run was run with.
+  if (!settings.empty()) {
+    out << "settings:                ";
+    for (const auto& [key, value] : settings) out << " " << key << "=" << value;
     out << "\n";
   }
   if (!iterations.empty()) {

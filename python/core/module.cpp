@@ -323,9 +323,17 @@ results::FileMetadata MetadataWith(const std::vector<std::pair<std::string, std:
   return metadata;
 }
 
+// The suite a run is a task of (`vsopt optimise --suite-file` for a python: optimiser), read and
+// checked before the run's first evaluation (cli::SuiteOfTask): its provenance and the suite file.
+struct SuiteTask {
+  results::SuiteProvenance provenance;
+  std::vector<results::InputFile> inputs;
+};
+
 void WriteRun(const std::string& out, const Problem& problem, const std::string& optimiser,
               std::uint64_t seed, const optimisers::Summary& summary,
-              const std::vector<std::pair<std::string, std::string>>& libraries) {
+              const std::vector<std::pair<std::string, std::string>>& libraries,
+              const SuiteTask* suite = nullptr) {
   results::RunRecord record;
   record.study = problem.record_name();
   record.optimiser = optimiser;
@@ -337,6 +345,10 @@ void WriteRun(const std::string& out, const Problem& problem, const std::string&
   record.command_line = results::CommandLine();
   record.inputs = problem.inputs();
   record.known_optimum = problem.objective().known_optimum();
+  if (suite != nullptr) {
+    record.suite = suite->provenance;
+    record.inputs.insert(record.inputs.end(), suite->inputs.begin(), suite->inputs.end());
+  }
   results::WriteRuns(out, MetadataWith(libraries), std::span(&record, 1));
 }
 
@@ -361,13 +373,15 @@ class RunCore {
  public:
   RunCore(std::shared_ptr<Problem> problem, std::string optimiser, long budget, std::uint64_t seed,
           std::vector<std::string> settings, const py::dict& capabilities,
-          std::vector<std::pair<std::string, std::string>> libraries)
+          std::vector<std::pair<std::string, std::string>> libraries,
+          std::shared_ptr<const SuiteTask> suite)
       : problem_(std::move(problem)),
         optimiser_(optimiser, CapabilitiesFrom(capabilities)),
         name_(std::move(optimiser)),
         seed_(seed),
         budget_(budget > 0 ? budget : problem_->default_budget()),
         libraries_(std::move(libraries)),
+        suite_(std::move(suite)),
         start_(std::chrono::steady_clock::now()) {
     if (name_.empty()) throw std::invalid_argument("Run: optimiser must not be empty");
     harness_ = std::make_unique<optimisers::Harness>(
@@ -467,7 +481,7 @@ class RunCore {
     summary_.wall_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     closed_ = true;
-    if (!out.empty()) WriteRun(out, *problem_, name_, seed_, summary_, libraries_);
+    if (!out.empty()) WriteRun(out, *problem_, name_, seed_, summary_, libraries_, suite_.get());
     return summary_;
   }
   const optimisers::Summary& summary() const {
@@ -513,6 +527,7 @@ class RunCore {
   std::uint64_t seed_;
   long budget_;
   std::vector<std::pair<std::string, std::string>> libraries_;
+  std::shared_ptr<const SuiteTask> suite_;  // null: no suite's task
   std::chrono::steady_clock::time_point start_;
   std::unique_ptr<optimisers::Harness> harness_;
   optimisers::Summary summary_;
@@ -759,9 +774,11 @@ PYBIND11_MODULE(_core, m) {
   py::class_<RunCore>(m, "RunCore")
       .def(py::init<std::shared_ptr<Problem>, std::string, long, std::uint64_t,
                     std::vector<std::string>, const py::dict&,
-                    std::vector<std::pair<std::string, std::string>>>(),
+                    std::vector<std::pair<std::string, std::string>>,
+                    std::shared_ptr<const SuiteTask>>(),
            py::arg("problem"), py::arg("optimiser"), py::arg("budget"), py::arg("seed"),
-           py::arg("settings"), py::arg("capabilities"), py::arg("libraries"))
+           py::arg("settings"), py::arg("capabilities"), py::arg("libraries"),
+           py::arg("suite") = nullptr)
       .def_property_readonly("problem", &RunCore::problem)
       .def_property_readonly("optimiser", &RunCore::optimiser)
       .def_property_readonly("seed", &RunCore::seed)
@@ -828,6 +845,22 @@ PYBIND11_MODULE(_core, m) {
       },
       py::arg("option"), py::arg("out"), py::arg("problem"));
   m.def("problem", &Problem::FromName, py::arg("name"));
+  // The suite of a python: optimiser's suite task (vsopt.optimise_command's --suite-file and
+  // --suite-sha256), checked as `vsopt optimise` checks a built-in optimiser's: ValueError for a
+  // suite file that cannot be read or was edited since the suite was planned.
+  py::class_<SuiteTask, std::shared_ptr<SuiteTask>>(m, "SuiteTask")
+      .def_property_readonly("name", [](const SuiteTask& t) { return t.provenance.name; });
+  m.def(
+      "suite_task",
+      [](const std::string& file, const std::string& sha256, const Problem& problem,
+         const std::string& optimiser, std::uint64_t seed, const std::vector<std::string>& settings) {
+        auto task = std::make_shared<SuiteTask>();
+        task->provenance = cli::SuiteOfTask({file, sha256}, problem.record_name(), optimiser, seed,
+                                            problem.instance(), settings, task->inputs);
+        return task;
+      },
+      py::arg("file"), py::arg("sha256"), py::arg("problem"), py::arg("optimiser"),
+      py::arg("seed"), py::arg("settings"));
   m.def("problem_names", [] {
     std::vector<std::string> names;
     for (const auto& p : optimisers::problems::ListProblems()) names.push_back(p.name);

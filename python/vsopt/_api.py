@@ -92,14 +92,15 @@ class Run:
 
     def __init__(self, problem: Problem, optimiser: str = "python", budget: int | None = None,
                  seed: int = 1, out=None, settings=None, capabilities: dict | None = None,
-                 libraries: dict | None = None):
+                 libraries: dict | None = None, *, _suite=None):
         if capabilities is None:
             capabilities = {"inequality_constraints": True, "equality_constraints": True}
         if out is not None:  # before x0 is evaluated: no run is lost to an unwritable output
             _core.require_output_file("out", os.fspath(out), problem)
         self._core = _core.RunCore(problem, optimiser, int(budget or 0), int(seed),
                                    _settings(settings), dict(capabilities),
-                                   [(k, str(v)) for k, v in (libraries or {}).items()])
+                                   [(k, str(v)) for k, v in (libraries or {}).items()],
+                                   _suite)
         self.out = None if out is None else os.fspath(out)
         self.options: dict = {}
 
@@ -226,7 +227,7 @@ def _python_options(settings: list[str]) -> dict:
 
 
 def run_python_optimiser(problem: Problem, name: str, budget: int | None = None, seed: int = 1,
-                         out=None, settings=None) -> Summary:
+                         out=None, settings=None, *, _suite=None) -> Summary:
     """Runs the Python optimiser `python:<module>:<function>` as a counted run. The function is
     called as function(run, **options) with a Run (its problem, budget and seed on it) and the
     `python.KEY=VALUE` settings as text keyword arguments; it returns None, a status name or
@@ -236,7 +237,8 @@ def run_python_optimiser(problem: Problem, name: str, budget: int | None = None,
     settings = _settings(settings)
     options = _python_options(settings)
     run = Run(problem, name, budget, seed, out, settings,
-              dict(getattr(function, "capabilities", {})), getattr(function, "libraries", None))
+              dict(getattr(function, "capabilities", {})), getattr(function, "libraries", None),
+              _suite=_suite)
     run.options.update(options)
     if run.refusal is not None:
         return run.close()

@@ -24,6 +24,9 @@ def main(argv=None) -> int:
     parser.add_argument("--json", action="store_true")
     parser.add_argument("--quiet", action="store_true")
     parser.add_argument("--record-refusal", action="store_true")
+    # A suite's task (vsopt suite passes both): the suite is recorded with the run (suite/).
+    parser.add_argument("--suite-file")
+    parser.add_argument("--suite-sha256", default="")
     args = parser.parse_args(argv)
 
     import vsopt
@@ -34,6 +37,8 @@ def main(argv=None) -> int:
         if args.out:
             _core.require_output_file("--out", args.out, problem)
         function = _api.resolve_python_optimiser(args.optimiser)
+        suite = (_core.suite_task(args.suite_file, args.suite_sha256, problem, args.optimiser,
+                                  args.seed, args.settings) if args.suite_file else None)
         refusal = _core.refusal(args.optimiser, dict(getattr(function, "capabilities", {})),
                                 problem)
     except (ValueError, RuntimeError) as error:
@@ -48,7 +53,7 @@ def main(argv=None) -> int:
               f"{args.budget or problem.default_budget} evaluations)", file=sys.stderr)
     try:
         summary = _api.run_python_optimiser(problem, args.optimiser, args.budget, args.seed,
-                                            args.out, args.settings)
+                                            args.out, args.settings, _suite=suite)
     except (ValueError, RuntimeError) as error:  # a bad setting, before any evaluation
         print(f"vsopt: {error}", file=sys.stderr)
         return 2

@@ -183,6 +183,8 @@ nlohmann::ordered_json SummaryJson(const optimisers::Summary& s, const std::stri
   }
   j["options"] = nlohmann::ordered_json::object();
   for (const auto& [key, value] : s.options) j["options"][key] = value;
+  j["settings"] = nlohmann::ordered_json::object();
+  for (const auto& [key, value] : s.settings) j["settings"][key] = value;
   return j;
 }
 
@@ -192,6 +194,11 @@ nlohmann::ordered_json SummaryJson(const optimisers::Summary& s, const std::stri
 // or hang stays in its own process (as a suite's tasks already do), and Python code and the
 // command line share one path, vsopt.Run over the same Harness and result-file writer.
 int RunPythonOptimiser(const OptimiseArgs& args) {
+  if (!args.weights.empty()) {
+    throw std::invalid_argument("optimise: --weights is not available for " + args.optimiser +
+                                "; a python: optimiser takes a single-objective study or problem "
+                                "(docs/interface.md §11, §12)");
+  }
   if (!args.write_vehicle.empty()) {
     throw std::invalid_argument("optimise: --write-vehicle is not available for " + args.optimiser +
                                 "; write the best design with vsopt evaluate "
@@ -207,6 +214,8 @@ int RunPythonOptimiser(const OptimiseArgs& args) {
   if (args.instance != 1) a.insert(a.end(), {"--instance", std::to_string(args.instance)});
   if (args.budget > 0) a.insert(a.end(), {"--budget", std::to_string(args.budget)});
   for (const std::string& s : args.settings) a.insert(a.end(), {"--set", s});
+  if (!args.suite_file.empty()) a.insert(a.end(), {"--suite-file", args.suite_file});
+  if (!args.suite_sha256.empty()) a.insert(a.end(), {"--suite-sha256", args.suite_sha256});
   if (!args.out.empty()) a.insert(a.end(), {"--out", args.out});
   if (args.json) a.push_back("--json");
   if (args.quiet) a.push_back("--quiet");
@@ -227,37 +236,6 @@ struct Prepared {
   std::vector<results::InputFile> inputs;
   results::SuiteProvenance suite;  // of a suite's task
 };
-
-// The suite a task belongs to, as its file says now; std::invalid_argument when the file is not
-// the one the suite was planned from (edited while the suite runs: the run would be misrecorded).
-results::SuiteProvenance SuiteOfTask(const OptimiseArgs& args, const std::string& study,
-                                     std::vector<results::InputFile>& inputs) {
-  if (const auto why = model::InputFileProblem(args.suite_file)) {
-    throw InputError(args.suite_file, "--suite-file", "the suite file " + *why);
-  }
-  results::InputFile file = results::RecordInput("suite", args.suite_file);
-  if (!args.suite_sha256.empty() && file.sha256 != args.suite_sha256) {
-    throw std::invalid_argument("optimise: --suite-file " + args.suite_file +
-                                ": changed since the suite started (sha256 " + file.sha256 +
-                                ", planned from " + args.suite_sha256 + ")");
-  }
-  const studies::Suite suite = studies::ParseSuiteKeys(file.text, args.suite_file);
-  inputs.push_back(std::move(file));
-  results::SuiteProvenance p;
-  p.name = suite.name;
-  p.budget = suite.budget;
-  for (const std::uint64_t seed : suite.seeds) p.seeds.push_back(static_cast<std::int64_t>(seed));
-  for (const int instance : suite.instances) p.instances.push_back(instance);
-  p.studies = suite.studies;
-  p.optimisers = suite.optimisers;
-  p.settings = suite.settings;
-  p.task_study = study;
-  p.task_optimiser = args.optimiser;
-  p.task_seed = static_cast<std::int64_t>(args.seed);
-  p.task_instance = args.instance;
-  p.task_settings = args.settings;
-  return p;
-}
 
 // --weights for `objective`: one per objective of a multi-objective one, finite, >= 0, not all 0.
 std::vector<double> CheckedWeights(const std::vector<double>& weights, const Objective& objective) {
@@ -305,8 +283,9 @@ Prepared Prepare(const OptimiseArgs& args, bool writes_outputs) {
     p.source = args.problem;
   }
   if (!args.suite_file.empty()) {
-    p.suite =
-        SuiteOfTask(args, args.study.empty() ? "problem:" + args.problem : p.source, p.inputs);
+    p.suite = SuiteOfTask({args.suite_file, args.suite_sha256},
+                          args.study.empty() ? "problem:" + args.problem : p.source,
+                          args.optimiser, args.seed, args.instance, args.settings, p.inputs);
   }
   // Every output is checked before the first evaluation, by the process that writes it (rank 0
   // under --mpi): a run is never lost to an output path it cannot write (a missing or read-only

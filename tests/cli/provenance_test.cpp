@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -76,6 +77,28 @@ TEST(Provenance, OptimiseRecordsBudgetSettingsAndTheKnownOptimum) {
   ASSERT_EQ(run.known_optimum->x.size(), 4u);
   EXPECT_NEAR(run.known_optimum->x[1], 4.743, 1e-3);
   EXPECT_NE(run.known_optimum->source.find("Hock"), std::string::npos);
+
+  // What the file records, the report and the JSON print: the budget and every setting.
+  const std::string same =
+      "optimise --problem hs071 --optimiser lfopc --budget 60 --set harness.fd_scheme=central "
+      "--set stop.max_time_s=30";
+  const auto report = Vsopt(same + " --quiet");
+  ASSERT_EQ(report.status, 0) << report.err;
+  EXPECT_NE(report.out.find("\nbudget:                   60 evaluations\n"), std::string::npos)
+      << report.out;
+  const std::size_t line = report.out.find("\nsettings: ");
+  ASSERT_NE(line, std::string::npos) << report.out;
+  const std::string printed = report.out.substr(line, report.out.find('\n', line + 1) - line);
+  for (const auto& [key, value] : settings) {
+    EXPECT_NE(printed.find(" " + key + "=" + value), std::string::npos) << key << printed;
+  }
+  const auto json = Vsopt(same + " --json");
+  ASSERT_EQ(json.status, 0) << json.err;
+  const auto j = nlohmann::json::parse(json.out);
+  EXPECT_EQ(j.at("budget"), 60);
+  std::map<std::string, std::string> from_json;
+  for (const auto& [key, value] : j.at("settings").items()) from_json[key] = value;
+  EXPECT_EQ(from_json, settings);
   fs::remove_all(dir);
 }
 

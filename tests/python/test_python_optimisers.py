@@ -163,6 +163,36 @@ def test_python_optimisers_in_a_suite(tmp_path):
     assert slsqp["status"] == "converged"
     assert slsqp["f_best"] == pytest.approx(HS071_F, rel=1e-6)
     assert runs.loc["python:vsopt.contrib.scipy:Nelder-Mead", "status"] == "refused"
+    # Each Python task, run or refused, records its suite as a built-in one's does (suite/ and the
+    # suite file among its inputs, docs/results_schema.md "Provenance").
+    digest = hashlib.sha256(suite.read_bytes()).hexdigest()
+    for name in ("SLSQP", "Nelder-Mead"):
+        optimiser = f"python:vsopt.contrib.scipy:{name}"
+        with h5py.File(tmp_path / "out" / f"problem:hs071__{optimiser}__s1.h5") as f:
+            ((_, run),) = f["runs"].items()
+            recorded = run["suite"].attrs
+            assert recorded["name"] == "python-test" and recorded["budget"] == 40
+            assert recorded["task_optimiser"] == optimiser and recorded["task_seed"] == 1
+            assert recorded["task_study"] == "problem:hs071"
+            roles = list(run["inputs/role"].asstr()[:])
+            assert roles.count("suite") == 1
+            assert run["inputs/sha256"].asstr()[roles.index("suite")] == digest
+    # A task started with another digest than its suite file's is refused before any work.
+    edited = optimise("--problem", "hs071", "--optimiser", "python:vsopt.contrib.scipy:SLSQP",
+                      "--suite-file", str(suite), "--suite-sha256", "0" * 64,
+                      "--out", str(tmp_path / "edited.h5"))
+    assert edited.returncode == 2, edited.stderr
+    assert "changed since the suite started" in edited.stderr
+    assert not (tmp_path / "edited.h5").exists()
+
+
+def test_weights_are_refused_for_a_python_optimiser():
+    # --weights scalarise a multi-objective study for a built-in optimiser; a python: one takes a
+    # single objective, so they are refused rather than silently dropped.
+    done = optimise("--problem", "zdt1", "--optimiser", "python:vsopt.contrib.scipy:SLSQP",
+                    "--weights", "1,1")
+    assert done.returncode == 2, done.stderr
+    assert "--weights" in done.stderr and "python:vsopt.contrib.scipy:SLSQP" in done.stderr
 
 
 def test_an_instance_reseeds_the_study_for_a_python_optimiser(tmp_path):
