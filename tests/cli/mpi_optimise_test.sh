@@ -59,9 +59,11 @@ check_same() {
 check_same forward 2
 check_same central 3 --set harness.fd_scheme=central
 
-# 2. Rank 1 killed midway: the run ends, it does not wait for the dead rank.
-"${mpi[@]}" -n 2 "$vsopt" optimise --study "$study" --optimiser dynamic-q --budget 100000 \
-  --set stop.f_tolerance_rel=0 --set stop.x_tolerance_rel=0 --set stop.gradient_tolerance=0 \
+# 2. Rank 1 killed midway: the run ends, it does not wait for the dead rank. pagmo's pso_gen
+#    stops only at the budget and evaluates each generation as one batch over the ranks, so the
+#    run is still going, and rank 1 busy, when it is killed (Dynamic-Q, even with every tolerance
+#    at 0, converges in 2 s on a quiet machine).
+"${mpi[@]}" -n 2 "$vsopt" optimise --study "$study" --optimiser pagmo:pso_gen --budget 100000 \
   --mpi --quiet > "$out/killed.txt" 2> "$out/killed.err" &
 launcher=$!
 rank1=""
