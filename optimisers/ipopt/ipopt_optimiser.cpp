@@ -73,6 +73,8 @@ struct IpoptOptions {
       // (docs/algorithms.md).
       {"bound_relax_factor", "0"},
   };
+  // vsopt's own, beside Ipopt's: the variables as Ipopt sees them (adapter_support.hpp).
+  adapters::XScaling x_scaling = adapters::XScaling::kNone;
   bool IsSet(std::string_view key) const {
     return std::any_of(settings.begin(), settings.end(),
                        [&](const auto& setting) { return setting.first == key; });
@@ -80,10 +82,16 @@ struct IpoptOptions {
 };
 
 const OptionTable<IpoptOptions>& IpoptTable() {
-  static const auto table = OptionTable<IpoptOptions>("ipopt").PassThrough(
-      &IpoptOptions::settings, "text",
-      "Ipopt option (any Ipopt " IPOPT_VERSION " option can be set as ipopt.<name>)",
-      ValidateIpoptOption);
+  static const auto table =
+      OptionTable<IpoptOptions>("ipopt")
+          .AddEnum("x_scaling", &IpoptOptions::x_scaling,
+                   "variables as Ipopt sees them: none, or x0 (each divided by the power of two "
+                   "nearest |x0_i|); vsopt's, not Ipopt's",
+                   adapters::kXScalingNames)
+          .PassThrough(&IpoptOptions::settings, "text",
+                       "Ipopt option (any Ipopt " IPOPT_VERSION
+                       " option can be set as ipopt.<name>)",
+                       ValidateIpoptOption);
   return table;
 }
 
@@ -91,7 +99,8 @@ const OptionTable<IpoptOptions>& IpoptTable() {
 // dense Jacobian, no Hessian (limited-memory BFGS), all values and gradients from the harness.
 class HarnessTnlp final : public Ipopt::TNLP {
  public:
-  explicit HarnessTnlp(Harness& harness) : harness_(harness), cache_(harness) {}
+  HarnessTnlp(Harness& harness, adapters::XScaling x_scaling)
+      : harness_(harness), scale_(harness, x_scaling), cache_(harness, &scale_) {}
 
   const CallbackError& error() const { return error_; }
   bool stopped_by_harness() const { return stopped_by_harness_; }
@@ -110,9 +119,11 @@ class HarnessTnlp final : public Ipopt::TNLP {
   bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
                        Number* g_u) override {
     // Infinite bounds stay infinite: Ipopt treats anything beyond nlp_*_bound_inf (1e19) as none.
+    const Eigen::VectorXd lower = scale_.ToLibrary(harness_.lower());
+    const Eigen::VectorXd upper = scale_.ToLibrary(harness_.upper());
     for (Index i = 0; i < n; ++i) {
-      x_l[i] = harness_.lower()[i];
-      x_u[i] = harness_.upper()[i];
+      x_l[i] = lower[i];
+      x_u[i] = upper[i];
     }
     const Index n_g = harness_.n_inequality();
     for (Index j = 0; j < m; ++j) {
@@ -125,7 +136,8 @@ class HarnessTnlp final : public Ipopt::TNLP {
   bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*, Index,
                           bool init_lambda, Number*) override {
     if (!init_x || init_z || init_lambda) return false;  // we supply x only
-    std::copy(harness_.initial().data(), harness_.initial().data() + n, x);
+    const Eigen::VectorXd y0 = scale_.ToLibrary(harness_.initial());
+    std::copy(y0.data(), y0.data() + n, x);
     return true;
   }
 
@@ -227,6 +239,7 @@ class HarnessTnlp final : public Ipopt::TNLP {
   const PointGradients& Gradients(const Number* x) { return cache_.Gradients(x); }
 
   Harness& harness_;
+  adapters::VariableScale scale_;  // before cache_, which points to it
   PointCache cache_;
   CallbackError error_;
   bool stopped_by_harness_ = false;
@@ -340,7 +353,7 @@ Optimiser::Outcome IpoptOptimiser::DoMinimise(Harness& harness, std::uint64_t) {
     throw OptionError("ipopt: initialisation failed (" + StatusName(status) + ")");
   }
 
-  Ipopt::SmartPtr<HarnessTnlp> tnlp = new HarnessTnlp(harness);
+  Ipopt::SmartPtr<HarnessTnlp> tnlp = new HarnessTnlp(harness, options_.x_scaling);
   status = app->OptimizeTNLP(Ipopt::GetRawPtr(tnlp));
   tnlp->error().RethrowIfAny();
 

@@ -103,6 +103,7 @@ struct NloptOptions {
   long maxeval = 0, population = 0, vector_storage = 0;
   std::string local;  // AUGLAG's local method
   std::optional<double> local_ftol_rel, local_xtol_rel;
+  adapters::XScaling x_scaling = adapters::XScaling::kNone;
 };
 
 OptionTable<NloptOptions> MakeTable(std::string owner, bool auglag) {
@@ -130,7 +131,11 @@ OptionTable<NloptOptions> MakeTable(std::string owner, bool auglag) {
       .Add("vector_storage", &O::vector_storage,
            "stored updates of LBFGS, TNEWTON, MMA/CCSAQ (0: NLopt's default)", Range::AtLeast(0))
       .Add("constraint_tol", &O::constraint_tol, "tolerance NLopt allows on each constraint",
-           Range::NonNegative());
+           Range::NonNegative())
+      .AddEnum("x_scaling", &O::x_scaling,
+               "variables as NLopt sees them: none, or x0 (each divided by the power of two "
+               "nearest |x0_i|)",
+               adapters::kXScalingNames);
   if (auglag) {
     t.Add("local", &O::local, "the local method inside AUGLAG",
           std::vector<std::string>(std::begin(kAuglagLocals), std::end(kAuglagLocals)))
@@ -277,13 +282,15 @@ class NloptOptimiser final : public Optimiser {
   Outcome DoMinimise(Harness& harness, std::uint64_t seed) override;
 
  private:
-  void Configure(nlopt_opt opt, const Harness& harness, bool local) const;
+  void Configure(nlopt_opt opt, const Harness& harness, const adapters::VariableScale& scale,
+                 bool local) const;
 
   const AlgorithmInfo* info_;  // nullptr: AUGLAG
   NloptOptions options_;
 };
 
-void NloptOptimiser::Configure(nlopt_opt opt, const Harness& harness, bool local) const {
+void NloptOptimiser::Configure(nlopt_opt opt, const Harness& harness,
+                               const adapters::VariableScale& scale, bool local) const {
   const StoppingCriteria& s = harness.stopping();
   const NloptOptions& o = options_;
   double ftol = o.ftol_rel.value_or(s.f_tolerance_rel);
@@ -295,8 +302,15 @@ void NloptOptimiser::Configure(nlopt_opt opt, const Harness& harness, bool local
   nlopt_set_ftol_rel(opt, ftol);
   nlopt_set_xtol_rel(opt, xtol);
   nlopt_set_ftol_abs(opt, o.ftol_abs);
-  nlopt_set_xtol_abs1(opt, o.xtol_abs);
-  if (o.initial_step > 0.0) nlopt_set_initial_step1(opt, o.initial_step);
+  // xtol_abs and initial_step are in the units of x; NLopt's are those of its variables.
+  const Eigen::VectorXd xtol_abs =
+      scale.ToLibrary(Eigen::VectorXd::Constant(harness.dimension(), o.xtol_abs));
+  nlopt_set_xtol_abs(opt, xtol_abs.data());
+  if (o.initial_step > 0.0) {
+    const Eigen::VectorXd step =
+        scale.ToLibrary(Eigen::VectorXd::Constant(harness.dimension(), o.initial_step));
+    nlopt_set_initial_step(opt, step.data());
+  }
   if (o.vector_storage > 0) nlopt_set_vector_storage(opt, static_cast<unsigned>(o.vector_storage));
   if (o.population > 0) nlopt_set_population(opt, static_cast<unsigned>(o.population));
 }
@@ -308,16 +322,19 @@ Optimiser::Outcome NloptOptimiser::DoMinimise(Harness& harness, std::uint64_t se
   OptHandle opt(nlopt_create(id, static_cast<unsigned>(n)));
   if (!opt) throw std::runtime_error(name() + ": nlopt_create failed");
 
-  PointCache cache(harness);
+  const adapters::VariableScale scale(harness, options_.x_scaling);
+  PointCache cache(harness, &scale);
   CallbackContext context;
   context.harness = &harness;
   context.opt = opt.get();
   context.cache = &cache;
 
-  nlopt_set_lower_bounds(opt.get(), harness.lower().data());
-  nlopt_set_upper_bounds(opt.get(), harness.upper().data());
+  const Eigen::VectorXd lower = scale.ToLibrary(harness.lower());
+  const Eigen::VectorXd upper = scale.ToLibrary(harness.upper());
+  nlopt_set_lower_bounds(opt.get(), lower.data());
+  nlopt_set_upper_bounds(opt.get(), upper.data());
   nlopt_set_min_objective(opt.get(), ObjectiveCallback, &context);
-  Configure(opt.get(), harness, /*local=*/false);
+  Configure(opt.get(), harness, scale, /*local=*/false);
   const double stopval = options_.stopval.value_or(s.f_target);
   if (stopval > -kInfinity) nlopt_set_stopval(opt.get(), stopval);
   if (s.max_time_s > 0.0) nlopt_set_maxtime(opt.get(), s.max_time_s);
@@ -350,7 +367,7 @@ Optimiser::Outcome NloptOptimiser::DoMinimise(Harness& harness, std::uint64_t se
   }
   if (info_ == nullptr) {
     OptHandle local(nlopt_create(FindAlgorithm(options_.local)->id, static_cast<unsigned>(n)));
-    Configure(local.get(), harness, /*local=*/true);
+    Configure(local.get(), harness, scale, /*local=*/true);
     nlopt_set_local_optimizer(opt.get(), local.get());  // NLopt keeps a copy
   }
 
@@ -358,7 +375,8 @@ Optimiser::Outcome NloptOptimiser::DoMinimise(Harness& harness, std::uint64_t se
   nlopt_srand(static_cast<unsigned long>(seed));
   harness.set_budget_mode(BudgetMode::kStrict);
 
-  std::vector<double> x(harness.initial().data(), harness.initial().data() + n);
+  const Eigen::VectorXd y0 = scale.ToLibrary(harness.initial());
+  std::vector<double> x(y0.data(), y0.data() + n);
   double f = 0.0;
   const nlopt_result r = nlopt_optimize(opt.get(), x.data(), &f);
   // A BudgetExhausted, EvaluationAborted or any other exception from a callback: re-thrown now
