@@ -13,6 +13,7 @@
 #include <hdf5.h>
 #include <unistd.h>
 
+#include <fuzzer/FuzzedDataProvider.h>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -21,7 +22,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <fuzzer/FuzzedDataProvider.h>
 #include <iterator>
 #include <limits>
 #include <string>
@@ -43,8 +43,8 @@ struct SourceRun {
   const char* run_id;
 };
 constexpr std::array kSourceRuns = {
-    SourceRun{"ci.h5", "problem:hs071__lfopc__s1"},                   // 4 variables, 2 constraints
-    SourceRun{"ci.h5", "damper-ditch-bump__dynamic-q__s1"},           // criteria, a road study
+    SourceRun{"ci.h5", "problem:hs071__lfopc__s1"},          // 4 variables, 2 constraints
+    SourceRun{"ci.h5", "damper-ditch-bump__dynamic-q__s1"},  // criteria, a road study
     SourceRun{"tradeoff.h5", "tradeoff-apc6x6-damper__pagmo:nsga2__s1"},  // 3 objectives, a front
 };
 
@@ -173,15 +173,22 @@ double PickDouble(FuzzedDataProvider& in) {
                                    -1e308,
                                    9.223372036854775808e18,
                                    std::numeric_limits<double>::denorm_min()};
-  if (in.ConsumeBool()) return kSpecial[in.ConsumeIntegralInRange<std::size_t>(0, kSpecial.size() - 1)];
+  if (in.ConsumeBool())
+    return kSpecial[in.ConsumeIntegralInRange<std::size_t>(0, kSpecial.size() - 1)];
   return in.ConsumeFloatingPoint<double>();
 }
 
 std::int64_t PickInt(FuzzedDataProvider& in) {
-  constexpr std::array<std::int64_t, 8> kSpecial = {
-      0, -1, 1, 2, std::numeric_limits<std::int64_t>::max(),
-      std::numeric_limits<std::int64_t>::min(), 1LL << 31, 1LL << 53};
-  if (in.ConsumeBool()) return kSpecial[in.ConsumeIntegralInRange<std::size_t>(0, kSpecial.size() - 1)];
+  constexpr std::array<std::int64_t, 8> kSpecial = {0,
+                                                    -1,
+                                                    1,
+                                                    2,
+                                                    std::numeric_limits<std::int64_t>::max(),
+                                                    std::numeric_limits<std::int64_t>::min(),
+                                                    1LL << 31,
+                                                    1LL << 53};
+  if (in.ConsumeBool())
+    return kSpecial[in.ConsumeIntegralInRange<std::size_t>(0, kSpecial.size() - 1)];
   return in.ConsumeIntegral<std::int64_t>();
 }
 
@@ -199,12 +206,12 @@ void Remove(hid_t file, const Target& t) {
 void Replace(hid_t file, const Target& t, hid_t type, const std::vector<hsize_t>& dims,
              const void* data) {
   Remove(file, t);
-  const hid_t space = dims.empty() ? H5Screate(H5S_SCALAR)
-                                   : H5Screate_simple(static_cast<int>(dims.size()), dims.data(),
-                                                      nullptr);
+  const hid_t space = dims.empty()
+                          ? H5Screate(H5S_SCALAR)
+                          : H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
   if (t.attribute.empty()) {
-    const hid_t d = H5Dcreate2(file, t.object.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT,
-                               H5P_DEFAULT);
+    const hid_t d =
+        H5Dcreate2(file, t.object.c_str(), type, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     if (d >= 0) {
       H5Dwrite(d, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
       H5Dclose(d);
@@ -274,10 +281,9 @@ void ReplaceWithNew(FuzzedDataProvider& in, hid_t file, const Target& t) {
 // (a history row's f, an f_best, a seed, an ok flag...).
 void ChangeOneValue(FuzzedDataProvider& in, hid_t file, const Target& t) {
   const bool is_attribute = !t.attribute.empty();
-  const hid_t id = is_attribute
-                       ? H5Aopen_by_name(file, t.object.c_str(), t.attribute.c_str(), H5P_DEFAULT,
-                                         H5P_DEFAULT)
-                       : H5Dopen2(file, t.object.c_str(), H5P_DEFAULT);
+  const hid_t id = is_attribute ? H5Aopen_by_name(file, t.object.c_str(), t.attribute.c_str(),
+                                                  H5P_DEFAULT, H5P_DEFAULT)
+                                : H5Dopen2(file, t.object.c_str(), H5P_DEFAULT);
   if (id < 0) return;
   const hid_t type = is_attribute ? H5Aget_type(id) : H5Dget_type(id);
   const hid_t space = is_attribute ? H5Aget_space(id) : H5Dget_space(id);

@@ -69,6 +69,23 @@ class Temp {
   herr_t (*close_)(hid_t);
 };
 
+// An attribute of an object with its type and space, each closed on scope exit; ok() is false
+// (and the type and space invalid) when the object has no attribute of that name.
+class AttributeHandles {
+ public:
+  AttributeHandles(hid_t object, const std::string& name)
+      : attribute_(H5Aopen(object, name.c_str(), H5P_DEFAULT), H5Aclose),
+        type_(attribute_.ok() ? H5Aget_type(attribute_.get()) : -1, H5Tclose),
+        space_(attribute_.ok() ? H5Aget_space(attribute_.get()) : -1, H5Sclose) {}
+  bool ok() const { return attribute_.ok(); }
+  hid_t attribute() const { return attribute_.get(); }
+  hid_t type() const { return type_.get(); }
+  hid_t space() const { return space_.get(); }
+
+ private:
+  Temp attribute_, type_, space_;
+};
+
 hid_t MakeStringType() {
   hid_t t = H5Tcopy(H5T_C_S1);
   if (t < 0) return t;
@@ -283,16 +300,14 @@ void Object::SetDoubles(std::string_view name, std::span<const double> values) {
 
 std::vector<double> Object::GetDoubles(std::string_view name) const {
   const std::string n(name);
-  Temp attribute(H5Aopen(id_, n.c_str(), H5P_DEFAULT), H5Aclose);
-  if (!attribute.ok()) Fail(path_ + "@" + n, "missing attribute");
-  Temp type(H5Aget_type(attribute.get()), H5Tclose);
-  Temp space(H5Aget_space(attribute.get()), H5Sclose);
-  const H5T_class_t c = H5Tget_class(type.get());
-  if ((c != H5T_FLOAT && c != H5T_INTEGER) || H5Sget_simple_extent_ndims(space.get()) > 1) {
+  const AttributeHandles a(id_, n);
+  if (!a.ok()) Fail(path_ + "@" + n, "missing attribute");
+  const H5T_class_t c = H5Tget_class(a.type());
+  if ((c != H5T_FLOAT && c != H5T_INTEGER) || H5Sget_simple_extent_ndims(a.space()) > 1) {
     Fail(path_ + "@" + n, "not a scalar or 1-D array of numbers");
   }
-  std::vector<double> values(SpaceSize(space.get(), nullptr));
-  if (!values.empty() && H5Aread(attribute.get(), H5T_NATIVE_DOUBLE, values.data()) < 0) {
+  std::vector<double> values(SpaceSize(a.space(), nullptr));
+  if (!values.empty() && H5Aread(a.attribute(), H5T_NATIVE_DOUBLE, values.data()) < 0) {
     Fail(path_ + "@" + n, "cannot read as float64");
   }
   return values;
@@ -300,16 +315,14 @@ std::vector<double> Object::GetDoubles(std::string_view name) const {
 
 double Object::GetDouble(std::string_view name) const {
   const std::string n(name);
-  Temp attribute(H5Aopen(id_, n.c_str(), H5P_DEFAULT), H5Aclose);
-  if (!attribute.ok()) Fail(path_ + "@" + n, "missing attribute");
-  Temp type(H5Aget_type(attribute.get()), H5Tclose);
-  Temp space(H5Aget_space(attribute.get()), H5Sclose);
-  const H5T_class_t c = H5Tget_class(type.get());
-  if ((c != H5T_FLOAT && c != H5T_INTEGER) || SpaceSize(space.get(), nullptr) != 1) {
+  const AttributeHandles a(id_, n);
+  if (!a.ok()) Fail(path_ + "@" + n, "missing attribute");
+  const H5T_class_t c = H5Tget_class(a.type());
+  if ((c != H5T_FLOAT && c != H5T_INTEGER) || SpaceSize(a.space(), nullptr) != 1) {
     Fail(path_ + "@" + n, "not a scalar number");
   }
   double value = 0.0;
-  if (H5Aread(attribute.get(), H5T_NATIVE_DOUBLE, &value) < 0) {
+  if (H5Aread(a.attribute(), H5T_NATIVE_DOUBLE, &value) < 0) {
     Fail(path_ + "@" + n, "cannot read as float64");
   }
   return value;
@@ -317,15 +330,13 @@ double Object::GetDouble(std::string_view name) const {
 
 std::int64_t Object::GetInt(std::string_view name) const {
   const std::string n(name);
-  Temp attribute(H5Aopen(id_, n.c_str(), H5P_DEFAULT), H5Aclose);
-  if (!attribute.ok()) Fail(path_ + "@" + n, "missing attribute");
-  Temp type(H5Aget_type(attribute.get()), H5Tclose);
-  Temp space(H5Aget_space(attribute.get()), H5Sclose);
-  if (H5Tget_class(type.get()) != H5T_INTEGER || SpaceSize(space.get(), nullptr) != 1) {
+  const AttributeHandles a(id_, n);
+  if (!a.ok()) Fail(path_ + "@" + n, "missing attribute");
+  if (H5Tget_class(a.type()) != H5T_INTEGER || SpaceSize(a.space(), nullptr) != 1) {
     Fail(path_ + "@" + n, "not a scalar integer");
   }
   std::int64_t value = 0;
-  if (H5Aread(attribute.get(), H5T_NATIVE_INT64, &value) < 0) {
+  if (H5Aread(a.attribute(), H5T_NATIVE_INT64, &value) < 0) {
     Fail(path_ + "@" + n, "cannot read as int64");
   }
   return value;
@@ -333,15 +344,14 @@ std::int64_t Object::GetInt(std::string_view name) const {
 
 std::vector<std::string> Object::GetStrings(std::string_view name) const {
   const std::string n(name);
-  Temp attribute(H5Aopen(id_, n.c_str(), H5P_DEFAULT), H5Aclose);
-  if (!attribute.ok()) Fail(path_ + "@" + n, "missing attribute");
-  Temp type(H5Aget_type(attribute.get()), H5Tclose);
-  Temp space(H5Aget_space(attribute.get()), H5Sclose);
-  const std::size_t count = SpaceSize(space.get(), nullptr);
+  const AttributeHandles a(id_, n);
+  if (!a.ok()) Fail(path_ + "@" + n, "missing attribute");
+  const std::size_t count = SpaceSize(a.space(), nullptr);
   std::vector<std::string> values;
-  const hid_t a = attribute.get();
+  const hid_t attribute = a.attribute();
   if (!ReadStringValues(
-          type.get(), count, [a](hid_t mem, void* buf) { return H5Aread(a, mem, buf); }, &values)) {
+          a.type(), count,
+          [attribute](hid_t mem, void* buf) { return H5Aread(attribute, mem, buf); }, &values)) {
     Fail(path_ + "@" + n, "not a string attribute");
   }
   return values;

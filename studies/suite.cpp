@@ -293,9 +293,10 @@ constexpr std::string_view kSuiteKeys[] = {"name",       "description", "budget"
                                            "seeds",      "instances",   "studies",
                                            "optimisers", "settings",    "weights"};
 
-}  // namespace
-
-Suite ParseSuiteKeys(std::string_view toml_text, const std::filesystem::path& file) {
+// The suite's keys read from its text, then `rest(top, suite)` with the reader of the top table
+// (which lives only as long as this call).
+template <class Rest>
+Suite ReadSuite(std::string_view toml_text, const std::filesystem::path& file, Rest&& rest) {
   const toml::table root = model::ParseToml(toml_text, file.string());
   TableReader top(root, file.string(), "");
   top.Allow(kSuiteKeys);
@@ -303,22 +304,23 @@ Suite ParseSuiteKeys(std::string_view toml_text, const std::filesystem::path& fi
   suite.file = file;
   suite.sha256 = results::Sha256Hex(toml_text);
   ReadKeys(top, suite);
+  rest(top, suite);
   return suite;
+}
+
+}  // namespace
+
+Suite ParseSuiteKeys(std::string_view toml_text, const std::filesystem::path& file) {
+  return ReadSuite(toml_text, file, [](TableReader&, Suite&) {});
 }
 
 Suite ParseSuite(std::string_view toml_text, const std::filesystem::path& file,
                  const std::filesystem::path& base_dir) {
-  const toml::table root = model::ParseToml(toml_text, file.string());
-  TableReader top(root, file.string(), "");
-  top.Allow(kSuiteKeys);
-  Suite suite;
-  suite.file = file;
-  suite.sha256 = results::Sha256Hex(toml_text);
-  ReadKeys(top, suite);
-  const auto capabilities = OptimiserCapabilities(top, suite);
-  CheckSettings(top, suite);
-  suite.tasks = PlanTasks(top, suite, ReadSources(top, suite, base_dir), capabilities);
-  return suite;
+  return ReadSuite(toml_text, file, [&](TableReader& top, Suite& suite) {
+    const auto capabilities = OptimiserCapabilities(top, suite);
+    CheckSettings(top, suite);
+    suite.tasks = PlanTasks(top, suite, ReadSources(top, suite, base_dir), capabilities);
+  });
 }
 
 Shard ParseShard(std::string_view text) {
