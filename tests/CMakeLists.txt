@@ -126,6 +126,11 @@ endif()
 add_test(NAME docs.citations
          COMMAND ${VSOPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_docs.py ${PROJECT_SOURCE_DIR})
 
+# The hand-written option tables of docs/command_line.md against the build's own listings.
+add_test(NAME docs.option_tables
+         COMMAND ${VSOPT_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs/check_option_tables.py
+                 $<TARGET_FILE:vsopt> ${PROJECT_SOURCE_DIR})
+
 # The problem tables of optimisers/README.md are those tests/optimisers/problem_tables.py makes
 # from this build's problem-table rows (after the optimisers.* tests, which write them).
 add_test(NAME docs.optimiser_tables
