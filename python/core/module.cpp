@@ -853,14 +853,15 @@ PYBIND11_MODULE(_core, m) {
   m.def(
       "suite_task",
       [](const std::string& file, const std::string& sha256, const Problem& problem,
-         const std::string& optimiser, std::uint64_t seed, const std::vector<std::string>& settings) {
+         const std::string& optimiser, std::uint64_t seed,
+         const std::vector<std::string>& settings) {
         auto task = std::make_shared<SuiteTask>();
         task->provenance = cli::SuiteOfTask({file, sha256}, problem.record_name(), optimiser, seed,
                                             problem.instance(), settings, task->inputs);
         return task;
       },
-      py::arg("file"), py::arg("sha256"), py::arg("problem"), py::arg("optimiser"),
-      py::arg("seed"), py::arg("settings"));
+      py::arg("file"), py::arg("sha256"), py::arg("problem"), py::arg("optimiser"), py::arg("seed"),
+      py::arg("settings"));
   m.def("problem_names", [] {
     std::vector<std::string> names;
     for (const auto& p : optimisers::problems::ListProblems()) names.push_back(p.name);

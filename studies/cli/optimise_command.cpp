@@ -284,8 +284,8 @@ Prepared Prepare(const OptimiseArgs& args, bool writes_outputs) {
   }
   if (!args.suite_file.empty()) {
     p.suite = SuiteOfTask({args.suite_file, args.suite_sha256},
-                          args.study.empty() ? "problem:" + args.problem : p.source,
-                          args.optimiser, args.seed, args.instance, args.settings, p.inputs);
+                          args.study.empty() ? "problem:" + args.problem : p.source, args.optimiser,
+                          args.seed, args.instance, args.settings, p.inputs);
   }
   // Every output is checked before the first evaluation, by the process that writes it (rank 0
   // under --mpi): a run is never lost to an output path it cannot write (a missing or read-only

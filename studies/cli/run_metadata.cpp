@@ -35,8 +35,8 @@ std::vector<results::InputFile> StudyInputs(const studies::Study& study) {
 }
 
 results::SuiteProvenance SuiteOfTask(const SuiteTaskFile& suite_file, const std::string& study,
-                                     const std::string& optimiser, std::uint64_t seed,
-                                     int instance, const std::vector<std::string>& settings,
+                                     const std::string& optimiser, std::uint64_t seed, int instance,
+                                     const std::vector<std::string>& settings,
                                      std::vector<results::InputFile>& inputs) {
   if (const auto why = model::InputFileProblem(suite_file.file)) {
     throw InputError(suite_file.file, "--suite-file", "the suite file " + *why);

@@ -31,8 +31,8 @@ struct SuiteTaskFile {
 // a file that cannot be read or parsed; std::invalid_argument when its digest is not the one the
 // suite was planned from (edited while the suite runs: the run would be misrecorded).
 results::SuiteProvenance SuiteOfTask(const SuiteTaskFile& suite_file, const std::string& study,
-                                     const std::string& optimiser, std::uint64_t seed,
-                                     int instance, const std::vector<std::string>& settings,
+                                     const std::string& optimiser, std::uint64_t seed, int instance,
+                                     const std::vector<std::string>& settings,
                                      std::vector<results::InputFile>& inputs);
 
 // Their paths: what no output of the run may overwrite (RequireOutputFile).
