@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # The two commands of the README:
-#   ./setup.sh          install what is missing, build, run the main job
-#   ./setup.sh test     install what is missing, build, run the whole test suite
-#   ./setup.sh build    install what is missing and build only
+#   ./setup.sh          install what is missing, build vsopt, run the main job
+#   ./setup.sh test     install what is missing, build everything, run the whole test suite
+#   ./setup.sh build    install what is missing and build everything
 # Idempotent: packages already installed are not reinstalled, the build is incremental.
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -49,7 +49,12 @@ fi
 if [ ! -f "$build_dir/CMakeCache.txt" ]; then
   cmake -S . -B "$build_dir" -DCMAKE_BUILD_TYPE=Release
 fi
-cmake --build "$build_dir" -j"$jobs"
+# The main job needs vsopt alone (and `vsopt report --html` its Python package): not the tests,
+# the sanitized builds, the benchmarks or the clang build of the fuzz targets, which `test` and
+# `build` make too.
+targets=()
+[ "$mode" = run ] && targets=(--target vsopt vsopt_python)
+cmake --build "$build_dir" -j"$jobs" "${targets[@]}"
 
 case "$mode" in
   build) ;;
