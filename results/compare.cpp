@@ -511,7 +511,8 @@ std::string Comparison::Table() const {
 }
 
 // The table of a multi-objective study's runs (docs/interface.md §11), the largest hypervolume
-// first: each run's front and the weights of a scalarised run.
+// first: each run's front (its hypervolume, size and the least value of each objective on it: the
+// front's extremes, what a trade-off is read by first) and the weights of a scalarised run.
 void ReportFronts(std::ostream& out, std::vector<const RunRecord*> members) {
   std::stable_sort(members.begin(), members.end(), [](const RunRecord* a, const RunRecord* b) {
     const double ha = a->summary.front.hypervolume, hb = b->summary.front.hypervolume;
@@ -523,12 +524,21 @@ void ReportFronts(std::ostream& out, std::vector<const RunRecord*> members) {
     for (const double v : values) s += (s.empty() ? "" : ", ") + Number(v);
     return s;
   };
-  out << "\n| optimiser | seed | status | hypervolume | front points | reference point | weights "
-         "| n_evaluations | wall_time_s |\n|---|---|---|---|---|---|---|---|---|\n";
+  out << "\n| optimiser | seed | status | hypervolume | front points | least of each objective "
+         "| reference point | weights | n_evaluations | wall_time_s |\n"
+         "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const RunRecord* r : members) {
     const optimisers::Summary& s = r->summary;
+    std::vector<double> least;
+    for (const std::vector<double>& point : s.front.f) {
+      if (least.empty()) least = point;
+      for (std::size_t k = 0; k < least.size() && k < point.size(); ++k) {
+        least[k] = std::min(least[k], point[k]);
+      }
+    }
     out << "| " << Cell(r->optimiser) << " | " << r->seed << " | " << optimisers::ToString(s.status)
-        << " | " << Number(s.front.hypervolume) << " | " << s.front.f.size() << " | ("
+        << " | " << Number(s.front.hypervolume) << " | " << s.front.f.size() << " | "
+        << (least.empty() ? std::string("-") : "(" + join(least) + ")") << " | ("
         << join(s.front.reference_point) << ") | "
         << (s.weights.empty() ? std::string("-") : join(s.weights)) << " | " << s.n_evaluations
         << " | " << Number(s.wall_time_s) << " |\n";

@@ -234,6 +234,22 @@ TEST(Suite, ShippedTradeOffFrontsAreReadAndReported) {
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_NE(r.out.find("objectives: comfort, tyre_force, travel"), std::string::npos) << r.out;
   EXPECT_EQ(TableRows(r.out), planned.size()) << r.out;
+  // Each run's row gives the least value of each objective on its front, worked out here from the
+  // stored front (the report's 6 significant digits).
+  for (const auto& run : runs) {
+    std::string cell = "(";
+    for (std::size_t k = 0; k < 3; ++k) {
+      double least = run.summary.front.f[0][k];
+      for (const auto& point : run.summary.front.f) least = std::min(least, point[k]);
+      char text[32];
+      std::snprintf(text, sizeof text, "%.6g", least);
+      cell += (k > 0 ? ", " : "") + std::string(text);
+    }
+    cell += ")";
+    EXPECT_NE(r.out.find(" | " + std::to_string(run.summary.front.f.size()) + " | " + cell + " | "),
+              std::string::npos)
+        << run.run_id << " " << cell;
+  }
 }
 
 // The CI subset of the hard suite (bench/suites/hard_ci.toml) end to end: every task's file, its

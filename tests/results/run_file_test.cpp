@@ -316,8 +316,11 @@ TEST(RunFileTest, MultiObjectiveFrontIsWrittenReadAndChecked) {
     EXPECT_THAT(back.front.reference_point, ElementsAre(4.0, 4.0));
     EXPECT_TRUE(back.weights.empty());
   }
-  EXPECT_THAT(ReportRuns(path),
-              HasSubstr("| pagmo:nsga2 | 1 | x_tolerance | 7.0786 | 3 | (4, 4) |"));
+  // The report's row: the least f1 on the front is 1.901 (row 6), the least f2 3 - 2.501 = 0.499
+  // (row 0).
+  EXPECT_THAT(
+      ReportRuns(path),
+      HasSubstr("| pagmo:nsga2 | 1 | x_tolerance | 7.0786 | 3 | (1.901, 0.499) | (4, 4) |"));
 
   // A hypervolume changed after writing is refused on reading, naming it.
   {
