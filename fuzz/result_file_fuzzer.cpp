@@ -28,6 +28,7 @@
 #include <vector>
 
 #include "model/input_error.hpp"
+#include "optimisers/problems/problems.hpp"
 #include "results/metadata.hpp"
 #include "results/provenance.hpp"
 #include "results/run_file.hpp"
@@ -59,10 +60,9 @@ void AddProvenance(RunRecord& run) {
     const std::string text = "name = \"fuzz\"\n";
     run.inputs.push_back({"study", "fuzz.toml", vsopt::results::Sha256Hex(text), text});
   }
-  if (!run.known_optimum && run.study == "problem:hs071") {
-    // Hock and Schittkowski (1981), problem 71.
-    run.known_optimum = vsopt::optimisers::KnownOptimum{
-        17.0140173, {1.0, 4.7429994, 3.8211503, 1.3794082}, "Hock and Schittkowski (1981)", {}};
+  if (!run.known_optimum && run.study.starts_with("problem:")) {
+    run.known_optimum =
+        vsopt::optimisers::problems::MakeProblem(run.study.substr(8))->known_optimum();
   }
   if (run.suite.empty()) {
     run.suite.name = "fuzz";

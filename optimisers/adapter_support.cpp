@@ -28,7 +28,8 @@ VariableScale::VariableScale(const Harness& harness, XScaling mode)
 
 void PointCache::SetPoint(const double* y) {
   std::memcpy(y_.data(), y, sizeof(double) * y_.size());
-  x_ = scale_ != nullptr ? Eigen::VectorXd(y_.cwiseProduct(scale_->factors())) : y_;
+  x_ = y_;
+  if (scale_ != nullptr) x_.array() *= scale_->factors().array();
 }
 
 const PointValues& PointCache::Values(const double* y, EvaluationKind kind) {
