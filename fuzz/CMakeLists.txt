@@ -51,6 +51,7 @@ foreach(entry ${VSOPT_FUZZ_TARGETS})
   target_compile_options(fuzz_${target} PRIVATE ${fuzz_flags} -fsanitize=fuzzer)
   target_compile_definitions(fuzz_${target} PRIVATE VSOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   target_link_options(fuzz_${target} PRIVATE ${fuzz_flags} -fsanitize=fuzzer)
+  vsopt_needs_plugins(fuzz_${target})  # the result files' fronts: pagmo's hypervolume
   # A bounded run on a copy of the seed corpus (new inputs go to the copy, not the repository).
   set(work ${CMAKE_CURRENT_BINARY_DIR}/corpus_${target})
   add_test(NAME fuzz.${target}

@@ -2,8 +2,9 @@
 
 #include <algorithm>
 #include <numeric>
-#include <pagmo/utils/hypervolume.hpp>
 #include <stdexcept>
+
+#include "optimisers/family_plugins.hpp"
 
 namespace vsopt::optimisers {
 namespace {
@@ -39,7 +40,7 @@ std::vector<std::size_t> NonDominated(std::span<const std::vector<double>> f) {
 }
 
 double Hypervolume(std::span<const std::vector<double>> points, std::span<const double> reference) {
-  std::vector<pagmo::vector_double> inside;
+  std::vector<std::vector<double>> inside;
   for (const std::vector<double>& p : points) {
     if (p.size() != reference.size()) {
       throw std::logic_error("Hypervolume: a point of " + std::to_string(p.size()) +
@@ -50,8 +51,7 @@ double Hypervolume(std::span<const std::vector<double>> points, std::span<const 
     if (below) inside.push_back(p);
   }
   if (inside.empty()) return 0.0;
-  return pagmo::hypervolume(inside, /*verify=*/true)
-      .compute(pagmo::vector_double(reference.begin(), reference.end()));
+  return Plugin(Family::kPagmo).hypervolume(inside, reference);
 }
 
 Front FrontOf(const History& history, double feasibility_tolerance, std::vector<double> reference,

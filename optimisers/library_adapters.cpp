@@ -1,23 +1,23 @@
 #include "optimisers/library_adapters.hpp"
 
-#include "optimisers/ceres/ceres_optimiser.hpp"
-#include "optimisers/ipopt/ipopt_optimiser.hpp"
-#include "optimisers/nlopt/nlopt_optimiser.hpp"
+#include "optimisers/family_plugins.hpp"
 
 namespace vsopt::optimisers {
 
 std::unique_ptr<Optimiser> MakeLibraryOptimiser(std::string_view name) {
-  if (name.starts_with("nlopt:")) return MakeNloptOptimiser(name.substr(6));
-  if (name == "ipopt") return MakeIpoptOptimiser();
-  if (name == "ceres") return MakeCeresOptimiser("");
-  if (name.starts_with("ceres:")) return MakeCeresOptimiser(name.substr(6));
+  if (name.starts_with("nlopt:")) return Plugin(Family::kNlopt).make_optimiser(name);
+  if (name == "ipopt") return Plugin(Family::kIpopt).make_optimiser(name);
+  if (name == "ceres" || name.starts_with("ceres:")) {
+    return Plugin(Family::kCeres).make_optimiser(name);
+  }
   return nullptr;
 }
 
 std::vector<std::string> LibraryOptimiserNames() {
-  std::vector<std::string> names = NloptOptimiserNames();
-  names.push_back("ipopt");
-  for (std::string& n : CeresOptimiserNames()) names.push_back(std::move(n));
+  std::vector<std::string> names;
+  for (Family family : {Family::kNlopt, Family::kIpopt, Family::kCeres}) {
+    for (std::string& n : Plugin(family).optimiser_names()) names.push_back(std::move(n));
+  }
   return names;
 }
 

@@ -1,20 +1,17 @@
 #include "optimisers/library_versions.hpp"
 
-#include <nlopt.h>
-
-#include <IpoptConfig.h>
-#include <ceres/version.h>
 #include <Eigen/Core>
 
 namespace vsopt::optimisers {
 
 std::vector<std::pair<std::string, std::string>> LibraryVersions() {
-  int major = 0, minor = 0, bugfix = 0;
-  nlopt_version(&major, &minor, &bugfix);
+  // The library families are plug-ins opened only where used (family_plugins.hpp), so their
+  // versions are the ones they were built against, from CMake (optimisers/CMakeLists.txt); Debian
+  // pins each library package to the version of its -dev package.
   return {
-      {"nlopt", std::to_string(major) + "." + std::to_string(minor) + "." + std::to_string(bugfix)},
-      {"ipopt", IPOPT_VERSION},
-      {"ceres", CERES_VERSION_STRING},
+      {"nlopt", VSOPT_NLOPT_VERSION},
+      {"ipopt", VSOPT_IPOPT_VERSION},
+      {"ceres", VSOPT_CERES_VERSION},
       {"eigen", std::to_string(EIGEN_WORLD_VERSION) + "." + std::to_string(EIGEN_MAJOR_VERSION) +
                     "." + std::to_string(EIGEN_MINOR_VERSION)},
   };

@@ -6,8 +6,8 @@
 
 namespace vsopt::optimisers {
 
-// {"nlopt", "2.7.1"}, {"ipopt", "3.11.9"}, {"ceres", "2.1.0"}, {"eigen", "3.4.0"}: NLopt's from
-// the library at run time (nlopt_version), the others from their headers at build time.
+// {"nlopt", "2.7.1"}, {"ipopt", "3.11.9"}, {"ceres", "2.1.0"}, {"eigen", "3.4.0"}: the versions
+// vsopt was built against (without opening the plug-ins).
 std::vector<std::pair<std::string, std::string>> LibraryVersions();
 
 }  // namespace vsopt::optimisers

@@ -42,6 +42,7 @@ target_compile_options(vsopt_core PRIVATE ${VSOPT_WARNINGS})
 set_target_properties(vsopt_core PROPERTIES OUTPUT_NAME _core
                       LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/vsopt)
 add_dependencies(vsopt_core vsopt_python)
+vsopt_needs_plugins(vsopt_core)
 
 # An install into a prefix (cmake --install build --prefix P): the vsopt executable in P/bin, the
 # package (pure Python and _core) in P/lib/python3/dist-packages/vsopt, Debian's own layout, so
@@ -51,3 +52,5 @@ set(VSOPT_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
 install(DIRECTORY vsopt DESTINATION ${VSOPT_PYTHON_INSTALL_DIR}
         FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
 install(TARGETS vsopt_core LIBRARY DESTINATION ${VSOPT_PYTHON_INSTALL_DIR}/vsopt)
+# _core finds libvsopt_optimisers.so (and so the plug-ins) in <prefix>/lib.
+set_target_properties(vsopt_core PROPERTIES INSTALL_RPATH "${CMAKE_INSTALL_PREFIX}/lib")

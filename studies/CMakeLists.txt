@@ -27,15 +27,18 @@ endif()
 
 add_executable(vsopt cli/main.cpp)
 if(VSOPT_HAVE_MPI)
-  # Ipopt's sequential MUMPS (libdmumps_seq, linked directly) defines dummy MPI_Init,
-  # MPI_Comm_rank and MPI_Finalize of its own: Open MPI must come first in the load order, or
-  # vsopt optimise --mpi calls the dummies.
+  # Ipopt's sequential MUMPS (libdmumps_seq, in the ipopt plug-in's dependencies) defines dummy
+  # MPI_Init, MPI_Comm_rank and MPI_Finalize of its own: Open MPI comes first in the load order,
+  # so that vsopt optimise --mpi (and MUMPS, which makes no MPI calls of consequence) binds to it.
   target_link_libraries(vsopt PRIVATE MPI::MPI_C)
 endif()
 target_link_libraries(vsopt PRIVATE vsopt_studies)
 # `vsopt report --html` and `python:` optimisers run the Python package from <build>/python.
 add_dependencies(vsopt vsopt_python vsopt_core)
 target_compile_options(vsopt PRIVATE ${VSOPT_WARNINGS})
-# The binary sits at the top of the build tree: `build/vsopt`.
-set_target_properties(vsopt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+vsopt_needs_plugins(vsopt)
+# The binary sits at the top of the build tree: `build/vsopt`; installed, it finds
+# libvsopt_optimisers.so (and so the plug-ins) in <prefix>/lib.
+set_target_properties(vsopt PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}
+                      INSTALL_RPATH "$ORIGIN/../lib")
 install(TARGETS vsopt RUNTIME DESTINATION bin)

@@ -15,6 +15,7 @@ function(vsopt_test_executable folder)
   target_compile_options(${target} PRIVATE ${VSOPT_WARNINGS})
   target_compile_definitions(${target} PRIVATE VSOPT_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                              VSOPT_BINARY="$<TARGET_FILE:vsopt>")
+  vsopt_needs_plugins(${target})
   set(properties)
   if(arg_PROPERTIES)
     set(properties PROPERTIES ${arg_PROPERTIES})
@@ -30,8 +31,9 @@ set(VSOPT_TABLE_ROWS ${CMAKE_CURRENT_BINARY_DIR}/problem_table_rows)
 vsopt_test_executable(optimisers vsopt_optimisers PROPERTIES
                       ENVIRONMENT "VSOPT_TABLE_ROWS=${VSOPT_TABLE_ROWS}"
                       FIXTURES_SETUP optimiser_table_rows)
-# pagmo2 directly: its zdt and hypervolume are the independent references of zdt_test.cpp.
-target_link_libraries(test_optimisers PRIVATE Pagmo::pagmo)
+# pagmo2 directly: its zdt and hypervolume are the independent references of zdt_test.cpp; and the
+# plug-ins whose classes the tests use (PagmoOptimiser) rather than only through the registry.
+target_link_libraries(test_optimisers PRIVATE Pagmo::pagmo vsopt_pagmo)
 vsopt_test_executable(results vsopt_results)
 vsopt_test_executable(studies vsopt_studies)
 vsopt_test_executable(cli vsopt_studies)
@@ -65,7 +67,8 @@ if(VSOPT_SANITIZED_MODEL_TESTS)
 endif()
 if(VSOPT_SANITIZED_OPTIMISER_TESTS)
   vsopt_sanitized_tests(optimisers "${VSOPT_OPTIMISER_SOURCES}" Eigen3::Eigen Threads::Threads
-                        NLopt::nlopt_cxx PkgConfig::IPOPT Ceres::ceres Pagmo::pagmo)
+                        NLopt::nlopt_cxx PkgConfig::IPOPT Ceres::ceres Pagmo::pagmo
+                        vsopt_library_versions ${CMAKE_DL_LIBS})
   # Not the pagmo adapter's tests: pagmo's algorithms hold Eigen vectors that libpagmo (not
   # instrumented) allocates and the destructors inlined into this -O1 ASan build free, which ASan
   # reports as a heap-buffer-overflow in pagmo::cmaes::~cmaes() (Eigen's aligned free reads the

@@ -8,6 +8,7 @@
 #include <string>
 
 #include "optimisers/adapter_support.hpp"
+#include "optimisers/family_plugins.hpp"
 
 namespace vsopt::optimisers {
 namespace {
@@ -305,3 +306,17 @@ std::unique_ptr<Optimiser> MakeCeresOptimiser(std::string_view variant) {
 std::vector<std::string> CeresOptimiserNames() { return {"ceres", "ceres:lm", "ceres:dogleg"}; }
 
 }  // namespace vsopt::optimisers
+
+// The plug-in's entry point (optimisers/family_plugins.hpp): "ceres" or "ceres:<variant>".
+extern "C" const vsopt::optimisers::FamilyPlugin* vsopt_plugin_ceres() {
+  static const vsopt::optimisers::FamilyPlugin plugin{
+      .make_optimiser =
+          [](std::string_view name) {
+            const std::string_view prefix = "ceres:";
+            return vsopt::optimisers::MakeCeresOptimiser(
+                name.starts_with(prefix) ? name.substr(prefix.size()) : std::string_view());
+          },
+      .optimiser_names = vsopt::optimisers::CeresOptimiserNames,
+  };
+  return &plugin;
+}

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "optimisers/adapter_support.hpp"
+#include "optimisers/family_plugins.hpp"
 
 namespace vsopt::optimisers {
 namespace {
@@ -390,3 +391,12 @@ Optimiser::Outcome IpoptOptimiser::DoMinimise(Harness& harness, std::uint64_t) {
 std::unique_ptr<Optimiser> MakeIpoptOptimiser() { return std::make_unique<IpoptOptimiser>(); }
 
 }  // namespace vsopt::optimisers
+
+// The plug-in's entry point (optimisers/family_plugins.hpp).
+extern "C" const vsopt::optimisers::FamilyPlugin* vsopt_plugin_ipopt() {
+  static const vsopt::optimisers::FamilyPlugin plugin{
+      .make_optimiser = [](std::string_view) { return vsopt::optimisers::MakeIpoptOptimiser(); },
+      .optimiser_names = [] { return std::vector<std::string>{"ipopt"}; },
+  };
+  return &plugin;
+}

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "optimisers/adapter_support.hpp"
+#include "optimisers/family_plugins.hpp"
 
 namespace vsopt::optimisers {
 namespace {
@@ -441,3 +442,16 @@ std::vector<std::string> NloptOptimiserNames() {
 }
 
 }  // namespace vsopt::optimisers
+
+// The plug-in's entry point (optimisers/family_plugins.hpp).
+extern "C" const vsopt::optimisers::FamilyPlugin* vsopt_plugin_nlopt() {
+  static const vsopt::optimisers::FamilyPlugin plugin{
+      .make_optimiser =
+          [](std::string_view name) {
+            return vsopt::optimisers::MakeNloptOptimiser(
+                name.substr(std::string_view("nlopt:").size()));
+          },
+      .optimiser_names = vsopt::optimisers::NloptOptimiserNames,
+  };
+  return &plugin;
+}

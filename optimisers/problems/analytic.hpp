@@ -153,6 +153,7 @@ std::vector<ProblemEntry> HockSchittkowskiProblems();
 ProblemEntry WoodEntry(ProblemSpec spec);
 std::vector<ProblemEntry> ClassicProblems();
 // cec2006_g01 .. cec2006_g24 (pagmo2's implementation; no exact gradients).
+// In the pagmo plug-in (optimisers/family_plugins.hpp): call it through Plugin(Family::kPagmo).
 std::vector<ProblemEntry> Cec2006Problems();
 // zdt1, zdt2, zdt3 (30 variables, 2 objectives, known fronts; Zitzler, Deb and Thiele 2000).
 std::vector<ProblemEntry> ZdtProblems();

@@ -2,6 +2,7 @@
 
 #include <stdexcept>
 
+#include "optimisers/family_plugins.hpp"
 #include "optimisers/problems/analytic.hpp"
 
 namespace vsopt::optimisers::problems {
@@ -39,7 +40,8 @@ const std::vector<ProblemEntry>& All() {
   static const std::vector<ProblemEntry> all = [] {
     std::vector<ProblemEntry> out = HockSchittkowskiProblems();
     for (ProblemEntry& e : ClassicProblems()) out.push_back(std::move(e));
-    for (ProblemEntry& e : Cec2006Problems()) out.push_back(std::move(e));
+    // pagmo's implementation, in its plug-in.
+    for (ProblemEntry& e : Plugin(Family::kPagmo).cec2006_problems()) out.push_back(std::move(e));
     for (ProblemEntry& e : ZdtProblems()) out.push_back(std::move(e));
     return out;
   }();

@@ -194,7 +194,7 @@ TEST(LibraryAdapters, ReportsTheLibraryVersions) {
     EXPECT_EQ(std::sscanf(version.c_str(), "%d.%d.%d", &a, &b, &c), 3) << name << " " << version;
   }
   EXPECT_EQ(names, (std::vector<std::string>{"nlopt", "ipopt", "ceres", "eigen"}));
-  // Debian 12's versions (docs/development.md); NLopt's is read from the library at run time.
+  // Debian 12's versions (docs/development.md), those the plug-ins are built against.
   EXPECT_EQ(versions[0].second.substr(0, 4), "2.7.");
   EXPECT_EQ(versions[1].second, "3.11.9");
 }
