@@ -52,5 +52,7 @@ set(VSOPT_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
 install(DIRECTORY vsopt DESTINATION ${VSOPT_PYTHON_INSTALL_DIR}
         FILES_MATCHING PATTERN "*.py" PATTERN "__pycache__" EXCLUDE)
 install(TARGETS vsopt_core LIBRARY DESTINATION ${VSOPT_PYTHON_INSTALL_DIR}/vsopt)
-# _core finds libvsopt_optimisers.so (and so the plug-ins) in <prefix>/lib.
-set_target_properties(vsopt_core PROPERTIES INSTALL_RPATH "${CMAKE_INSTALL_PREFIX}/lib")
+# _core finds libvsopt_optimisers.so (and so the plug-ins) in <prefix>/lib, relative to itself so
+# that any --prefix works.
+file(RELATIVE_PATH core_to_lib /prefix/${VSOPT_PYTHON_INSTALL_DIR}/vsopt /prefix/lib)
+set_target_properties(vsopt_core PROPERTIES INSTALL_RPATH "$ORIGIN/${core_to_lib}")
