@@ -34,6 +34,20 @@ find_package(Pagmo QUIET)
 vsopt_require(Pagmo_FOUND libpagmo-dev "pagmo2")
 find_package(HDF5 QUIET COMPONENTS C)
 vsopt_require(HDF5_FOUND libhdf5-dev "HDF5")
+# results/ opens HDF5 on first use (results/hdf5_api.hpp), by the soname of the library found.
+foreach(library ${HDF5_C_LIBRARIES})
+  if(library MATCHES "/libhdf5[^/]*\\.so$")
+    set(VSOPT_HDF5_LIBRARY_FILE ${library})
+  endif()
+endforeach()
+execute_process(COMMAND objdump -p ${VSOPT_HDF5_LIBRARY_FILE} OUTPUT_VARIABLE hdf5_dynamic
+                ERROR_QUIET)
+string(REGEX MATCH "SONAME +([^\n]+)" hdf5_soname_line "${hdf5_dynamic}")
+set(VSOPT_HDF5_SONAME "${CMAKE_MATCH_1}")
+if(NOT VSOPT_HDF5_SONAME)
+  message(FATAL_ERROR "vsopt: no SONAME found in HDF5's library '${VSOPT_HDF5_LIBRARY_FILE}' "
+                      "(objdump -p, from binutils)")
+endif()
 find_package(Threads REQUIRED)
 # Highway (headers): the SIMD loops, compiled per target and chosen at run time
 # (model/simd_dispatch.hpp).

@@ -35,7 +35,8 @@ target_include_directories(vsopt_results_fuzz SYSTEM PUBLIC ${HDF5_C_INCLUDE_DIR
 target_link_libraries(vsopt_results_fuzz PUBLIC vsopt_model_fuzz vsopt_optimisers
                       ${HDF5_C_LIBRARIES} PRIVATE PkgConfig::NETTLE)
 target_compile_definitions(vsopt_results_fuzz PUBLIC ${HDF5_C_DEFINITIONS}
-                           PRIVATE VSOPT_VERSION="${PROJECT_VERSION}")
+                           PRIVATE VSOPT_VERSION="${PROJECT_VERSION}"
+                                   VSOPT_HDF5_LIBRARY="${VSOPT_HDF5_SONAME}")
 target_compile_options(vsopt_results_fuzz PRIVATE ${fuzz_flags} -fsanitize=fuzzer-no-link)
 
 include(${CMAKE_CURRENT_SOURCE_DIR}/targets.cmake)

@@ -1,7 +1,6 @@
 #include "results/hdf5.hpp"
 
 #include <fcntl.h>
-#include <hdf5.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -12,6 +11,7 @@
 
 #include "model/input_file.hpp"
 #include "model/output_file.hpp"
+#include "results/hdf5_api.hpp"
 
 namespace vsopt::results::hdf5 {
 namespace {

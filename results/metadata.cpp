@@ -1,8 +1,8 @@
 #include "results/metadata.hpp"
 
-#include <hdf5.h>
-
 #include <ctime>
+
+#include "results/hdf5_api.hpp"
 
 namespace vsopt::results {
 

@@ -35,6 +35,8 @@ vsopt_test_executable(optimisers vsopt_optimisers PROPERTIES
 # plug-ins whose classes the tests use (PagmoOptimiser) rather than only through the registry.
 target_link_libraries(test_optimisers PRIVATE Pagmo::pagmo vsopt_pagmo)
 vsopt_test_executable(results vsopt_results)
+# The raw C API: the layout checked independently of results/ (which opens HDF5 itself).
+target_link_libraries(test_results PRIVATE ${HDF5_C_LIBRARIES})
 vsopt_test_executable(studies vsopt_studies)
 vsopt_test_executable(cli vsopt_studies)
 if(TARGET test_cli)

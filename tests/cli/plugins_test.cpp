@@ -1,6 +1,7 @@
-// The library optimiser families are plug-ins opened on first use (optimisers/family_plugins.hpp):
-// a simulation or a study run of our own optimisers loads none of NLopt, Ipopt, Ceres or pagmo,
-// a library optimiser loads its own, and a missing plug-in is one line naming its file.
+// The library optimiser families are plug-ins opened on first use (optimisers/family_plugins.hpp),
+// and HDF5 is opened for the first file (results/hdf5_api.hpp): a simulation or a study run of our
+// own optimisers without --out loads none of NLopt, Ipopt, Ceres, pagmo or HDF5, a library
+// optimiser loads its own family, and a missing plug-in is one line naming its file.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -24,10 +25,11 @@ VsoptResult VsoptWithEnvironment(const char* name, const std::string& value,
   return r;
 }
 
-// The libraries of the families, as the loader names the files it opens (LD_DEBUG=files).
+// The libraries of the families and HDF5 (results/hdf5_api.hpp, opened on the first file), as the
+// loader names the files it opens (LD_DEBUG=files).
 const char* const kFamilyLibraries[] = {"libvsopt_nlopt", "libvsopt_ipopt", "libvsopt_ceres",
                                         "libvsopt_pagmo", "libnlopt",       "libipopt",
-                                        "libceres",       "libpagmo"};
+                                        "libceres",       "libpagmo",       "libhdf5"};
 
 TEST(Plugins, SimulateAndOurOwnOptimisersOpenNoLibraryFamily) {
   const std::string simulate =
@@ -45,6 +47,19 @@ TEST(Plugins, SimulateAndOurOwnOptimisersOpenNoLibraryFamily) {
       EXPECT_EQ(r.err.find(library), std::string::npos) << arguments << " loaded " << library;
     }
   }
+}
+
+TEST(Plugins, Hdf5IsOpenedForTheFirstFile) {
+  const std::filesystem::path dir = TempDir("vsopt_plugins_");
+  const VsoptResult r = VsoptWithEnvironment(
+      "LD_DEBUG", "files",
+      "simulate --vehicle model/vehicles/apc6x6.toml --road model/roads/ditch_bump.toml "
+      "--speed 20 --out '" +
+          (dir / "ditch.h5").string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err.substr(0, 2000);
+  EXPECT_NE(r.err.find("libhdf5"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir / "ditch.h5"));
+  std::filesystem::remove_all(dir);
 }
 
 TEST(Plugins, ALibraryOptimiserOpensItsOwnFamilyOnly) {
