@@ -32,7 +32,11 @@ Api Load() {
   Api api;
 #define VSOPT_HDF5_FILL_FUNCTION(name) \
   api.name = reinterpret_cast<decltype(api.name)>(Symbol(library, #name));
-#define VSOPT_HDF5_FILL_GLOBAL(name) api.name = static_cast<const hid_t*>(Symbol(library, #name));
+  // An id from the process's scope first: an executable that links HDF5 itself holds the live copy
+  // of each id it references (a copy relocation), which the library's own symbol no longer is.
+#define VSOPT_HDF5_FILL_GLOBAL(name)                                \
+  api.name = static_cast<const hid_t*>(dlsym(RTLD_DEFAULT, #name)); \
+  if (api.name == nullptr) api.name = static_cast<const hid_t*>(Symbol(library, #name));
   VSOPT_HDF5_FUNCTIONS(VSOPT_HDF5_FILL_FUNCTION)
   VSOPT_HDF5_GLOBALS(VSOPT_HDF5_FILL_GLOBAL)
 #undef VSOPT_HDF5_FILL_FUNCTION
