@@ -28,6 +28,7 @@
 #include "results/provenance.hpp"
 #include "results/run_file.hpp"
 #include "studies/cli/checks.hpp"
+#include "studies/cli/cli.hpp"
 #include "studies/cli/commands.hpp"
 #include "studies/cli/design.hpp"
 #include "studies/cli/format.hpp"
@@ -370,8 +371,15 @@ int RunOptimise(const OptimiseArgs& args) {
   }
 #ifdef VSOPT_HAVE_MPI
   // Together or not at all: rank 0 must not wait for a rank that could not read its input, and
-  // no rank may evaluate for a rank 0 that cannot write its outputs.
-  if (session && !session->AllOk(!input_error) && !input_error) {
+  // no rank may evaluate for a rank 0 that cannot write its outputs. A refusing rank says why
+  // before the ranks agree to stop: the others then end at once, and mpirun kills the job on the
+  // first non-zero exit, which could otherwise come before this rank's message.
+  if (session && input_error) {
+    const int status = ReportError(input_error);
+    session->AllOk(false);
+    return status;
+  }
+  if (session && !session->AllOk(true)) {
     throw std::invalid_argument(
         "optimise --mpi: another rank refused its input or outputs (its "
         "message is above); rank " +
