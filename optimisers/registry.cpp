@@ -5,6 +5,7 @@
 #include "optimisers/dynamic_q/dynamic_q.hpp"
 #include "optimisers/family_plugins.hpp"
 #include "optimisers/lfopc/lfopc.hpp"
+#include "optimisers/library_adapters.hpp"
 
 namespace vsopt::optimisers {
 
@@ -20,23 +21,21 @@ struct Entry {
   std::function<std::vector<std::string>()> variants;
 };
 
-// The library families go through their plug-ins (family_plugins.hpp), which are opened only when
-// one of their names is made or listed. To add an optimiser, add one line here (and its #include
-// above), e.g.
+// The library families are plug-ins (family_plugins.hpp), opened only when one of their names is
+// made or listed. To add an optimiser, add one line here (and its #include above), e.g.
 //   {"lfopc", [](std::string_view) { return std::make_unique<Lfopc>(); }, nullptr},
-//   {"nlopt:", [](std::string_view n) { return Plugin(Family::kNlopt).make_optimiser(n); }, ...},
+//   {"pagmo:", [](std::string_view n) { return Plugin(Family::kPagmo).make_optimiser(n); }, ...},
 const std::vector<Entry>& Table() {
   static const std::vector<Entry> table = {
       {"lfopc", [](std::string_view) { return std::make_unique<lfopc::Lfopc>(); }, nullptr},
       {"dynamic-q", [](std::string_view) { return std::make_unique<dynamic_q::DynamicQ>(); },
        nullptr},
-      {"nlopt:", [](std::string_view n) { return Plugin(Family::kNlopt).make_optimiser(n); },
+      // Library adapters (optimisers/library_adapters.hpp).
+      {"nlopt:", [](std::string_view n) { return MakeLibraryOptimiser(n); },
        [] { return Plugin(Family::kNlopt).optimiser_names(); }},
-      {"ipopt", [](std::string_view n) { return Plugin(Family::kIpopt).make_optimiser(n); },
-       nullptr},
-      {"ceres", [](std::string_view n) { return Plugin(Family::kCeres).make_optimiser(n); },
-       nullptr},
-      {"ceres:", [](std::string_view n) { return Plugin(Family::kCeres).make_optimiser(n); },
+      {"ipopt", [](std::string_view n) { return MakeLibraryOptimiser(n); }, nullptr},
+      {"ceres", [](std::string_view n) { return MakeLibraryOptimiser(n); }, nullptr},
+      {"ceres:", [](std::string_view n) { return MakeLibraryOptimiser(n); },
        [] {
          return std::vector<std::string>{"ceres:lm", "ceres:dogleg"};
        }},
