@@ -36,11 +36,23 @@ std::vector<ConstraintInfo> Cons(const std::vector<ConstraintKind>& kinds) {
 
 namespace {
 
+// Every problem but CEC 2006's, whose implementation is pagmo's: making one of these does not
+// open pagmo's plug-in (about 12 ms of a problem run's process).
+const std::vector<ProblemEntry>& OwnProblems() {
+  static const std::vector<ProblemEntry> own = [] {
+    std::vector<ProblemEntry> out = HockSchittkowskiProblems();
+    for (ProblemEntry& e : ClassicProblems()) out.push_back(std::move(e));
+    for (ProblemEntry& e : ZdtProblems()) out.push_back(std::move(e));
+    return out;
+  }();
+  return own;
+}
+
+// Every problem, in listing order (CEC 2006 before ZDT).
 const std::vector<ProblemEntry>& All() {
   static const std::vector<ProblemEntry> all = [] {
     std::vector<ProblemEntry> out = HockSchittkowskiProblems();
     for (ProblemEntry& e : ClassicProblems()) out.push_back(std::move(e));
-    // pagmo's implementation, in its plug-in.
     for (ProblemEntry& e : Plugin(Family::kPagmo).cec2006_problems()) out.push_back(std::move(e));
     for (ProblemEntry& e : ZdtProblems()) out.push_back(std::move(e));
     return out;
@@ -57,6 +69,9 @@ std::vector<ProblemInfo> ListProblems() {
 }
 
 std::unique_ptr<Objective> MakeProblem(std::string_view name, const MakeOptions& options) {
+  for (const ProblemEntry& e : OwnProblems()) {
+    if (e.info.name == name) return e.make(options);
+  }
   for (const ProblemEntry& e : All()) {
     if (e.info.name == name) return e.make(options);
   }

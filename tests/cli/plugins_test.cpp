@@ -49,6 +49,18 @@ TEST(Plugins, SimulateAndOurOwnOptimisersOpenNoLibraryFamily) {
   }
 }
 
+TEST(Plugins, OnlyACec2006ProblemOpensPagmo) {
+  // CEC 2006's problems are pagmo's implementation; Hock and Schittkowski's are our own.
+  const VsoptResult own = VsoptWithEnvironment(
+      "LD_DEBUG", "files", "optimise --problem hs071 --optimiser lfopc --budget 50 --quiet");
+  ASSERT_EQ(own.status, 0) << own.err.substr(0, 2000);
+  EXPECT_EQ(own.err.find("libvsopt_pagmo"), std::string::npos);
+  const VsoptResult cec = VsoptWithEnvironment(
+      "LD_DEBUG", "files", "optimise --problem cec2006_g06 --optimiser lfopc --budget 50 --quiet");
+  ASSERT_EQ(cec.status, 0) << cec.err.substr(0, 2000);
+  EXPECT_NE(cec.err.find("libvsopt_pagmo"), std::string::npos);
+}
+
 TEST(Plugins, Hdf5IsOpenedForTheFirstFile) {
   const std::filesystem::path dir = TempDir("vsopt_plugins_");
   const VsoptResult r = VsoptWithEnvironment(
