@@ -383,8 +383,10 @@ void RunStructure(const std::vector<std::size_t>& designs, const std::vector<con
                   const SimulationOptions& options, const internal::RunLength& length,
                   const CriteriaPlan& plan, std::vector<LockstepResult>& results) {
   const std::size_t n = LockstepLanes();
-  // A few vectors per loop: independent chains for the core, a working set for L1/L2.
-  const std::size_t chunk = 4 * n;
+  // One vector per loop: the step is bound by issue, not by its chain, so more vectors per loop
+  // only grow the working set (bench/README.md: 8 designs 12 950x real time per design, 16 in
+  // one loop 12 500x, 32 12 190x).
+  const std::size_t chunk = n;
   for (std::size_t begin = 0; begin < designs.size(); begin += chunk) {
     const std::size_t count = std::min(chunk, designs.size() - begin);
     const std::size_t lanes = (count + n - 1) / n * n;
