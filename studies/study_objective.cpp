@@ -265,6 +265,14 @@ std::vector<StudyObjective::DesignRun> StudyObjective::RunBatch(
     for (const std::vector<double>& x : xs) few.push_back(Run(x));
     return few;
   }
+  // Likewise a tail of 1 or 2 designs past the last full vector (18 probes of a thread: 16 in
+  // two vectors, 2 scalar, instead of a third vector holding 2).
+  const std::size_t tail = xs.size() % model::LockstepLanes();
+  if (tail > 0 && tail < 3) {
+    std::vector<DesignRun> out = RunBatch(xs.first(xs.size() - tail));
+    for (const std::vector<double>& x : xs.last(tail)) out.push_back(Run(x));
+    return out;
+  }
   std::vector<DesignRun> out(xs.size());
   std::vector<model::Vehicle> vehicles(xs.size());
   std::vector<std::size_t> running;  // designs that have not failed, in order
