@@ -10,6 +10,7 @@
 #include <set>
 #include <string>
 
+#include "model/lockstep.hpp"
 #include "model/road_file.hpp"
 #include "model/vehicle_file.hpp"
 #include "optimisers/harness.hpp"
@@ -375,6 +376,34 @@ TEST(StudyObjective, ConcurrentProbesGiveTheSameGradientAsSerialOnes) {
   }
   EXPECT_EQ(df[0], df[1]);  // bit for bit: the evaluations share nothing mutable
   EXPECT_NE(df[0][0], 0.0);
+}
+
+// A batch of one, two or three designs past a whole number of lockstep vectors (the first two run
+// the scalar loop as a tail, the third a vector of its own; StudyObjective::RunBatch) gives each
+// design exactly what it gets alone.
+TEST(StudyObjective, ABatchWithATailPastTheLastVectorEqualsEachDesignAlone) {
+  const StudyObjective objective(Parse(StudyText(kWk)));
+  const std::size_t lanes = model::LockstepLanes();
+  for (std::size_t extra : {1u, 2u, 3u}) {
+    std::vector<std::vector<double>> xs;
+    for (std::size_t k = 0; k < lanes + extra; ++k) {
+      xs.push_back({0.6 + 0.05 * static_cast<double>(k), 1.4 - 0.04 * static_cast<double>(k)});
+    }
+    const std::vector<StudyEvaluation> batch = objective.EvaluateStudies(xs, 1);
+    ASSERT_EQ(batch.size(), xs.size());
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+      SCOPED_TRACE("batch of " + std::to_string(xs.size()) + ", design " + std::to_string(k));
+      const StudyEvaluation alone = objective.EvaluateStudy(xs[k]);
+      ASSERT_TRUE(alone.ok) << alone.failure_reason;
+      ASSERT_TRUE(batch[k].ok) << batch[k].failure_reason;
+      EXPECT_EQ(std::memcmp(&batch[k].objective, &alone.objective, sizeof(double)), 0);
+      ASSERT_EQ(batch[k].cases.size(), alone.cases.size());
+      for (std::size_t i = 0; i < alone.cases.size(); ++i) {
+        EXPECT_EQ(batch[k].cases[i].criteria.values, alone.cases[i].criteria.values);
+      }
+    }
+    EXPECT_NE(batch.front().objective, batch.back().objective);
+  }
 }
 
 // Several designs in lockstep batches, split over 1 to 3 threads, give each design exactly what
