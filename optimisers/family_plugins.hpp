@@ -14,9 +14,12 @@
 #include <vector>
 
 #include "optimisers/optimiser.hpp"
-#include "optimisers/problems/analytic.hpp"
 
 namespace vsopt::optimisers {
+
+namespace problems {
+struct ProblemEntry;  // optimisers/problems/analytic.hpp
+}
 
 enum class Family { kNlopt, kIpopt, kCeres, kPagmo };
 

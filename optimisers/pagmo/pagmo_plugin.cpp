@@ -6,6 +6,7 @@
 
 #include "optimisers/family_plugins.hpp"
 #include "optimisers/pagmo/pagmo_optimiser.hpp"
+#include "optimisers/problems/analytic.hpp"
 
 namespace vsopt::optimisers {
 namespace {

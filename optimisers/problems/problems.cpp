@@ -36,47 +36,53 @@ std::vector<ConstraintInfo> Cons(const std::vector<ConstraintKind>& kinds) {
 
 namespace {
 
-// Every problem but CEC 2006's, whose implementation is pagmo's: making one of these does not
-// open pagmo's plug-in (about 12 ms of a problem run's process).
-const std::vector<ProblemEntry>& OwnProblems() {
+// Our own problems, made without opening pagmo's plug-in (about 12 ms of a problem run's process):
+// Hock and Schittkowski's and the classics, and ZDT's.
+const std::vector<ProblemEntry>& SingleObjective() {
   static const std::vector<ProblemEntry> own = [] {
     std::vector<ProblemEntry> out = HockSchittkowskiProblems();
     for (ProblemEntry& e : ClassicProblems()) out.push_back(std::move(e));
-    for (ProblemEntry& e : ZdtProblems()) out.push_back(std::move(e));
     return out;
   }();
   return own;
 }
+const std::vector<ProblemEntry>& Zdt() {
+  static const std::vector<ProblemEntry> zdt = ZdtProblems();
+  return zdt;
+}
+// CEC 2006's, pagmo's implementation, in its plug-in.
+const std::vector<ProblemEntry>& Cec2006() {
+  static const std::vector<ProblemEntry> cec = Plugin(Family::kPagmo).cec2006_problems();
+  return cec;
+}
 
-// Every problem, in listing order (CEC 2006 before ZDT).
-const std::vector<ProblemEntry>& All() {
-  static const std::vector<ProblemEntry> all = [] {
-    std::vector<ProblemEntry> out = HockSchittkowskiProblems();
-    for (ProblemEntry& e : ClassicProblems()) out.push_back(std::move(e));
-    for (ProblemEntry& e : Plugin(Family::kPagmo).cec2006_problems()) out.push_back(std::move(e));
-    for (ProblemEntry& e : ZdtProblems()) out.push_back(std::move(e));
-    return out;
-  }();
-  return all;
+// The entry of `name`, looking in our own tables before CEC 2006's; null for an unknown name.
+const ProblemEntry* Find(std::string_view name) {
+  for (const auto* table : {&SingleObjective(), &Zdt()}) {
+    for (const ProblemEntry& e : *table) {
+      if (e.info.name == name) return &e;
+    }
+  }
+  for (const ProblemEntry& e : Cec2006()) {
+    if (e.info.name == name) return &e;
+  }
+  return nullptr;
 }
 
 }  // namespace
 
 std::vector<ProblemInfo> ListProblems() {
   std::vector<ProblemInfo> out;
-  for (const ProblemEntry& e : All()) out.push_back(e.info);
+  for (const auto* table : {&SingleObjective(), &Cec2006(), &Zdt()}) {
+    for (const ProblemEntry& e : *table) out.push_back(e.info);
+  }
   return out;
 }
 
 std::unique_ptr<Objective> MakeProblem(std::string_view name, const MakeOptions& options) {
-  for (const ProblemEntry& e : OwnProblems()) {
-    if (e.info.name == name) return e.make(options);
-  }
-  for (const ProblemEntry& e : All()) {
-    if (e.info.name == name) return e.make(options);
-  }
+  if (const ProblemEntry* e = Find(name)) return e->make(options);
   std::string known;
-  for (const ProblemEntry& e : All()) known += (known.empty() ? "" : ", ") + e.info.name;
+  for (const ProblemInfo& p : ListProblems()) known += (known.empty() ? "" : ", ") + p.name;
   throw std::invalid_argument("unknown problem '" + std::string(name) + "' (known: " + known + ")");
 }
 
