@@ -1,7 +1,7 @@
 // The lockstep time loop (lockstep.hpp), compiled once per SIMD target by Highway's foreach_target
 // with -ffp-contract=off (model/CMakeLists.txt). The right-hand side is Dynamics::Evaluate's, term
-// by term in its order, on vectors of designs; the piecewise-linear look-ups select their segment
-// by comparisons instead of SegmentCursor's search, which finds the same segment.
+// by term in its order, on vectors of designs; the piecewise-linear look-ups keep each lane's last
+// segment, as SegmentCursor does, and select a new one by comparisons when a lane leaves it.
 #ifndef HWY_DISABLED_TARGETS
 #define HWY_DISABLED_TARGETS (HWY_SSSE3 | HWY_AVX3_DL)
 #endif
@@ -38,26 +38,68 @@ HWY_INLINE hn::Vec<D> At(D d, const std::vector<double>& c, std::size_t offset) 
 
 // A characteristic's value: the last segment whose lower bound v reaches (segment 0 below all),
 // y + slope (v - x), as SegmentCursor computes it.
+//
+// Each look-up keeps the segment every lane used last (`cached`: rows lo, hi, x, y, slope of
+// kCachedRows, n lanes each), as SegmentCursor keeps its own: a lane's argument stays inside one
+// segment for many calls, so the search over every segment, which a vector cannot skip the way
+// the scalar cursor does, runs only when some lane has left its cached segment. A hit selects the
+// segment the search would: the cached segment serves [lo, hi), where lo is its lower bound
+// (-inf for segment 0, which extends below) and hi the next one's (+inf past the last; padded
+// rows are +inf), and the lower bounds rise with the segment. A NaN argument always misses.
+constexpr std::size_t kCachedRows = 5;
+enum CachedRow : std::size_t { kLo, kHi, kX, kY, kSlope };
+
 template <class D>
-HWY_INLINE hn::Vec<D> Lookup(D d, const internal::LaneTable& t, std::size_t offset, hn::Vec<D> v) {
-  const std::size_t lanes = t.lanes;
-  auto x = hn::LoadU(d, t.x.data() + offset);
-  auto y = hn::LoadU(d, t.y.data() + offset);
-  auto k = hn::LoadU(d, t.slope.data() + offset);
-  for (int j = 1; j < t.segments; ++j) {
-    const std::size_t at = static_cast<std::size_t>(j) * lanes + offset;
-    const auto m = hn::Ge(v, hn::LoadU(d, t.x.data() + at));
-    x = hn::IfThenElse(m, hn::LoadU(d, t.x.data() + at), x);
-    y = hn::IfThenElse(m, hn::LoadU(d, t.y.data() + at), y);
-    k = hn::IfThenElse(m, hn::LoadU(d, t.slope.data() + at), k);
+HWY_INLINE hn::Vec<D> Lookup(D d, const internal::LaneTable& t, std::size_t offset, hn::Vec<D> v,
+                             double* HWY_RESTRICT cached) {
+  const std::size_t n = hn::Lanes(d);
+  auto row = [&](CachedRow r) { return cached + r * n; };
+  auto x = hn::Load(d, row(kX));
+  auto y = hn::Load(d, row(kY));
+  auto k = hn::Load(d, row(kSlope));
+  const auto inside = hn::And(hn::Ge(v, hn::Load(d, row(kLo))), hn::Lt(v, hn::Load(d, row(kHi))));
+  if (HWY_UNLIKELY(!hn::AllTrue(d, inside))) {
+    const std::size_t lanes = t.lanes;
+    x = hn::LoadU(d, t.x.data() + offset);
+    y = hn::LoadU(d, t.y.data() + offset);
+    k = hn::LoadU(d, t.slope.data() + offset);
+    const auto infinity = hn::Set(d, std::numeric_limits<double>::infinity());
+    auto lo = hn::Neg(infinity);
+    auto hi = t.segments > 1 ? hn::LoadU(d, t.x.data() + lanes + offset) : infinity;
+    for (int j = 1; j < t.segments; ++j) {
+      const std::size_t at = static_cast<std::size_t>(j) * lanes + offset;
+      const auto lower = hn::LoadU(d, t.x.data() + at);
+      const auto m = hn::Ge(v, lower);
+      x = hn::IfThenElse(m, lower, x);
+      y = hn::IfThenElse(m, hn::LoadU(d, t.y.data() + at), y);
+      k = hn::IfThenElse(m, hn::LoadU(d, t.slope.data() + at), k);
+      lo = hn::IfThenElse(m, lower, lo);
+      hi = hn::IfThenElse(m, j + 1 < t.segments ? hn::LoadU(d, t.x.data() + at + lanes) : infinity,
+                          hi);
+    }
+    hn::Store(lo, d, row(kLo));
+    hn::Store(hi, d, row(kHi));
+    hn::Store(x, d, row(kX));
+    hn::Store(y, d, row(kY));
+    hn::Store(k, d, row(kSlope));
   }
   return hn::Add(y, hn::Mul(k, hn::Sub(v, x)));
 }
 
+// An axle's look-ups, in the order of their cached segments.
+enum LookupSite : std::size_t {
+  kTyreLookup,
+  kSpringLookup,
+  kBumpStopLookup,
+  kDamperLookup,
+  kSitesPerAxle
+};
+
 // The right-hand side for NA axles: Dynamics::Evaluate, vectorised across the group's designs.
 template <int NA, class D>
 HWY_INLINE void Evaluate(D d, const LaneSet& c, std::size_t offset, double t, const hn::Vec<D>* q,
-                         const hn::Vec<D>* v, hn::Vec<D>* a, LaneSample<D>* record) {
+                         const hn::Vec<D>* v, hn::Vec<D>* a, LaneSample<D>* record,
+                         double* HWY_RESTRICT cached) {
   using V = hn::Vec<D>;
   const V zero = hn::Zero(d);
   const V z = q[0], theta = q[1];
@@ -68,6 +110,10 @@ HWY_INLINE void Evaluate(D d, const LaneSet& c, std::size_t offset, double t, co
   for (int k = 0; k < NA; ++k) {
     const internal::AxleLanes& e = c.axles[static_cast<std::size_t>(k)];
     const V w = q[2 + k], w_dot = v[2 + k];
+    auto cache_of = [&](LookupSite site) {
+      return cached +
+             ((static_cast<std::size_t>(k) * kSitesPerAxle + site) * kCachedRows) * hn::Lanes(d);
+    };
     const V relative = hn::Sub(w, z), relative_rate = hn::Sub(w_dot, z_dot);
     V x, s, s_dot, tan_beta = zero, x_in_samples;
     if (e.has_arm) {
@@ -109,8 +155,17 @@ HWY_INLINE void Evaluate(D d, const LaneSet& c, std::size_t offset, double t, co
       inner = hn::IfThenElse(hn::Lt(inner, inner_max), inner, inner_max);
       const hn::RebindToSigned<D> di;
       const auto i = hn::ConvertTo(di, inner);
-      const V h0 = hn::GatherIndex(d, e.road_heights, i);
-      const V h1 = hn::GatherIndex(d, e.road_heights + 1, i);
+      // The lanes' wheels are usually over one road interval (their designs differ little in
+      // where the arm puts the wheel): then two loads serve them all instead of two gathers.
+      V h0, h1;
+      const auto i0 = hn::GetLane(i);
+      if (HWY_LIKELY(hn::AllTrue(di, hn::Eq(i, hn::Set(di, i0))))) {
+        h0 = hn::Set(d, e.road_heights[i0]);
+        h1 = hn::Set(d, e.road_heights[i0 + 1]);
+      } else {
+        h0 = hn::GatherIndex(d, e.road_heights, i);
+        h1 = hn::GatherIndex(d, e.road_heights + 1, i);
+      }
       const V dh = hn::Sub(h1, h0);
       const V slope_in = hn::Mul(dh, hn::Set(d, e.road_inverse_spacing));
       const V road_in = hn::Add(h0, hn::Mul(hn::Sub(u, hn::ConvertTo(d, i)), dh));
@@ -121,7 +176,7 @@ HWY_INLINE void Evaluate(D d, const LaneSet& c, std::size_t offset, double t, co
       slope = hn::IfThenElseZero(hn::Not(hn::Or(before, after)), slope_in);
     }
     const V deflection = hn::Add(hn::Sub(At(d, e.d0, offset), w), road);
-    V force = Lookup(d, e.tyre, offset, deflection);
+    V force = Lookup(d, e.tyre, offset, deflection, cache_of(kTyreLookup));
     if (e.any_tyre_damping) {
       const V damping = At(d, e.tyre_damping, offset);
       const V deflection_dot = hn::Sub(hn::Mul(slope, hn::Add(hn::Set(d, c.speed), x_dot)), w_dot);
@@ -131,15 +186,16 @@ HWY_INLINE void Evaluate(D d, const LaneSet& c, std::size_t offset, double t, co
     // deflection > 0 ? std::max(0.0, force) : 0.0.
     const V tyre_force = hn::IfThenElseZero(hn::Lt(zero, deflection),
                                             hn::IfThenElseZero(hn::Lt(zero, force), force));
-    const V spring = Lookup(d, e.spring, offset, s);
+    const V spring = Lookup(d, e.spring, offset, s, cache_of(kSpringLookup));
     V bump = zero;
     if (e.has_bump_stop) {
       const auto engaged = hn::Lt(At(d, e.bump_stop_start, offset), s);
       if (!hn::AllFalse(d, engaged)) {
-        bump = hn::IfThenElseZero(engaged, Lookup(d, e.bump_stop, offset, s));
+        bump = hn::IfThenElseZero(engaged,
+                                  Lookup(d, e.bump_stop, offset, s, cache_of(kBumpStopLookup)));
       }
     }
-    const V damper = Lookup(d, e.damper, offset, s_dot);
+    const V damper = Lookup(d, e.damper, offset, s_dot, cache_of(kDamperLookup));
     const V suspension = hn::Add(hn::Add(spring, bump), damper);
     const V horizontal_gain = e.disc ? hn::Mul(slope, tan_beta) : zero;
     const V transmitted = hn::Sub(suspension, hn::Mul(tyre_force, horizontal_gain));
@@ -169,12 +225,12 @@ HWY_INLINE void Evaluate(D d, const LaneSet& c, std::size_t offset, double t, co
 // One classic RK4 step of the group at `offset`, as Dynamics::StepN.
 template <int NA, class D>
 HWY_INLINE void Step(D d, const LaneSet& c, std::size_t offset, double t, double dt, hn::Vec<D>* q,
-                     hn::Vec<D>* v, LaneSample<D>* record) {
+                     hn::Vec<D>* v, LaneSample<D>* record, double* HWY_RESTRICT cached) {
   using V = hn::Vec<D>;
   constexpr int m = 2 + NA;
   V k1[m], k2[m], k3[m], k4[m];
   V yq[m], yv[m], y2q[m], y2v[m], y3q[m], y3v[m];
-  Evaluate<NA>(d, c, offset, t, q, v, k1, record);
+  Evaluate<NA>(d, c, offset, t, q, v, k1, record, cached);
   const double h = 0.5 * dt;
   const V hv = hn::Set(d, h), dtv = hn::Set(d, dt);
   for (int i = 0; i < m; ++i) {
@@ -182,17 +238,17 @@ HWY_INLINE void Step(D d, const LaneSet& c, std::size_t offset, double t, double
     yv[i] = hn::Add(v[i], hn::Mul(hv, k1[i]));
   }
   LaneSample<D>* const none = nullptr;
-  Evaluate<NA>(d, c, offset, t + h, yq, yv, k2, none);
+  Evaluate<NA>(d, c, offset, t + h, yq, yv, k2, none, cached);
   for (int i = 0; i < m; ++i) {
     y2q[i] = hn::Add(q[i], hn::Mul(hv, yv[i]));
     y2v[i] = hn::Add(v[i], hn::Mul(hv, k2[i]));
   }
-  Evaluate<NA>(d, c, offset, t + h, y2q, y2v, k3, none);
+  Evaluate<NA>(d, c, offset, t + h, y2q, y2v, k3, none, cached);
   for (int i = 0; i < m; ++i) {
     y3q[i] = hn::Add(q[i], hn::Mul(dtv, y2v[i]));
     y3v[i] = hn::Add(v[i], hn::Mul(dtv, k3[i]));
   }
-  Evaluate<NA>(d, c, offset, t + dt, y3q, y3v, k4, none);
+  Evaluate<NA>(d, c, offset, t + dt, y3q, y3v, k4, none, cached);
   const V sixth = hn::Set(d, dt / 6.0), two = hn::Set(d, 2.0);
   for (int i = 0; i < m; ++i) {
     const V dq = hn::Add(hn::Add(hn::Add(v[i], hn::Mul(two, yv[i])), hn::Mul(two, y2v[i])), y3v[i]);
@@ -226,6 +282,19 @@ void RunGroups(LaneSet& c) {
     }
     accumulators.emplace_back(*c.plan, static_compression.data());
   }
+  // Per group: each look-up's cached segments, empty at first ([+inf, -inf): every lane misses).
+  const std::size_t cache_per_group = NA * kSitesPerAxle * kCachedRows * n;
+  std::vector<double> cache_storage(groups * cache_per_group + n);
+  void* cache_start = cache_storage.data();
+  std::size_t cache_space = cache_storage.size() * sizeof(double);
+  auto* const segment_cache = static_cast<double*>(
+      std::align(n * sizeof(double), groups * cache_per_group * sizeof(double), cache_start,
+                 cache_space));  // vector-aligned: n doubles of slack
+  for (std::size_t i = 0; i < groups * cache_per_group; i += kCachedRows * n) {
+    std::fill_n(segment_cache + i + kLo * n, n, std::numeric_limits<double>::infinity());
+    std::fill_n(segment_cache + i + kHi * n, n, -std::numeric_limits<double>::infinity());
+  }
+  auto group_cache = [&](std::size_t g) { return segment_cache + g * cache_per_group; };
   LaneSample<D> sample{};
   std::vector<unsigned char> live(groups, 1);  // a group with an active lane
   std::size_t j = 0;                           // output samples so far
@@ -244,12 +313,12 @@ void RunGroups(LaneSet& c) {
       if (final_step) {
         if (is_output) {
           V a[m];
-          Evaluate<NA>(d, c, offset, t, q, v, a, &sample);
+          Evaluate<NA>(d, c, offset, t, q, v, a, &sample, group_cache(g));
           accumulators[g].Add(j, sample);
         }
         continue;
       }
-      Step<NA>(d, c, offset, t, dt, q, v, is_output ? &sample : nullptr);
+      Step<NA>(d, c, offset, t, dt, q, v, is_output ? &sample : nullptr, group_cache(g));
       if (is_output) accumulators[g].Add(j, sample);
       // Divergence, as the scalar loop tests it; a failing lane is reported and restarted at
       // rest (its later values are never used), so it cannot disturb the others.
