@@ -258,19 +258,19 @@ StudyObjective::DesignRun StudyObjective::Run(std::span<const double> x,
 
 std::vector<StudyObjective::DesignRun> StudyObjective::RunBatch(
     std::span<const std::vector<double>> xs) const {
-  // A lockstep vector costs about 2.4 scalar runs here (AVX-512) whatever its lanes carry
-  // (bench/README.md): fewer than 3 designs run the scalar loop, with the same values.
-  if (xs.size() < 3) {
+  // A lockstep vector costs about 1.6 scalar runs here (AVX-512) whatever its lanes carry
+  // (bench/README.md): one design runs the scalar loop, with the same values.
+  if (xs.size() < 2) {
     std::vector<DesignRun> few;
     for (const std::vector<double>& x : xs) few.push_back(Run(x));
     return few;
   }
-  // Likewise a tail of 1 or 2 designs past the last full vector (18 probes of a thread: 16 in
-  // two vectors, 2 scalar, instead of a third vector holding 2).
+  // Likewise one design past the last full vector (17 probes of a thread: 16 in two vectors and
+  // one scalar, instead of a third vector holding one).
   const std::size_t tail = xs.size() % model::LockstepLanes();
-  if (tail > 0 && tail < 3) {
+  if (tail == 1) {
     std::vector<DesignRun> out = RunBatch(xs.first(xs.size() - tail));
-    for (const std::vector<double>& x : xs.last(tail)) out.push_back(Run(x));
+    out.push_back(Run(xs.back()));
     return out;
   }
   std::vector<DesignRun> out(xs.size());

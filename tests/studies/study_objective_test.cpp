@@ -378,9 +378,9 @@ TEST(StudyObjective, ConcurrentProbesGiveTheSameGradientAsSerialOnes) {
   EXPECT_NE(df[0][0], 0.0);
 }
 
-// A batch of one, two or three designs past a whole number of lockstep vectors (the first two run
-// the scalar loop as a tail, the third a vector of its own; StudyObjective::RunBatch) gives each
-// design exactly what it gets alone.
+// A batch of one, two or three designs past a whole number of lockstep vectors (the first runs
+// the scalar loop as a tail, the others a vector of their own; StudyObjective::RunBatch) gives
+// each design exactly what it gets alone.
 TEST(StudyObjective, ABatchWithATailPastTheLastVectorEqualsEachDesignAlone) {
   const StudyObjective objective(Parse(StudyText(kWk)));
   const std::size_t lanes = model::LockstepLanes();
