@@ -24,6 +24,24 @@
 #include "model/lockstep_lanes.hpp"
 #include "model/time_loops.hpp"
 
+// The step's loops over the axles and the state (at most 2 + 4 terms) are unrolled, so that each
+// stage's vectors stay in registers rather than in arrays on the stack: about 5 % off a step. The
+// sanitized builds (the sanitized tests, the fuzzers) keep them rolled: unrolled, clang's
+// instrumented compile of this file for the fuzzers takes 5 min and 3 GB instead of 1.5 min and
+// 1.1 GB, and those builds check the same arithmetic.
+#ifndef VSOPT_UNROLLED
+#if defined(__SANITIZE_ADDRESS__) || defined(VSOPT_SANITIZED)
+#define VSOPT_UNROLLED
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define VSOPT_UNROLLED
+#endif
+#endif
+#ifndef VSOPT_UNROLLED
+#define VSOPT_UNROLLED _Pragma("GCC unroll 6")
+#endif
+#endif
+
 HWY_BEFORE_NAMESPACE();
 namespace vsopt::model::HWY_NAMESPACE {
 namespace {
@@ -49,40 +67,47 @@ HWY_INLINE hn::Vec<D> At(D d, const std::vector<double>& c, std::size_t offset) 
 constexpr std::size_t kCachedRows = 5;
 enum CachedRow : std::size_t { kLo, kHi, kX, kY, kSlope };
 
+// The search when some lane left its cached segment: every segment compared, as SegmentCursor's
+// search finds it, and the cache refilled. Out of line: it runs for a few per cent of the calls,
+// and inlined at every look-up it would multiply the step's code.
+template <class D>
+HWY_NOINLINE void FindSegments(D d, const internal::LaneTable& t, std::size_t offset, hn::Vec<D> v,
+                               double* HWY_RESTRICT cached) {
+  const std::size_t n = hn::Lanes(d), lanes = t.lanes;
+  auto x = hn::LoadU(d, t.x.data() + offset);
+  auto y = hn::LoadU(d, t.y.data() + offset);
+  auto k = hn::LoadU(d, t.slope.data() + offset);
+  const auto infinity = hn::Set(d, std::numeric_limits<double>::infinity());
+  auto lo = hn::Neg(infinity);
+  auto hi = t.segments > 1 ? hn::LoadU(d, t.x.data() + lanes + offset) : infinity;
+  for (int j = 1; j < t.segments; ++j) {
+    const std::size_t at = static_cast<std::size_t>(j) * lanes + offset;
+    const auto lower = hn::LoadU(d, t.x.data() + at);
+    const auto m = hn::Ge(v, lower);
+    x = hn::IfThenElse(m, lower, x);
+    y = hn::IfThenElse(m, hn::LoadU(d, t.y.data() + at), y);
+    k = hn::IfThenElse(m, hn::LoadU(d, t.slope.data() + at), k);
+    lo = hn::IfThenElse(m, lower, lo);
+    hi = hn::IfThenElse(m, j + 1 < t.segments ? hn::LoadU(d, t.x.data() + at + lanes) : infinity,
+                        hi);
+  }
+  hn::Store(lo, d, cached + kLo * n);
+  hn::Store(hi, d, cached + kHi * n);
+  hn::Store(x, d, cached + kX * n);
+  hn::Store(y, d, cached + kY * n);
+  hn::Store(k, d, cached + kSlope * n);
+}
+
 template <class D>
 HWY_INLINE hn::Vec<D> Lookup(D d, const internal::LaneTable& t, std::size_t offset, hn::Vec<D> v,
                              double* HWY_RESTRICT cached) {
   const std::size_t n = hn::Lanes(d);
-  auto row = [&](CachedRow r) { return cached + r * n; };
-  auto x = hn::Load(d, row(kX));
-  auto y = hn::Load(d, row(kY));
-  auto k = hn::Load(d, row(kSlope));
-  const auto inside = hn::And(hn::Ge(v, hn::Load(d, row(kLo))), hn::Lt(v, hn::Load(d, row(kHi))));
-  if (HWY_UNLIKELY(!hn::AllTrue(d, inside))) {
-    const std::size_t lanes = t.lanes;
-    x = hn::LoadU(d, t.x.data() + offset);
-    y = hn::LoadU(d, t.y.data() + offset);
-    k = hn::LoadU(d, t.slope.data() + offset);
-    const auto infinity = hn::Set(d, std::numeric_limits<double>::infinity());
-    auto lo = hn::Neg(infinity);
-    auto hi = t.segments > 1 ? hn::LoadU(d, t.x.data() + lanes + offset) : infinity;
-    for (int j = 1; j < t.segments; ++j) {
-      const std::size_t at = static_cast<std::size_t>(j) * lanes + offset;
-      const auto lower = hn::LoadU(d, t.x.data() + at);
-      const auto m = hn::Ge(v, lower);
-      x = hn::IfThenElse(m, lower, x);
-      y = hn::IfThenElse(m, hn::LoadU(d, t.y.data() + at), y);
-      k = hn::IfThenElse(m, hn::LoadU(d, t.slope.data() + at), k);
-      lo = hn::IfThenElse(m, lower, lo);
-      hi = hn::IfThenElse(m, j + 1 < t.segments ? hn::LoadU(d, t.x.data() + at + lanes) : infinity,
-                          hi);
-    }
-    hn::Store(lo, d, row(kLo));
-    hn::Store(hi, d, row(kHi));
-    hn::Store(x, d, row(kX));
-    hn::Store(y, d, row(kY));
-    hn::Store(k, d, row(kSlope));
-  }
+  const auto inside =
+      hn::And(hn::Ge(v, hn::Load(d, cached + kLo * n)), hn::Lt(v, hn::Load(d, cached + kHi * n)));
+  if (HWY_UNLIKELY(!hn::AllTrue(d, inside))) FindSegments(d, t, offset, v, cached);
+  const auto x = hn::Load(d, cached + kX * n);
+  const auto y = hn::Load(d, cached + kY * n);
+  const auto k = hn::Load(d, cached + kSlope * n);
   return hn::Add(y, hn::Mul(k, hn::Sub(v, x)));
 }
 
@@ -107,9 +132,7 @@ HWY_INLINE void Evaluate(D d, const LaneSet& c, std::size_t offset, double t, co
   const V travelled = hn::Sub(hn::Set(d, c.speed * t), At(d, c.front_x0, offset));
   V body_force = zero, body_moment = zero;
   V wheel_acceleration[NA];
-  // This loop and those over the state (at most 2 + 4 terms) are unrolled so that each stage's
-  // vectors stay in registers rather than in arrays on the stack: about 5 % off a step.
-#pragma GCC unroll 6
+  VSOPT_UNROLLED
   for (int k = 0; k < NA; ++k) {
     const internal::AxleLanes& e = c.axles[static_cast<std::size_t>(k)];
     const V w = q[2 + k], w_dot = v[2 + k];
@@ -236,27 +259,27 @@ HWY_INLINE void Step(D d, const LaneSet& c, std::size_t offset, double t, double
   Evaluate<NA>(d, c, offset, t, q, v, k1, record, cached);
   const double h = 0.5 * dt;
   const V hv = hn::Set(d, h), dtv = hn::Set(d, dt);
-#pragma GCC unroll 6
+  VSOPT_UNROLLED
   for (int i = 0; i < m; ++i) {
     yq[i] = hn::Add(q[i], hn::Mul(hv, v[i]));
     yv[i] = hn::Add(v[i], hn::Mul(hv, k1[i]));
   }
   LaneSample<D>* const none = nullptr;
   Evaluate<NA>(d, c, offset, t + h, yq, yv, k2, none, cached);
-#pragma GCC unroll 6
+  VSOPT_UNROLLED
   for (int i = 0; i < m; ++i) {
     y2q[i] = hn::Add(q[i], hn::Mul(hv, yv[i]));
     y2v[i] = hn::Add(v[i], hn::Mul(hv, k2[i]));
   }
   Evaluate<NA>(d, c, offset, t + h, y2q, y2v, k3, none, cached);
-#pragma GCC unroll 6
+  VSOPT_UNROLLED
   for (int i = 0; i < m; ++i) {
     y3q[i] = hn::Add(q[i], hn::Mul(dtv, y2v[i]));
     y3v[i] = hn::Add(v[i], hn::Mul(dtv, k3[i]));
   }
   Evaluate<NA>(d, c, offset, t + dt, y3q, y3v, k4, none, cached);
   const V sixth = hn::Set(d, dt / 6.0), two = hn::Set(d, 2.0);
-#pragma GCC unroll 6
+  VSOPT_UNROLLED
   for (int i = 0; i < m; ++i) {
     const V dq = hn::Add(hn::Add(hn::Add(v[i], hn::Mul(two, yv[i])), hn::Mul(two, y2v[i])), y3v[i]);
     const V dv = hn::Add(hn::Add(hn::Add(k1[i], hn::Mul(two, k2[i])), hn::Mul(two, k3[i])), k4[i]);
@@ -313,7 +336,7 @@ void RunGroups(LaneSet& c) {
       if (!live[g]) continue;
       const std::size_t offset = g * n;
       V q[m], v[m];
-#pragma GCC unroll 6
+      VSOPT_UNROLLED
       for (int k = 0; k < m; ++k) {
         q[k] = hn::LoadU(d, q_state.data() + (g * m + k) * n);
         v[k] = hn::LoadU(d, v_state.data() + (g * m + k) * n);
@@ -332,11 +355,11 @@ void RunGroups(LaneSet& c) {
       // rest (its later values are never used), so it cannot disturb the others.
       auto ok = hn::Le(hn::Abs(q[0]), hn::Set(d, internal::kMaxTravel));
       ok = hn::And(ok, hn::Le(hn::Abs(q[1]), hn::Set(d, internal::kMaxPitch)));
-#pragma GCC unroll 6
+      VSOPT_UNROLLED
       for (int k = 2; k < m; ++k) {
         ok = hn::And(ok, hn::Le(hn::Abs(q[k]), hn::Set(d, internal::kMaxTravel)));
       }
-#pragma GCC unroll 6
+      VSOPT_UNROLLED
       for (int k = 0; k < m; ++k) {
         ok = hn::And(ok, hn::Le(hn::Abs(v[k]), hn::Set(d, std::numeric_limits<double>::max())));
       }
@@ -369,7 +392,7 @@ void RunGroups(LaneSet& c) {
         }
         live[g] = any_active;
       }
-#pragma GCC unroll 6
+      VSOPT_UNROLLED
       for (int k = 0; k < m; ++k) {
         hn::StoreU(q[k], d, q_state.data() + (g * m + k) * n);
         hn::StoreU(v[k], d, v_state.data() + (g * m + k) * n);
