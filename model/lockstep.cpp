@@ -67,9 +67,9 @@ HWY_INLINE hn::Vec<D> At(D d, const std::vector<double>& c, std::size_t offset) 
 constexpr std::size_t kCachedRows = 5;
 enum CachedRow : std::size_t { kLo, kHi, kX, kY, kSlope };
 
-// The search when some lane left its cached segment: every segment compared, as SegmentCursor's
-// search finds it, and the cache refilled. Out of line: it runs for a few per cent of the calls,
-// and inlined at every look-up it would multiply the step's code.
+// The search when some lane has left its cached segment: every segment compared, which selects
+// the segment SegmentCursor's search finds, and the cache refilled. Out of line: it runs for a
+// few per cent of the calls, and inlined at every look-up it would multiply the step's code.
 template <class D>
 HWY_NOINLINE void FindSegments(D d, const internal::LaneTable& t, std::size_t offset, hn::Vec<D> v,
                                double* HWY_RESTRICT cached) {
