@@ -1,5 +1,6 @@
-// The row maxima of the disc envelope (DiscEnvelope, simulation.cpp), compiled once per SIMD
-// target (Highway). Maxima are exact, so every target gives the same envelope bit for bit.
+// The row maxima and touch points of the disc envelope (DiscEnvelope, simulation.cpp), compiled
+// once per SIMD target (Highway). Maxima are exact, so every target gives the same envelope bit for
+// bit.
 #ifndef HWY_DISABLED_TARGETS
 #define HWY_DISABLED_TARGETS (HWY_SSSE3 | HWY_AVX3_DL)
 #endif
@@ -9,6 +10,7 @@
 #include <hwy/highway.h>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 
 #include "model/envelope_kernel.hpp"
@@ -49,6 +51,51 @@ void EnvelopeMaxima(const internal::EnvelopeRows& rows) {
   }
 }
 
+// One interval's candidate, as DiscEnvelope has always computed it (the tail past the vectors).
+HWY_INLINE void TouchOne(const internal::EnvelopeTouches& t, long j) {
+  const double* h = t.heights;
+  const double dx = t.spacing, radius = t.radius;
+  const double slope = (h[j + 1] - h[j]) / dx;
+  if (slope == 0.0) return;
+  const double root = std::sqrt(1.0 + slope * slope);
+  const double q = radius * slope / root;  // touch point ahead of x
+  const long k = static_cast<long>(std::ceil(-q / dx));
+  const long i = j + k + t.extra;
+  if (i < 0 || i >= t.points) return;
+  const double candidate = h[j] + slope * static_cast<double>(k) * dx + radius * (root - 1.0);
+  if (candidate > t.envelope[i]) t.envelope[i] = candidate;
+}
+
+void EnvelopeTouchMaxima(const internal::EnvelopeTouches& t) {
+  const hn::ScalableTag<double> d;
+  const long n = static_cast<long>(hn::Lanes(d));
+  const double* h = t.heights;
+  const auto dx = hn::Set(d, t.spacing), radius = hn::Set(d, t.radius), one = hn::Set(d, 1.0);
+  HWY_ALIGN double slopes[hn::MaxLanes(d)], steps[hn::MaxLanes(d)], candidates[hn::MaxLanes(d)];
+  long j = 0;
+  // The same operations in the same order as TouchOne, lane by lane (no contraction: the model
+  // is compiled with -ffp-contract=off); |k| <= R / dx + 1, so k as a double is exact.
+  for (; j + n < t.samples; j += n) {
+    const auto h0 = hn::LoadU(d, h + j);
+    const auto slope = hn::Div(hn::Sub(hn::LoadU(d, h + j + 1), h0), dx);
+    const auto root = hn::Sqrt(hn::Add(one, hn::Mul(slope, slope)));
+    const auto q = hn::Div(hn::Mul(radius, slope), root);
+    const auto k = hn::Ceil(hn::Div(hn::Neg(q), dx));
+    const auto candidate =
+        hn::Add(hn::Add(h0, hn::Mul(hn::Mul(slope, k), dx)), hn::Mul(radius, hn::Sub(root, one)));
+    hn::Store(slope, d, slopes);
+    hn::Store(k, d, steps);
+    hn::Store(candidate, d, candidates);
+    for (long l = 0; l < n; ++l) {
+      if (slopes[l] == 0.0) continue;
+      const long i = j + l + static_cast<long>(steps[l]) + t.extra;
+      if (i < 0 || i >= t.points) continue;
+      if (candidates[l] > t.envelope[i]) t.envelope[i] = candidates[l];
+    }
+  }
+  for (; j + 1 < t.samples; ++j) TouchOne(t, j);
+}
+
 }  // namespace vsopt::model::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -58,6 +105,9 @@ HWY_AFTER_NAMESPACE();
 namespace vsopt::model {
 namespace internal {
 void EnvelopeMaxima(const EnvelopeRows& rows) { VSOPT_SIMD_DISPATCH(EnvelopeMaxima)(rows); }
+void EnvelopeTouchMaxima(const EnvelopeTouches& touches) {
+  VSOPT_SIMD_DISPATCH(EnvelopeTouchMaxima)(touches);
+}
 }  // namespace internal
 }  // namespace vsopt::model
 #endif

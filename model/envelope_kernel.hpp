@@ -15,4 +15,16 @@ struct EnvelopeRows {
 };
 void EnvelopeMaxima(const EnvelopeRows& rows);
 
+// e[j + k + extra] = max(itself, the touch candidate of road interval j) for every interval
+// j < samples - 1 of nonzero slope whose point lies in [0, points): where the disc rests on the
+// interval's line (DiscEnvelope's second pass). The candidates are computed in vectors, each as the
+// scalar formula computes it, and the maxima are exact, so the order does not matter.
+struct EnvelopeTouches {
+  const double* heights = nullptr;
+  double* envelope = nullptr;
+  long samples = 0, points = 0, extra = 0;
+  double spacing = 0.0, radius = 0.0;
+};
+void EnvelopeTouchMaxima(const EnvelopeTouches& touches);
+
 }  // namespace vsopt::model::internal

@@ -71,17 +71,17 @@ RoadProfile DiscEnvelope(const RoadProfile& road, double radius_m) {
   rows.half_width = w;
   rows.block = kBlock;
   internal::EnvelopeMaxima(rows);  // SIMD, per target (envelope_kernel.cpp)
-  for (long j = 0; j + 1 < n; ++j) {
-    const double slope = (h[j + 1] - h[j]) / dx;
-    if (slope == 0.0) continue;
-    const double root = std::sqrt(1.0 + slope * slope);
-    const double q = radius_m * slope / root;  // touch point ahead of x
-    const long k = static_cast<long>(std::ceil(-q / dx));
-    const long i = j + k + extra;
-    if (i < 0 || i >= m) continue;
-    const double candidate = h[j] + slope * static_cast<double>(k) * dx + radius_m * (root - 1.0);
-    if (candidate > e[i]) e[i] = candidate;
-  }
+  // Where the disc rests on one interval's line between two samples (its touch point ahead of
+  // or behind x): a candidate the row maxima miss on a steep interval.
+  internal::EnvelopeTouches touches;
+  touches.heights = h.data();
+  touches.envelope = e;
+  touches.samples = n;
+  touches.points = m;
+  touches.extra = extra;
+  touches.spacing = dx;
+  touches.radius = radius_m;
+  internal::EnvelopeTouchMaxima(touches);  // SIMD, per target
   return RoadProfile(road.start_m() - static_cast<double>(extra) * dx, dx, std::move(envelope),
                      road.description() + ", disc envelope R = " + FormatShortest(radius_m) + " m");
 }
