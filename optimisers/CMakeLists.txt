@@ -65,14 +65,21 @@ function(vsopt_needs_plugins target)
   foreach(family ${VSOPT_OPTIMISER_FAMILIES})
     add_dependencies(${target} vsopt_${family})
   endforeach()
+  if(TARGET vsopt_mpi)
+    add_dependencies(${target} vsopt_mpi)
+  endif()
 endfunction()
 
-# One optimisation over MPI ranks (mpi/): a library of its own, so that only what uses it links
-# Open MPI.
+# One optimisation over MPI ranks (mpi/): a plug-in of its own, opened by `optimise --mpi` only
+# (mpi/mpi_plugin.hpp), so that only that command loads Open MPI.
 if(VSOPT_HAVE_MPI)
-  add_library(vsopt_mpi STATIC mpi/mpi_evaluator.cpp)
+  add_library(vsopt_mpi SHARED mpi/mpi_evaluator.cpp mpi/mpi_plugin.cpp)
   target_link_libraries(vsopt_mpi PUBLIC vsopt_optimisers PRIVATE MPI::MPI_C)
   # The C interface only: mpi.h in C++ would otherwise declare Open MPI's old C++ bindings.
   target_compile_definitions(vsopt_mpi PRIVATE OMPI_SKIP_MPICXX MPICH_SKIP_MPICXX)
+  target_link_options(vsopt_mpi PRIVATE -Wl,--no-undefined)
+  set_target_properties(vsopt_mpi PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${VSOPT_LIBRARY_DIR}
+                        INSTALL_RPATH "$ORIGIN")
+  install(TARGETS vsopt_mpi LIBRARY DESTINATION lib)
   target_compile_options(vsopt_mpi PRIVATE ${VSOPT_WARNINGS})
 endif()

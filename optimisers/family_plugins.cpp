@@ -1,4 +1,5 @@
 #include "optimisers/family_plugins.hpp"
+#include "optimisers/mpi/mpi_plugin.hpp"
 
 #include <dlfcn.h>
 
@@ -47,25 +48,32 @@ std::string OwnFolder() {
   return slash == std::string::npos ? "" : path.substr(0, slash + 1);
 }
 
-const FamilyPlugin* Open(const FamilyFile& file) {
-  if (file.linked != nullptr) return file.linked();
-  const std::string name = file.name;
+// libvsopt_<name>.so beside the core, and its entry point `entry`; the handle stays open for the
+// process's life. `what` names the plug-in in the error ("the nlopt optimisers' plug-in").
+void* OpenEntry(const std::string& name, const std::string& entry, int flags,
+                const std::string& what) {
   const std::string path = OwnFolder() + "libvsopt_" + name + ".so";
-  // RTLD_LOCAL: the library's own symbols (and Ipopt's MUMPS with its dummy MPI) stay its own.
-  void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  void* handle = dlopen(path.c_str(), flags);
   if (handle == nullptr) {
     const char* reason = dlerror();
-    throw std::runtime_error("the " + name + " optimisers' plug-in could not be loaded (" +
-                             (reason ? reason : path) +
+    throw std::runtime_error(what + " could not be loaded (" + (reason ? reason : path) +
                              "); it is built beside libvsopt_optimisers.so by `cmake --build "
                              "build` (docs/development.md)");
   }
-  const std::string entry = "vsopt_plugin_" + name;
-  auto* make = reinterpret_cast<const FamilyPlugin* (*)()>(dlsym(handle, entry.c_str()));
-  if (make == nullptr) {
+  void* symbol = dlsym(handle, entry.c_str());
+  if (symbol == nullptr) {
     throw std::runtime_error(path + " has no entry point " + entry + ": not a vsopt plug-in");
   }
-  return make();  // the handle stays open for the process's life
+  return symbol;
+}
+
+const FamilyPlugin* Open(const FamilyFile& file) {
+  if (file.linked != nullptr) return file.linked();
+  const std::string name = file.name;
+  // RTLD_LOCAL: the library's own symbols (and Ipopt's MUMPS with its dummy MPI) stay its own.
+  auto* make = reinterpret_cast<const FamilyPlugin* (*)()>(OpenEntry(
+      name, "vsopt_plugin_" + name, RTLD_NOW | RTLD_LOCAL, "the " + name + " optimisers' plug-in"));
+  return make();
 }
 
 }  // namespace
@@ -78,5 +86,19 @@ const FamilyPlugin& Plugin(Family family) {
   if (plugin == nullptr) plugin = Open(FileOf(family));
   return *plugin;
 }
+
+namespace mpi {
+
+std::unique_ptr<Ranks> StartRanks() {
+  // RTLD_GLOBAL: Open MPI opens components of its own that look up libmpi's symbols globally.
+  // Ipopt's sequential MUMPS (in the ipopt plug-in's dependencies) defines dummy MPI_Init,
+  // MPI_Comm_rank and MPI_Finalize of its own; the session starts before any optimiser is made,
+  // so MUMPS binds to Open MPI as well, as it did when vsopt linked Open MPI.
+  static const auto start = reinterpret_cast<Ranks* (*)()>(
+      OpenEntry("mpi", "vsopt_plugin_mpi_start", RTLD_NOW | RTLD_GLOBAL, "the MPI plug-in"));
+  return std::unique_ptr<Ranks>(start());
+}
+
+}  // namespace mpi
 
 }  // namespace vsopt::optimisers

@@ -21,17 +21,11 @@ target_compile_definitions(vsopt_studies PRIVATE VSOPT_VERSION="${PROJECT_VERSIO
                            VSOPT_PYTHON_SOURCE_DIR="${PROJECT_SOURCE_DIR}/python")
 target_compile_options(vsopt_studies PRIVATE ${VSOPT_WARNINGS})
 if(VSOPT_HAVE_MPI)
-  target_link_libraries(vsopt_studies PRIVATE vsopt_mpi)
+  # optimise --mpi opens libvsopt_mpi.so (optimisers/mpi/mpi_plugin.hpp); nothing links Open MPI.
   target_compile_definitions(vsopt_studies PRIVATE VSOPT_HAVE_MPI=1)
 endif()
 
 add_executable(vsopt cli/main.cpp)
-if(VSOPT_HAVE_MPI)
-  # Ipopt's sequential MUMPS (libdmumps_seq, in the ipopt plug-in's dependencies) defines dummy
-  # MPI_Init, MPI_Comm_rank and MPI_Finalize of its own: Open MPI comes first in the load order,
-  # so that vsopt optimise --mpi (and MUMPS, which makes no MPI calls of consequence) binds to it.
-  target_link_libraries(vsopt PRIVATE MPI::MPI_C)
-endif()
 target_link_libraries(vsopt PRIVATE vsopt_studies)
 # `vsopt report --html` and `python:` optimisers run the Python package from <build>/python.
 add_dependencies(vsopt vsopt_python vsopt_core)

@@ -40,7 +40,7 @@
 #include "studies/study_objective.hpp"
 #include "studies/suite.hpp"
 #ifdef VSOPT_HAVE_MPI
-#include "optimisers/mpi/mpi_evaluator.hpp"
+#include "optimisers/mpi/mpi_plugin.hpp"
 #endif
 
 namespace vsopt::cli {
@@ -342,8 +342,8 @@ int RunOptimise(const OptimiseArgs& args) {
   // Under MPI (docs/command_line.md): every rank reads the same input; rank 0 runs the optimiser
   // and writes the file, the others evaluate the batches it sends them.
 #ifdef VSOPT_HAVE_MPI
-  std::optional<optimisers::mpi::Session> session;
-  if (args.mpi) session.emplace();
+  std::unique_ptr<optimisers::mpi::Ranks> session;
+  if (args.mpi) session = optimisers::mpi::StartRanks();
 #else
   if (args.mpi) {
     throw std::invalid_argument(
@@ -391,11 +391,11 @@ int RunOptimise(const OptimiseArgs& args) {
       *prepared;
 #ifdef VSOPT_HAVE_MPI
   if (session && session->rank() > 0) {
-    optimisers::mpi::Serve(*session, *objective);
+    session->Serve(*objective);
     return 0;
   }
-  std::optional<optimisers::mpi::DistributedObjective> distributed;
-  if (session) distributed.emplace(*session, *objective);
+  std::unique_ptr<Objective> distributed;
+  if (session) distributed = session->Distribute(*objective);
   const Objective& evaluated =
       distributed ? static_cast<const Objective&>(*distributed) : *objective;
 #else

@@ -1,7 +1,8 @@
 // The library optimiser families are plug-ins opened on first use (optimisers/family_plugins.hpp),
-// and HDF5 is opened for the first file (results/hdf5_api.hpp): a simulation or a study run of our
-// own optimisers without --out loads none of NLopt, Ipopt, Ceres, pagmo or HDF5, a library
-// optimiser loads its own family, and a missing plug-in is one line naming its file.
+// and HDF5 is opened for the first file (results/hdf5_api.hpp), Open MPI for `optimise --mpi`
+// (optimisers/mpi/mpi_plugin.hpp): a simulation or a study run of our own optimisers without --out
+// loads none of NLopt, Ipopt, Ceres, pagmo, HDF5 or Open MPI, a library optimiser loads its own
+// family, and a missing plug-in is one line naming its file.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -27,9 +28,10 @@ VsoptResult VsoptWithEnvironment(const char* name, const std::string& value,
 
 // The libraries of the families and HDF5 (results/hdf5_api.hpp, opened on the first file), as the
 // loader names the files it opens (LD_DEBUG=files).
-const char* const kFamilyLibraries[] = {"libvsopt_nlopt", "libvsopt_ipopt", "libvsopt_ceres",
-                                        "libvsopt_pagmo", "libnlopt",       "libipopt",
-                                        "libceres",       "libpagmo",       "libhdf5"};
+// Open MPI too (libmpi, opened by `optimise --mpi` alone: optimisers/mpi/mpi_plugin.hpp).
+const char* const kFamilyLibraries[] = {
+    "libvsopt_nlopt", "libvsopt_ipopt", "libvsopt_ceres", "libvsopt_pagmo", "libnlopt", "libipopt",
+    "libceres",       "libpagmo",       "libhdf5",        "libvsopt_mpi",   "libmpi"};
 
 TEST(Plugins, SimulateAndOurOwnOptimisersOpenNoLibraryFamily) {
   const std::string simulate =
