@@ -80,7 +80,9 @@ void EnvelopeTouchMaxima(const internal::EnvelopeTouches& t) {
     const auto slope = hn::Div(hn::Sub(hn::LoadU(d, h + j + 1), h0), dx);
     const auto root = hn::Sqrt(hn::Add(one, hn::Mul(slope, slope)));
     const auto q = hn::Div(hn::Mul(radius, slope), root);
-    const auto k = hn::Ceil(hn::Div(hn::Neg(q), dx));
+    // Through an integer, as the scalar k (a long): a ceiling of -0.0 becomes +0.0 there too.
+    const hn::RebindToSigned<decltype(d)> di;
+    const auto k = hn::ConvertTo(d, hn::ConvertTo(di, hn::Ceil(hn::Div(hn::Neg(q), dx))));
     const auto candidate =
         hn::Add(hn::Add(h0, hn::Mul(hn::Mul(slope, k), dx)), hn::Mul(radius, hn::Sub(root, one)));
     hn::Store(slope, d, slopes);

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <string>
 #include <vector>
@@ -29,6 +31,13 @@ TEST(SimdTargets, TheDiscEnvelopeIsTheSameOnEveryTarget) {
         << internal::SimdTargetName(target);
   }
   internal::ForceSimdTarget(std::nullopt);
+}
+
+// The bit patterns (so that -0.0 and +0.0 differ).
+std::vector<std::uint64_t> Bits(const std::vector<double>& v) {
+  std::vector<std::uint64_t> bits;
+  for (double x : v) bits.push_back(std::bit_cast<std::uint64_t>(x));
+  return bits;
 }
 
 // DiscEnvelope's definition evaluated directly (no blocks skipped, no vectors): the highest of
@@ -70,10 +79,10 @@ TEST(SimdTargets, TheDiscEnvelopeIsItsDefinitionEvaluatedDirectly) {
   for (const std::string name : {"dirt_road", "belgian_paving", "ditch_bump"}) {
     const RoadProfile road = ShippedRoad(name);
     for (double radius : {0.62, 0.35}) {
-      const std::vector<double> expected = DirectEnvelope(road, radius);
+      const std::vector<std::uint64_t> expected = Bits(DirectEnvelope(road, radius));
       for (internal::SimdTarget target : internal::SupportedSimdTargets()) {
         internal::ForceSimdTarget(target);
-        EXPECT_EQ(DiscEnvelope(road, radius).heights_m(), expected)
+        EXPECT_EQ(Bits(DiscEnvelope(road, radius).heights_m()), expected)
             << name << ", R = " << radius << ", " << internal::SimdTargetName(target);
       }
       internal::ForceSimdTarget(std::nullopt);
