@@ -1,5 +1,4 @@
 #include "optimisers/family_plugins.hpp"
-#include "optimisers/mpi/mpi_plugin.hpp"
 
 #include <dlfcn.h>
 
@@ -7,6 +6,8 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+
+#include "optimisers/mpi/mpi_plugin.hpp"
 
 // Weak: null where the entry point is not linked into this binary (the usual case), so that the
 // plug-in is opened instead; the linked one where it is (family_plugins.hpp).
