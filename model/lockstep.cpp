@@ -320,6 +320,8 @@ void RunGroups(LaneSet& c) {
   auto* const segment_cache = static_cast<double*>(
       std::align(n * sizeof(double), groups * cache_per_group * sizeof(double), cache_start,
                  cache_space));  // vector-aligned: n doubles of slack
+  // (Plain doubles: a std::vector of Highway vectors is not aligned to them here, which the
+  // aligned loads and stores would fault on.)
   for (std::size_t i = 0; i < groups * cache_per_group; i += kCachedRows * n) {
     std::fill_n(segment_cache + i + kLo * n, n, std::numeric_limits<double>::infinity());
     std::fill_n(segment_cache + i + kHi * n, n, -std::numeric_limits<double>::infinity());

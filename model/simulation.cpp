@@ -62,26 +62,22 @@ RoadProfile DiscEnvelope(const RoadProfile& road, double radius_m) {
     double& top = block_max[static_cast<std::size_t>(p / kBlock)];
     top = std::max(top, padded[static_cast<std::size_t>(p)]);
   }
-  internal::EnvelopeRows rows;
-  rows.padded = padded.data();
-  rows.lift = lift.data();
-  rows.block_max = block_max.data();
-  rows.envelope = e;
-  rows.points = m;
-  rows.half_width = w;
-  rows.block = kBlock;
-  internal::EnvelopeMaxima(rows);  // SIMD, per target (envelope_kernel.cpp)
+  internal::EnvelopeMaxima({.padded = padded.data(),
+                            .lift = lift.data(),
+                            .block_max = block_max.data(),
+                            .envelope = e,
+                            .points = m,
+                            .half_width = w,
+                            .block = kBlock});  // SIMD, per target (envelope_kernel.cpp)
   // Where the disc rests on one interval's line between two samples (its touch point ahead of
   // or behind x): a candidate the row maxima miss on a steep interval.
-  internal::EnvelopeTouches touches;
-  touches.heights = h.data();
-  touches.envelope = e;
-  touches.samples = n;
-  touches.points = m;
-  touches.extra = extra;
-  touches.spacing = dx;
-  touches.radius = radius_m;
-  internal::EnvelopeTouchMaxima(touches);  // SIMD, per target
+  internal::EnvelopeTouchMaxima({.heights = h.data(),
+                                 .envelope = e,
+                                 .samples = n,
+                                 .points = m,
+                                 .extra = extra,
+                                 .spacing = dx,
+                                 .radius = radius_m});  // SIMD, per target
   return RoadProfile(road.start_m() - static_cast<double>(extra) * dx, dx, std::move(envelope),
                      road.description() + ", disc envelope R = " + FormatShortest(radius_m) + " m");
 }
