@@ -9,11 +9,7 @@
 #include <stdexcept>
 #include <string>
 
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wshadow"
-#include <unsupported/Eigen/FFT>
-#pragma GCC diagnostic pop
-
+#include "model/inverse_fft.hpp"
 #include "model/random.hpp"
 
 namespace vsopt::model {
@@ -114,9 +110,7 @@ double SampleIso8608(const Iso8608Spec& spec, std::vector<double>& heights) {
     spectrum[k] = std::polar(amplitude, phase);
   }
   std::vector<std::complex<double>> samples(n_fft);
-  Eigen::FFT<double> fft;
-  fft.SetFlag(Eigen::FFT<double>::Unscaled);
-  fft.inv(samples.data(), spectrum.data(), static_cast<Eigen::Index>(n_fft));
+  InverseFftUnscaled(spectrum.data(), samples.data(), static_cast<int>(n_fft));
 
   heights.resize(intervals + 1);
   const double h0 = samples[0].real();
