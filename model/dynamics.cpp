@@ -25,7 +25,8 @@ SegmentCursor::SegmentCursor(const Characteristic& c) {
   current_ = segments_.data();
 }
 
-Dynamics::Dynamics(const Vehicle& vehicle, const PreparedRoad& road, double speed_mps)
+Dynamics::Dynamics(const Vehicle& vehicle, const PreparedRoad& road, double speed_mps,
+                   EnvelopeWait wait)
     : equilibrium_(SolveStaticEquilibrium(vehicle)) {  // validates the vehicle
   if (!(speed_mps > 0.0) || !std::isfinite(speed_mps)) {
     throw std::invalid_argument("Simulate: speed must be positive and finite");
@@ -47,12 +48,13 @@ Dynamics::Dynamics(const Vehicle& vehicle, const PreparedRoad& road, double spee
       d.bump_stop = SegmentCursor(*a.bump_stop);
       d.bump_stop_start = a.bump_stop->x().front();
     }
-    const RoadProfile& profile = road.ForTyre(a.tyre.model, a.tyre.radius_m);
-    d.road_heights = profile.heights_m().data();
-    d.road_samples = profile.heights_m().size();
+    if (wait == EnvelopeWait::kWhole) road.ForTyre(a.tyre.model, a.tyre.radius_m);
+    const PreparedRoad::RoadView profile = road.ForTyreAsComputed(a.tyre.model, a.tyre.radius_m);
+    d.road_heights = profile.heights;
+    d.road_samples = profile.samples;
     d.road_last = static_cast<double>(d.road_samples - 1);
-    d.road_start = profile.start_m();
-    d.road_inverse_spacing = 1.0 / profile.spacing_m();
+    d.road_start = profile.start_m;
+    d.road_inverse_spacing = 1.0 / profile.spacing_m;
     d.disc = a.tyre.model == TyreModel::kDisc;
     d.x0 = a.x_m;
     d.s0 = equilibrium_.suspension_compression[k];
@@ -69,6 +71,7 @@ Dynamics::Dynamics(const Vehicle& vehicle, const PreparedRoad& road, double spee
       d.x_pivot_in_samples = d.x_pivot * d.road_inverse_spacing;
       d.arm_length_in_samples = d.arm_length * d.road_inverse_spacing;
     }
+    reach_ = std::max(reach_, d.has_arm ? std::max(d.x0, d.x_pivot) : d.x0);
   }
 }
 

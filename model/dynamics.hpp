@@ -104,9 +104,20 @@ class SegmentCursor {
 
 class Dynamics {
  public:
+  // Whether construction waits for the road's disc envelopes (PreparedRoad::Envelopes): kWhole
+  // until they are complete; kAsComputed not at all, its caller then awaiting each stretch before
+  // the steps that reach it (PreparedRoad::AwaitPosition with FurthestRoadPosition; the scalar
+  // loop).
+  enum class EnvelopeWait { kWhole, kAsComputed };
   // The vehicle and road must outlive this. Throws std::invalid_argument for an invalid vehicle,
   // a non-positive speed or a failed static equilibrium.
-  Dynamics(const Vehicle& vehicle, const PreparedRoad& road, double speed_mps);
+  Dynamics(const Vehicle& vehicle, const PreparedRoad& road, double speed_mps,
+           EnvelopeWait wait = EnvelopeWait::kWhole);
+
+  // A road position (m) that no wheel centre's road look-up passes up to time t_s: the front
+  // axle's, plus the furthest any wheel centre can be ahead of the centre of gravity (with an
+  // arm, at most its pivot).
+  double FurthestRoadPosition(double t_s) const { return speed_ * t_s - front_x0_ + reach_; }
 
   int axles() const { return n_; }
   int dofs() const { return 2 + n_; }
@@ -152,6 +163,7 @@ class Dynamics {
   int n_ = 0;
   double speed_ = 0.0, g_ = 0.0, inverse_body_mass_ = 0.0, inverse_inertia_ = 0.0;
   double front_x0_ = 0.0;
+  double reach_ = 0.0;  // m, the furthest any wheel centre is ahead of the centre of gravity
   std::array<AxleData, kMaxAxles> axle_;
   StaticEquilibrium equilibrium_;
 };

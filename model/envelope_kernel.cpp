@@ -22,11 +22,11 @@ namespace hn = hwy::HWY_NAMESPACE;
 void EnvelopeMaxima(const internal::EnvelopeRows& rows) {
   const hn::ScalableTag<double> d;
   const long n = static_cast<long>(hn::Lanes(d));
-  const long w = rows.half_width, m = rows.points, block = rows.block;
+  const long w = rows.half_width, block = rows.block;
   const double* padded = rows.padded;
   double* e = rows.envelope;
-  for (long b0 = 0; b0 < m; b0 += block) {
-    const long b1 = std::min(m, b0 + block);
+  for (long b0 = rows.begin; b0 < rows.end; b0 += block) {
+    const long b1 = std::min(rows.end, b0 + block);
     double lowest = std::numeric_limits<double>::infinity();
     for (long i = b0; i < b1; ++i) lowest = std::min(lowest, padded[i + w]);
     for (long j = -w; j <= w; ++j) {
@@ -72,10 +72,10 @@ void EnvelopeTouchMaxima(const internal::EnvelopeTouches& t) {
   const double* h = t.heights;
   const auto dx = hn::Set(d, t.spacing), radius = hn::Set(d, t.radius), one = hn::Set(d, 1.0);
   HWY_ALIGN double slopes[hn::MaxLanes(d)], steps[hn::MaxLanes(d)], candidates[hn::MaxLanes(d)];
-  long j = 0;
+  long j = t.begin;
   // The same operations in the same order as TouchOne, lane by lane (no contraction: the model
   // is compiled with -ffp-contract=off); |k| <= R / dx + 1, so k as a double is exact.
-  for (; j + n < t.samples; j += n) {
+  for (; j + n <= t.end; j += n) {
     const auto h0 = hn::LoadU(d, h + j);
     const auto slope = hn::Div(hn::Sub(hn::LoadU(d, h + j + 1), h0), dx);
     const auto root = hn::Sqrt(hn::Add(one, hn::Mul(slope, slope)));
@@ -95,7 +95,7 @@ void EnvelopeTouchMaxima(const internal::EnvelopeTouches& t) {
       if (candidates[l] > t.envelope[i]) t.envelope[i] = candidates[l];
     }
   }
-  for (; j + 1 < t.samples; ++j) TouchOne(t, j);
+  for (; j < t.end; ++j) TouchOne(t, j);
 }
 
 }  // namespace vsopt::model::HWY_NAMESPACE

@@ -8,99 +8,10 @@
 #include <string>
 
 #include "model/dynamics.hpp"
-#include "model/envelope_kernel.hpp"
 #include "model/format.hpp"
 #include "model/time_loops.hpp"
 
 namespace vsopt::model {
-
-// The rigid-disc envelope: the height of the lowest point of a disc of the unloaded radius R
-// rolled over the road, on the road's grid extended by R (+ one sample) at both ends so that it
-// is exact where the disc starts to feel the road. The tyre characteristic then acts on the
-// deflection from this envelope (docs/model.md, "Tyre contact"; a 200 mm half-round bump gives a
-// finite slope, so a bounded force rate).
-// Exact at the grid points for the piecewise-linear road: the maximum of h(s) + sqrt(R^2 -
-// (s - x)^2) is either at a sample (first pass, O(N R/spacing), vectorised over x) or inside a
-// segment of slope m at s - x = R m / sqrt(1 + m^2), which for a uniform grid happens for one
-// grid x per segment (second pass, O(N)).
-RoadProfile DiscEnvelope(const RoadProfile& road, double radius_m) {
-  if (!(radius_m > 0.0) || !std::isfinite(radius_m)) {
-    throw std::invalid_argument("DiscEnvelope: radius must be positive and finite");
-  }
-  const std::vector<double>& h = road.heights_m();
-  const double dx = road.spacing_m();
-  const long n = static_cast<long>(h.size());
-  const long w = static_cast<long>(std::floor(radius_m / dx));  // samples within R of x
-  const long extra = w + 1;
-  const long m = n + 2 * extra;
-  // padded[i + w + j] is the road at output point i plus j samples (j in [-w, w]).
-  const long offset = 2 * w + 1;
-  std::vector<double> padded(static_cast<std::size_t>(m + 2 * w));
-  for (long p = 0; p < m + 2 * w; ++p) {
-    padded[static_cast<std::size_t>(p)] =
-        h[static_cast<std::size_t>(std::clamp(p - offset, 0L, n - 1))];
-  }
-  std::vector<double> envelope(static_cast<std::size_t>(m),
-                               -std::numeric_limits<double>::infinity());
-  double* e = envelope.data();
-  std::vector<double> lift(static_cast<std::size_t>(2 * w + 1));
-  for (long j = -w; j <= w; ++j) {
-    const double u = static_cast<double>(j) * dx;
-    lift[static_cast<std::size_t>(j + w)] =
-        std::sqrt(std::max(0.0, radius_m * radius_m - u * u)) - radius_m;
-  }
-  // In blocks of output points: e[i] >= road[i] (offset 0, lift 0), so an offset whose best
-  // candidate over the block (the highest road sample its row reaches there, plus the lift) is
-  // below the block's lowest road[i] cannot be the maximum anywhere in it and is skipped. Exact
-  // (the same maxima). The highest sample of a row segment is bounded by the maxima of the (at
-  // most two) aligned blocks of the padded road it spans.
-  constexpr long kBlock = 64;
-  const long padded_size = m + 2 * w;
-  std::vector<double> block_max(static_cast<std::size_t>(padded_size / kBlock + 1),
-                                -std::numeric_limits<double>::infinity());
-  for (long p = 0; p < padded_size; ++p) {
-    double& top = block_max[static_cast<std::size_t>(p / kBlock)];
-    top = std::max(top, padded[static_cast<std::size_t>(p)]);
-  }
-  internal::EnvelopeMaxima({.padded = padded.data(),
-                            .lift = lift.data(),
-                            .block_max = block_max.data(),
-                            .envelope = e,
-                            .points = m,
-                            .half_width = w,
-                            .block = kBlock});  // SIMD, per target (envelope_kernel.cpp)
-  // Where the disc rests on one interval's line between two samples (its touch point ahead of
-  // or behind x): a candidate the row maxima miss on a steep interval.
-  internal::EnvelopeTouchMaxima({.heights = h.data(),
-                                 .envelope = e,
-                                 .samples = n,
-                                 .points = m,
-                                 .extra = extra,
-                                 .spacing = dx,
-                                 .radius = radius_m});  // SIMD, per target
-  return RoadProfile(road.start_m() - static_cast<double>(extra) * dx, dx, std::move(envelope),
-                     road.description() + ", disc envelope R = " + FormatShortest(radius_m) + " m");
-}
-
-PreparedRoad::PreparedRoad(RoadProfile road, const Vehicle& vehicle) : road_(std::move(road)) {
-  for (const Axle& axle : vehicle.axles) {
-    if (axle.tyre.model != TyreModel::kDisc) continue;
-    const double r = axle.tyre.radius_m;
-    const bool have = std::any_of(envelopes_.begin(), envelopes_.end(),
-                                  [r](const auto& e) { return e.first == r; });
-    if (!have) envelopes_.emplace_back(r, DiscEnvelope(road_, r));
-  }
-}
-
-const RoadProfile& PreparedRoad::ForTyre(TyreModel model, double radius_m) const {
-  if (model == TyreModel::kPoint) return road_;
-  for (const auto& [r, envelope] : envelopes_) {
-    if (r == radius_m) return envelope;
-  }
-  throw std::invalid_argument("PreparedRoad: no disc envelope for radius " +
-                              FormatShortest(radius_m) +
-                              " m (prepare the road with the vehicle it is used for)");
-}
 
 namespace {
 
@@ -113,11 +24,12 @@ std::string TyreModels(const Vehicle& vehicle) {
   return out;
 }
 
-// One run's scalar loop over `dynamics`; records into `r` when given.
-internal::ScalarLoop MakeLoop(Dynamics& dynamics, const Vehicle& vehicle,
+// One run's scalar loop over `dynamics`, which follows the road's envelopes as they are computed.
+internal::ScalarLoop MakeLoop(Dynamics& dynamics, const PreparedRoad& road, const Vehicle& vehicle,
                               const internal::RunLength& length, const SimulationOptions& options) {
   internal::ScalarLoop loop;
   loop.dynamics = &dynamics;
+  loop.road = &road;
   loop.length = length;
   loop.dt_s = options.dt_s;
   loop.driver_x_m = vehicle.driver_x_m;
@@ -250,9 +162,9 @@ Response Simulate(const Vehicle& vehicle, const PreparedRoad& road, double speed
 void SimulateInto(const Vehicle& vehicle, const PreparedRoad& road, double speed_mps,
                   const SimulationOptions& options, Response& r) {
   internal::CheckOptions(options);
-  Dynamics dynamics(vehicle, road, speed_mps);
+  Dynamics dynamics(vehicle, road, speed_mps, Dynamics::EnvelopeWait::kAsComputed);
   const internal::RunLength length = internal::RunLengthOf(road, speed_mps, options);
-  internal::ScalarLoop loop = MakeLoop(dynamics, vehicle, length, options);
+  internal::ScalarLoop loop = MakeLoop(dynamics, road, vehicle, length, options);
   PrepareRecording(vehicle, dynamics, options.dt_s, speed_mps, length, r, loop);
   Run(loop, &r);
 }
@@ -280,13 +192,13 @@ Criteria SimulateCriteria(const Vehicle& vehicle, const PreparedRoad& road, doub
                           const SimulationOptions& options, const CriteriaPlan& plan,
                           Response* history) {
   internal::CheckOptions(options);
-  Dynamics dynamics(vehicle, road, speed_mps);
+  Dynamics dynamics(vehicle, road, speed_mps, Dynamics::EnvelopeWait::kAsComputed);
   const internal::RunLength length = internal::RunLengthOf(road, speed_mps, options);
   if (plan.samples() != length.samples || plan.n_axles() != dynamics.axles() ||
       plan.output_dt_s() != options.dt_s * static_cast<double>(options.output_every)) {
     throw std::logic_error("SimulateCriteria: the criteria plan is for another run");
   }
-  internal::ScalarLoop loop = MakeLoop(dynamics, vehicle, length, options);
+  internal::ScalarLoop loop = MakeLoop(dynamics, road, vehicle, length, options);
   loop.plan = &plan;
   if (history != nullptr) {
     PrepareRecording(vehicle, dynamics, options.dt_s, speed_mps, length, *history, loop);

@@ -2,9 +2,12 @@
 // The Vehsim2d simulation: static equilibrium on level ground, then fixed-step RK4 at constant
 // forward speed over a road (docs/model.md). Thread-safe: the vehicle and road are read-only, each
 // call owns its workspace, and nothing is allocated inside the time loop.
+#include <functional>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -23,19 +26,54 @@ struct SimulationOptions {
   std::optional<double> duration_s;
 };
 
+namespace internal {
+struct PreparedEnvelope;  // one radius's envelope and how far it is computed (prepared_road.cpp)
+}
+
 // What a simulation needs of a road, prepared once and reusable for many simulations (studies
 // generate roads once per study): the profile and, for each disc-tyre radius, its envelope.
 class PreparedRoad {
  public:
+  // When the disc envelopes are computed. kFirst: in the constructor. kAlongside: on a thread of
+  // their own that the constructor starts, stretch by stretch in road order. A scalar run
+  // (Simulate, SimulateInto, SimulateCriteria) then starts at once and, before each stretch of
+  // its steps, waits until the envelopes are final as far as its wheels can reach; everything
+  // else waits for the whole envelope (ForTyre). The same envelopes and runs bit for bit: only
+  // the envelope's time (about 2 ms for 1 km of road) leaves the run's wall time when a second
+  // core is free (vsopt simulate, bench/README.md).
+  enum class Envelopes { kFirst, kAlongside };
   // Precomputes the envelope for every distinct disc-tyre radius of the vehicle.
-  PreparedRoad(RoadProfile road, const Vehicle& vehicle);
+  PreparedRoad(RoadProfile road, const Vehicle& vehicle, Envelopes when = Envelopes::kFirst);
+  // For tests: kAlongside's thread calls after_stretch after each stretch (to slow it down).
+  PreparedRoad(RoadProfile road, const Vehicle& vehicle, Envelopes when,
+               std::function<void()> after_stretch);
+  PreparedRoad(PreparedRoad&&) noexcept;
+  PreparedRoad& operator=(PreparedRoad&&) = delete;
+  ~PreparedRoad();  // waits for kAlongside's thread
+
   const RoadProfile& profile() const { return road_; }
-  // The road the tyre of the given model and radius sees (the profile itself for kPoint).
+  // The road the tyre of the given model and radius sees (the profile itself for kPoint), once
+  // complete. Rethrows what stopped kAlongside's thread (std::bad_alloc).
   const RoadProfile& ForTyre(TyreModel model, double radius_m) const;
 
+  // For a run that follows kAlongside's envelopes (model internals): the road the tyre sees, its
+  // heights final only as far as AwaitPosition has returned for.
+  struct RoadView {
+    const double* heights = nullptr;
+    std::size_t samples = 0;
+    double start_m = 0.0, spacing_m = 0.0;
+  };
+  RoadView ForTyreAsComputed(TyreModel model, double radius_m) const;
+  // Returns once every envelope is final wherever a look-up at a road position up to position_m
+  // reads, and says whether it had to wait. Rethrows as ForTyre.
+  bool AwaitPosition(double position_m) const;
+
  private:
+  const internal::PreparedEnvelope& EnvelopeFor(double radius_m) const;
+
   RoadProfile road_;
-  std::vector<std::pair<double, RoadProfile>> envelopes_;  // by radius
+  std::vector<std::unique_ptr<internal::PreparedEnvelope>> envelopes_;  // by radius
+  std::jthread filling_;  // kAlongside; the last member, so joined before the rest is destroyed
 };
 
 // The enveloped road of a rigid disc of radius_m: the height of the disc's lowest point when it

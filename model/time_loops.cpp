@@ -71,8 +71,15 @@ void RunScalarLoop(internal::ScalarLoop& loop) {
     }
     ++j;
   };
-  // No allocation and no virtual call in the loop.
+  long awaited = -1;  // the last step whose look-ups the road is final for (loop.road)
+  // No allocation and no virtual call in the loop; one call out of it every kAwaitSteps steps.
   for (long i = 0;; ++i) {
+    if (loop.road != nullptr && i > awaited) {
+      // Steps up to `awaited` look up the road at times up to (awaited + 1) dt.
+      awaited = std::min(steps, i + internal::kAwaitSteps - 1);
+      loop.road->AwaitPosition(
+          dynamics.FurthestRoadPosition(static_cast<double>(awaited + 1) * dt));
+    }
     const double t = static_cast<double>(i) * dt;
     const bool is_output = i % every == 0;
     if (i == steps) {

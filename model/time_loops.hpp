@@ -38,6 +38,9 @@ std::optional<std::string> Divergence(double t_next_s, int dofs, const DynamicSt
 // `written` then holds the samples recorded.
 struct ScalarLoop {
   Dynamics* dynamics = nullptr;
+  // When given, awaited before each stretch of kAwaitSteps steps as far as the wheels can reach
+  // by its end (a Dynamics built with EnvelopeWait::kAsComputed; PreparedRoad::Envelopes).
+  const PreparedRoad* road = nullptr;
   RunLength length;
   double dt_s = 0.0;
   double driver_x_m = 0.0;
@@ -50,5 +53,7 @@ struct ScalarLoop {
   StreamedMeasures measures;                           // out, when plan
 };
 void RunScalarLoop(ScalarLoop& loop);
+// 0.26 s of simulated time: far behind an envelope stretch at any speed, one wait test per step.
+inline constexpr long kAwaitSteps = 256;
 
 }  // namespace vsopt::model::internal

@@ -1,4 +1,5 @@
 // vsopt simulate: one vehicle over one or more road cases (docs/interface.md §1, §4).
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -7,6 +8,7 @@
 #include <optional>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "model/criteria.hpp"
@@ -34,6 +36,7 @@ struct SimulateArgs {
   double dt_s = 1e-3;
   std::optional<double> duration_s;  // default: until the front axle reaches the road's end
   std::string out;
+  int threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   bool json = false;
 };
 
@@ -192,7 +195,11 @@ int RunSimulate(const SimulateArgs& args) {
     c.speed_kmh = args.speeds_kmh.size() == 1 ? args.speeds_kmh[0] : args.speeds_kmh[i];
     c.label = std::filesystem::path(args.roads[i]).stem().string() + " @ " +
               SpeedLabel(c.speed_kmh) + " km/h";
-    const model::PreparedRoad prepared(roads[i], vehicle);
+    // With a second core, the disc envelope is computed beside the run, which follows it (the
+    // same values; bench/README.md, "The whole command").
+    const model::PreparedRoad prepared(roads[i], vehicle,
+                                       args.threads > 1 ? model::PreparedRoad::Envelopes::kAlongside
+                                                        : model::PreparedRoad::Envelopes::kFirst);
     const double speed = model::KmhToMps(c.speed_kmh);
     const model::CriteriaPlan plan =
         model::PlanCriteria(static_cast<int>(vehicle.axles.size()), prepared, speed, options);
@@ -244,6 +251,10 @@ void AddSimulate(CLI::App& app, int& status) {
       "--duration", args->duration_s,
       "simulated time in s (default: until the front axle reaches the end of the road)");
   sub->add_option("--out", args->out, "write the time histories to this HDF5 file (one road only)");
+  sub->add_option("--threads", args->threads,
+                  "threads: with 2 or more the road's disc envelope is computed beside the run "
+                  "(the same results; default: the cores this process may use; 1 uses one core)")
+      ->check(WholeNumberIn(1, 4096));
   sub->add_flag("--json", args->json,
                 "print one JSON object (criteria, samples) instead of the table");
   sub->callback([args, &status] { status = RunSimulate(*args); });

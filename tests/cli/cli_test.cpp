@@ -108,6 +108,23 @@ TEST(Cli, SimulateTableHasAColumnPerRoadCase) {
   EXPECT_NE(r.out.find("wk_rms_driver_acceleration"), std::string::npos);
 }
 
+// With a second thread the disc envelope is computed beside the run: the same numbers, every
+// digit, as on one thread (and as the envelope computed first; model's PreparedRoad tests).
+TEST(Cli, SimulateGivesTheSameNumbersOnOneThreadAndOnTwo) {
+  const std::string run =
+      "simulate --vehicle model/vehicles/apc6x6.toml --road model/roads/dirt_road.toml "
+      "--speed 40 --json --threads ";
+  const Result one = Vsopt(run + "1");
+  const Result two = Vsopt(run + "2");
+  ASSERT_EQ(one.status, 0) << one.err;
+  ASSERT_EQ(two.status, 0) << two.err;
+  EXPECT_EQ(one.out, two.out);
+  EXPECT_NE(one.out.find("wk_rms_driver_acceleration"), std::string::npos);
+  const Result none = Vsopt(run + "0");
+  EXPECT_NE(none.status, 0);
+  EXPECT_NE(none.err.find("--threads"), std::string::npos) << none.err;
+}
+
 TEST(Cli, SimulateOutWritesTheTimeHistories) {
   const fs::path file = TempDir() / "ditch.h5";
   const Result r = Vsopt(
