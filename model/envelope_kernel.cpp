@@ -1,6 +1,6 @@
-// The row maxima and touch points of the disc envelope (DiscEnvelope, simulation.cpp), compiled
-// once per SIMD target (Highway). Maxima are exact, so every target gives the same envelope bit for
-// bit.
+// The row maxima and touch points of the disc envelope (DiscEnvelopeFill, prepared_road.cpp),
+// compiled once per SIMD target (Highway). Maxima are exact, so every target gives the same
+// envelope bit for bit.
 #ifndef HWY_DISABLED_TARGETS
 #define HWY_DISABLED_TARGETS (HWY_SSSE3 | HWY_AVX3_DL)
 #endif

@@ -42,7 +42,7 @@ std::vector<std::uint64_t> Bits(const std::vector<double>& v) {
 
 // DiscEnvelope's definition evaluated directly (no blocks skipped, no vectors): the highest of
 // road sample plus the disc's lift over every offset within R, then every interval's touch point,
-// each candidate computed as DiscEnvelope computes it (simulation.cpp).
+// each candidate computed as DiscEnvelope computes it (prepared_road.cpp).
 std::vector<double> DirectEnvelope(const RoadProfile& road, double radius) {
   const std::vector<double>& h = road.heights_m();
   const double dx = road.spacing_m();
