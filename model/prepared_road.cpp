@@ -166,17 +166,15 @@ struct PreparedEnvelope {
     final_points.notify_all();
   }
   bool Complete() const { return final_points.load(std::memory_order_acquire) == fill.points(); }
-  // Waits until heights[0, points) are final (at most fill.points()); returns whether it waited.
-  bool Await(long points) const {
+  // Waits until heights[0, points) are final (at most fill.points()).
+  void Await(long points) const {
     points = std::min(points, fill.points());
     long final = final_points.load(std::memory_order_acquire);
-    const bool waited = final != kFailed && final < points;
     while (final != kFailed && final < points) {
       final_points.wait(final, std::memory_order_acquire);
       final = final_points.load(std::memory_order_acquire);
     }
     if (final == kFailed) std::rethrow_exception(failure);
-    return waited;
   }
 
   double radius;
@@ -273,17 +271,14 @@ PreparedRoad::RoadView PreparedRoad::ForTyreAsComputed(TyreModel model, double r
   return EnvelopeFor(radius_m).view;
 }
 
-bool PreparedRoad::AwaitPosition(double position_m) const {
-  bool waited = false;
+void PreparedRoad::AwaitPosition(double position_m) const {
   for (const auto& e : envelopes_) {
     // A look-up at u = (x - start) / spacing reads samples floor(u) and floor(u) + 1; one more
     // covers the look-up's own rounding of u.
     const double u = std::max(0.0, (position_m - e->view.start_m) / e->view.spacing_m);
-    const long needed =
-        u < static_cast<double>(e->fill.points()) ? static_cast<long>(u) + 3 : e->fill.points();
-    waited |= e->Await(needed);
+    e->Await(u < static_cast<double>(e->fill.points()) ? static_cast<long>(u) + 3
+                                                       : e->fill.points());
   }
-  return waited;
 }
 
 }  // namespace vsopt::model

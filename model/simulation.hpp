@@ -65,8 +65,8 @@ class PreparedRoad {
   };
   RoadView ForTyreAsComputed(TyreModel model, double radius_m) const;
   // Returns once every envelope is final wherever a look-up at a road position up to position_m
-  // reads, and says whether it had to wait. Rethrows as ForTyre.
-  bool AwaitPosition(double position_m) const;
+  // reads. Rethrows as ForTyre.
+  void AwaitPosition(double position_m) const;
 
  private:
   const internal::PreparedEnvelope& EnvelopeFor(double radius_m) const;

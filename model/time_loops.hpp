@@ -53,7 +53,9 @@ struct ScalarLoop {
   StreamedMeasures measures;                           // out, when plan
 };
 void RunScalarLoop(ScalarLoop& loop);
-// 0.26 s of simulated time: far behind an envelope stretch at any speed, one wait test per step.
+// Steps between two waits: 0.26 s at the default 1 ms step, a few metres of road against an
+// envelope stretch's 82 m, so a run waits for little more than the stretch it is on; the cost is
+// one test per step.
 inline constexpr long kAwaitSteps = 256;
 
 }  // namespace vsopt::model::internal

@@ -61,8 +61,9 @@ TEST(DiscEnvelopeFill, WhatAStretchDeclaresFinalStaysFinal) {
   }
 }
 
-// A slow envelope: each stretch waits, so a run overtakes it (about 8 m of road per millisecond
-// against the run's 40 m; under the sanitizers the run is slower, and still overtakes).
+// A slow envelope: a stretch (82 m of road) every 20 ms, 4 m per millisecond, where the run covers
+// about 40 m per millisecond (several times less under the sanitizers, still more), so the run
+// overtakes it and waits at almost every stretch.
 std::function<void()> Slowly() {
   return [] { std::this_thread::sleep_for(std::chrono::milliseconds(20)); };
 }
