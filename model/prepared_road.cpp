@@ -271,6 +271,11 @@ PreparedRoad::RoadView PreparedRoad::ForTyreAsComputed(TyreModel model, double r
   return EnvelopeFor(radius_m).view;
 }
 
+bool PreparedRoad::EnvelopesComplete() const {
+  return std::all_of(envelopes_.begin(), envelopes_.end(),
+                     [](const auto& e) { return e->Complete(); });
+}
+
 void PreparedRoad::AwaitPosition(double position_m) const {
   for (const auto& e : envelopes_) {
     // A look-up at u = (x - start) / spacing reads samples floor(u) and floor(u) + 1; one more

@@ -29,7 +29,7 @@ internal::ScalarLoop MakeLoop(Dynamics& dynamics, const PreparedRoad& road, cons
                               const internal::RunLength& length, const SimulationOptions& options) {
   internal::ScalarLoop loop;
   loop.dynamics = &dynamics;
-  loop.road = &road;
+  loop.road = road.EnvelopesComplete() ? nullptr : &road;
   loop.length = length;
   loop.dt_s = options.dt_s;
   loop.driver_x_m = vehicle.driver_x_m;

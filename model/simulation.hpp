@@ -67,6 +67,8 @@ class PreparedRoad {
   // Returns once every envelope is final wherever a look-up at a road position up to position_m
   // reads. Rethrows as ForTyre.
   void AwaitPosition(double position_m) const;
+  // Whether every envelope is complete (always, with kFirst).
+  bool EnvelopesComplete() const;
 
  private:
   const internal::PreparedEnvelope& EnvelopeFor(double radius_m) const;

@@ -71,10 +71,12 @@ void RunScalarLoop(internal::ScalarLoop& loop) {
     }
     ++j;
   };
-  long awaited = -1;  // the last step whose look-ups the road is final for (loop.road)
-  // No allocation and no virtual call in the loop; one call out of it every kAwaitSteps steps.
+  // The last step whose look-ups the road is final for: all of them unless it is still filling.
+  long awaited = loop.road != nullptr ? -1 : steps;
+  // No allocation and no virtual call in the loop; one call out of it every kAwaitSteps steps
+  // while the road fills.
   for (long i = 0;; ++i) {
-    if (loop.road != nullptr && i > awaited) {
+    if (i > awaited) {
       // Steps up to `awaited` look up the road at times up to (awaited + 1) dt.
       awaited = std::min(steps, i + internal::kAwaitSteps - 1);
       loop.road->AwaitPosition(

@@ -38,8 +38,9 @@ std::optional<std::string> Divergence(double t_next_s, int dofs, const DynamicSt
 // `written` then holds the samples recorded.
 struct ScalarLoop {
   Dynamics* dynamics = nullptr;
-  // When given, awaited before each stretch of kAwaitSteps steps as far as the wheels can reach
-  // by its end (a Dynamics built with EnvelopeWait::kAsComputed; PreparedRoad::Envelopes).
+  // A road whose envelopes are still being computed (PreparedRoad::Envelopes::kAlongside), awaited
+  // before each stretch of kAwaitSteps steps as far as the wheels can reach by its end (with a
+  // Dynamics built with EnvelopeWait::kAsComputed); null when they are complete.
   const PreparedRoad* road = nullptr;
   RunLength length;
   double dt_s = 0.0;
