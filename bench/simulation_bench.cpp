@@ -61,6 +61,26 @@ void BM_DiscEnvelope(benchmark::State& state) {
 }
 BENCHMARK(BM_DiscEnvelope)->Unit(benchmark::kMillisecond);
 
+// The road's envelope and one streamed run, as `vsopt simulate` does them after reading the road:
+// the envelope first (Arg 0, --threads 1) or beside the run on a second thread (Arg 1, the
+// default on two cores). Real time: the second thread's work is the point.
+void BM_EnvelopeThenRunDirtRoad(benchmark::State& state) {
+  const Vehicle vehicle = Apc();
+  const RoadProfile road = MakeIso8608(DirtRoad());
+  const auto when =
+      state.range(0) == 0 ? PreparedRoad::Envelopes::kFirst : PreparedRoad::Envelopes::kAlongside;
+  const double speed = KmhToMps(40.0);
+  const CriteriaPlan plan = PlanCriteria(3, PreparedRoad(road, vehicle), speed, {});
+  Criteria criteria;
+  for (auto _ : state) {
+    const PreparedRoad prepared(road, vehicle, when);
+    criteria = SimulateCriteria(vehicle, prepared, speed, {}, plan);
+    benchmark::DoNotOptimize(criteria.values.data());
+  }
+  Check(criteria.Get("wk_rms_driver_acceleration") > 0.1, "criteria");
+}
+BENCHMARK(BM_EnvelopeThenRunDirtRoad)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // One simulation into a fresh Response (as `vsopt simulate` does); the road and its envelope are
 // prepared once, outside. Dominated by the first touch of the 22 MB of output.
 void BM_SimulateApc6x6DirtRoad40kmh(benchmark::State& state) {

@@ -10,9 +10,10 @@ namespace vsopt::model::internal {
 class DiscEnvelopeFill {
  public:
   // Stretches of this many output points (multiples of the row kernel's 64-point block): 82 m of
-  // road at 1 cm, about 0.2 ms each on one core; a short first one, so that a run following the
-  // fill starts early.
-  static constexpr long kStretch = 8192, kFirstStretch = 1024;
+  // road at 1 cm, about 0.2 ms each on one core; a shorter first one (41 m, 0.1 ms), which
+  // PreparedRoad's kAlongside computes on the caller's thread: the run then has a head start of
+  // about 1 ms of its own time while the second thread wakes up.
+  static constexpr long kStretch = 8192, kFirstStretch = 4096;
 
   // The envelope of the road `heights` (spacing_m apart) for a disc of radius_m; the heights must
   // outlive this. Throws std::invalid_argument for a radius that is not positive and finite.

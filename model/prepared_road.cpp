@@ -234,6 +234,8 @@ PreparedRoad::PreparedRoad(RoadProfile road, const Vehicle& vehicle, Envelopes w
     }
     return;
   }
+  // The first stretch here: the run can start at once, however long the thread takes to start.
+  for (const auto& e : envelopes_) e->FillNext();
   // The thread shares only heap objects (envelopes_'s elements and their array), which stay where
   // they are when this PreparedRoad is moved. It allocates nothing: a thread's first allocation
   // makes it a malloc arena of its own (0.1 ms).

@@ -34,8 +34,9 @@ struct PreparedEnvelope;  // one radius's envelope and how far it is computed (p
 // generate roads once per study): the profile and, for each disc-tyre radius, its envelope.
 class PreparedRoad {
  public:
-  // When the disc envelopes are computed. kFirst: in the constructor. kAlongside: on a thread of
-  // their own that the constructor starts, stretch by stretch in road order. A scalar run
+  // When the disc envelopes are computed. kFirst: in the constructor. kAlongside: stretch by
+  // stretch in road order, the first in the constructor and the rest on a thread of their own
+  // that it starts. A scalar run
   // (Simulate, SimulateInto, SimulateCriteria) then starts at once and, before each stretch of
   // its steps, waits until the envelopes are final as far as its wheels can reach; everything
   // else waits for the whole envelope (ForTyre). The same envelopes and runs bit for bit: only
