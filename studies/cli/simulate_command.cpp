@@ -195,8 +195,8 @@ int RunSimulate(const SimulateArgs& args) {
     c.speed_kmh = args.speeds_kmh.size() == 1 ? args.speeds_kmh[0] : args.speeds_kmh[i];
     c.label = std::filesystem::path(args.roads[i]).stem().string() + " @ " +
               SpeedLabel(c.speed_kmh) + " km/h";
-    // With a second core, the disc envelope is computed beside the run, which follows it (the
-    // same values; bench/README.md, "The whole command").
+    // With a second thread, the disc envelope is computed beside the run, which follows it (the
+    // same values; bench/README.md, "The envelope beside the run").
     const model::PreparedRoad prepared(roads[i], vehicle,
                                        args.threads > 1 ? model::PreparedRoad::Envelopes::kAlongside
                                                         : model::PreparedRoad::Envelopes::kFirst);
