@@ -126,8 +126,7 @@ WeightingFilter::WeightingFilter(std::string name, std::vector<AnalogStage> stag
     Biquad q{};
     double fd = 0.0;
     DesignCandidate(stage, sample_rate_hz, choice, &q, &fd);
-    designs_.push_back(
-        {choice.method == 0 ? "bilinear" : "matched", fd, BandError(stage, q, sample_rate_hz)});
+    designs_.push_back({choice.method == 0 ? "bilinear" : "matched", fd});
     biquads_.push_back(q);
   }
 }
@@ -157,6 +156,10 @@ bool WeightingFilter::DesignCandidate(const AnalogStage& stage, double sample_ra
     return true;
   }
   return Matched(stage, fd, high_hz[choice.method - 1], sample_rate_hz, q);
+}
+
+double WeightingFilter::StageBandError(std::size_t stage) const {
+  return BandError(stages_.at(stage), biquads_.at(stage), sample_rate_hz_);
 }
 
 double WeightingFilter::BandError(const AnalogStage& stage, const Biquad& q,

@@ -82,13 +82,15 @@ class WeightingFilter {
   const std::vector<AnalogStage>& analog_stages() const { return stages_; }
   double gain() const { return gain_; }
   double sample_rate_hz() const { return sample_rate_hz_; }
-  // How each stage was discretised, and its largest relative magnitude error over the band.
+  // How each stage was discretised.
   struct StageDesign {
     std::string method;   // "bilinear" or "matched"
     double frequency_hz;  // pre-warp or matching frequency
-    double band_error;    // max over 0.5-80 Hz of | |Hd|/|Ha| - 1 |
   };
   const std::vector<StageDesign>& stage_designs() const { return designs_; }
+  // Stage `stage`'s largest relative magnitude error over the band, max over 0.5-80 Hz of
+  // | |Hd|/|Ha| - 1 |: computed when asked (89 frequencies; a run never needs it).
+  double StageBandError(std::size_t stage) const;
 
   // The digital cascade Filter applies: per stage, in transposed direct form II from a zero
   // state, out = b0 v + s1, s1 = b1 v - a1 out + s2, s2 = b2 v - a2 out; the output is gain times

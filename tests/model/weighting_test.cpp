@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <numbers>
@@ -198,10 +199,15 @@ TEST(WeightingTest, TabulatedDesignsAreTheSearchsResults) {
   const WeightingFilter off = WeightingFilter::Wk(1000.5);
   const WeightingFilter on = WeightingFilter::Wk(1000.0);
   ASSERT_EQ(off.stage_designs().size(), on.stage_designs().size());
+  double largest = 0.0;
   for (std::size_t i = 0; i < on.stage_designs().size(); ++i) {
     EXPECT_EQ(on.stage_designs()[i].method, off.stage_designs()[i].method);
-    EXPECT_NEAR(on.stage_designs()[i].band_error, off.stage_designs()[i].band_error, 1e-4);
+    EXPECT_NEAR(on.StageBandError(i), off.StageBandError(i), 1e-4);
+    // Each stage within 0.1 % of its analog magnitude over the band (Wk at 1 kHz: 1e-11 to 2e-5).
+    EXPECT_LT(on.StageBandError(i), 1e-3) << "stage " << i;
+    largest = std::max(largest, on.StageBandError(i));
   }
+  EXPECT_GT(largest, 1e-7);  // a real discretisation error, not a zero
 }
 
 TEST(WeightingTest, RejectsSampleRatesBelow1kHz) {
