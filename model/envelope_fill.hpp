@@ -24,6 +24,7 @@ class DiscEnvelopeFill {
   // Output points: the road's grid extended by `extra()` samples at both ends.
   long points() const { return points_; }
   long extra() const { return extra_; }
+  double radius() const { return radius_; }
 
   // Computes the next stretch into envelope[0, points()) and returns how many leading points are
   // now final (points() when the envelope is complete). Each point goes through the same

@@ -12,9 +12,9 @@ namespace vsopt::model::internal {
 void InverseFftUnscaled(const std::complex<double>* in, std::complex<double>* out, int n);
 
 // The twiddle factors of Eigen's kiss FFT plan for the inverse transform of size n, the same bit
-// for bit as its make_twiddles(n, true) (inverse_fft_test), in a quarter of the time when n is a
-// multiple of 4 (the 1 km dirt road's 100 000: 0.4 ms instead of 1.8 ms on the reference VM;
-// bench/README.md).
+// for bit as its make_twiddles(n, true) (inverse_fft_test), with a quarter of its libm calls when
+// n is a multiple of 4 (the 1 km dirt road's 100 000: 2.8 M instructions instead of 7.1 M,
+// callgrind; bench/README.md).
 std::vector<std::complex<double>> InverseTwiddles(int n);
 
 }  // namespace vsopt::model::internal

@@ -120,16 +120,6 @@ long DiscEnvelopeFill::FillNext(double* e) {
 
 }  // namespace internal
 
-RoadProfile DiscEnvelope(const RoadProfile& road, double radius_m) {
-  internal::DiscEnvelopeFill fill(road.heights_m(), road.spacing_m(), radius_m);
-  std::vector<double> envelope(static_cast<std::size_t>(fill.points()));
-  while (fill.FillNext(envelope.data()) < fill.points()) {
-  }
-  return RoadProfile(road.start_m() - static_cast<double>(fill.extra()) * road.spacing_m(),
-                     road.spacing_m(), std::move(envelope),
-                     road.description() + ", disc envelope R = " + FormatShortest(radius_m) + " m");
-}
-
 // One disc radius's envelope. `fill` writes into `storage` through `heights`, and readers take
 // it as final up to `final_points`. `profile` is made from the storage when it is complete (its
 // constructor checks every height), before the last publication; until then a run reads the
@@ -139,8 +129,7 @@ struct PreparedEnvelope {
   static constexpr long kFailed = -1;  // final_points when the fill threw (`failure`)
 
   PreparedEnvelope(const RoadProfile& road, double radius_m)
-      : radius(radius_m),
-        fill(road.heights_m(), road.spacing_m(), radius_m),
+      : fill(road.heights_m(), road.spacing_m(), radius_m),
         storage(static_cast<std::size_t>(fill.points())),
         heights(storage.data()),
         view{.heights = heights,
@@ -166,6 +155,10 @@ struct PreparedEnvelope {
     final_points.notify_all();
   }
   bool Complete() const { return final_points.load(std::memory_order_acquire) == fill.points(); }
+  // Computes what is left, here.
+  void FillAll() {
+    while (!Complete()) FillNext();
+  }
   // Waits until heights[0, points) are final (at most fill.points()).
   void Await(long points) const {
     points = std::min(points, fill.points());
@@ -177,7 +170,6 @@ struct PreparedEnvelope {
     if (final == kFailed) std::rethrow_exception(failure);
   }
 
-  double radius;
   DiscEnvelopeFill fill;
   std::vector<double> storage;  // moved into `profile` when complete
   double* heights;
@@ -188,6 +180,12 @@ struct PreparedEnvelope {
   std::exception_ptr failure;  // set before final_points becomes kFailed
 };
 }  // namespace internal
+
+RoadProfile DiscEnvelope(const RoadProfile& road, double radius_m) {
+  internal::PreparedEnvelope envelope(road, radius_m);
+  envelope.FillAll();
+  return std::move(*envelope.profile);
+}
 
 namespace {
 
@@ -224,14 +222,12 @@ PreparedRoad::PreparedRoad(RoadProfile road, const Vehicle& vehicle, Envelopes w
     if (axle.tyre.model != TyreModel::kDisc) continue;
     const double r = axle.tyre.radius_m;
     const bool have = std::any_of(envelopes_.begin(), envelopes_.end(),
-                                  [r](const auto& e) { return e->radius == r; });
+                                  [r](const auto& e) { return e->fill.radius() == r; });
     if (!have) envelopes_.push_back(std::make_unique<internal::PreparedEnvelope>(road_, r));
   }
   if (envelopes_.empty()) return;
   if (when == Envelopes::kFirst) {
-    for (const auto& e : envelopes_) {
-      while (!e->Complete()) e->FillNext();
-    }
+    for (const auto& e : envelopes_) e->FillAll();
     return;
   }
   // The first stretch here: the run can start at once, however long the thread takes to start.
@@ -249,7 +245,7 @@ PreparedRoad::~PreparedRoad() = default;  // filling_, the last member, is joine
 
 const internal::PreparedEnvelope& PreparedRoad::EnvelopeFor(double radius_m) const {
   for (const auto& e : envelopes_) {
-    if (e->radius == radius_m) return *e;
+    if (e->fill.radius() == radius_m) return *e;
   }
   throw std::invalid_argument("PreparedRoad: no disc envelope for radius " +
                               FormatShortest(radius_m) +

@@ -18,9 +18,7 @@
 namespace vsopt::model {
 namespace {
 
-RoadProfile ShippedRoad(const std::string& name) {
-  return LoadRoad(std::string(VSOPT_SOURCE_DIR) + "/model/roads/" + name + ".toml");
-}
+using testing::ShippedRoad;
 
 ::testing::AssertionResult SameCriteria(const Criteria& a, const Criteria& b) {
   if (a.names != b.names) return ::testing::AssertionFailure() << "different names";

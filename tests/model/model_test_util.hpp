@@ -1,10 +1,12 @@
 #pragma once
-// Helpers of the model tests: shipped vehicles, linear vehicles built in code, roads from samples.
+// Helpers of the model tests: shipped vehicles and roads, linear vehicles built in code, roads from
+// samples.
 #include <cmath>
 #include <numbers>
 #include <string>
 #include <vector>
 
+#include "model/road_file.hpp"
 #include "model/road_generators.hpp"
 #include "model/road_profile.hpp"
 #include "model/vehicle.hpp"
@@ -14,6 +16,9 @@ namespace vsopt::model::testing {
 
 inline Vehicle Shipped(const std::string& name) {
   return LoadVehicle(std::string(VSOPT_SOURCE_DIR) + "/model/vehicles/" + name + ".toml");
+}
+inline RoadProfile ShippedRoad(const std::string& name) {
+  return LoadRoad(std::string(VSOPT_SOURCE_DIR) + "/model/roads/" + name + ".toml");
 }
 
 // A linear two-point characteristic through (0, f0) with the given slope.

@@ -30,9 +30,7 @@ std::vector<std::uint64_t> Bits(const double* v, std::size_t n) {
 }
 std::vector<std::uint64_t> Bits(const std::vector<double>& v) { return Bits(v.data(), v.size()); }
 
-RoadProfile ShippedRoad(const std::string& name) {
-  return LoadRoad(std::string(VSOPT_SOURCE_DIR) + "/model/roads/" + name + ".toml");
-}
+using testing::ShippedRoad;
 
 // What a stretch declares final is final: no later stretch changes it. The radii span a disc
 // much narrower than a stretch to one wider than it (90 m: 9 000 samples each side, so the first

@@ -13,13 +13,12 @@
 #include "model/road_file.hpp"
 #include "model/simd_dispatch.hpp"
 #include "model/simulation.hpp"
+#include "model_test_util.hpp"
 
 namespace vsopt::model {
 namespace {
 
-RoadProfile ShippedRoad(const std::string& name) {
-  return LoadRoad(std::string(VSOPT_SOURCE_DIR) + "/model/roads/" + name + ".toml");
-}
+using testing::ShippedRoad;
 
 TEST(SimdTargets, TheDiscEnvelopeIsTheSameOnEveryTarget) {
   const RoadProfile road = ShippedRoad("belgian_paving");

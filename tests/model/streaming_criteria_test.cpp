@@ -17,9 +17,7 @@
 namespace vsopt::model {
 namespace {
 
-RoadProfile ShippedRoad(const std::string& name) {
-  return LoadRoad(std::string(VSOPT_SOURCE_DIR) + "/model/roads/" + name + ".toml");
-}
+using testing::ShippedRoad;
 
 // Equal bit patterns (NaN equal to NaN), with both values in the message.
 ::testing::AssertionResult SameBits(const std::string& name, double a, double b) {
