@@ -1,62 +1,138 @@
 #include "model/inverse_fft.hpp"
 
 #include <cmath>
+#include <optional>
+#include <utility>
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wshadow"
 #include <unsupported/Eigen/FFT>
 #pragma GCC diagnostic pop
 
+#include "model/fft_kernel.hpp"
+
 namespace vsopt::model::internal {
 
 using Complex = std::complex<double>;
 using KissPlan = Eigen::internal::kiss_cpx_fft<double>;
 
+namespace {
+
+// Eigen's twiddle i for the inverse transform of size n: m_twiddles[i] after make_twiddles(n,
+// true), bit for bit (inverse_fft_test).
+//
 // Eigen 3.4's make_twiddles sets twiddle i (and n - i, conjugated) from the cosine and sine of
 // a * phinc, phinc = pi / (4 n), for an integer a in [0, n] that is 8 i in the first eighth of
 // the circle, 2n - 8i in the second, 8i - 2n in the third and 4n - 8i in the fourth. When n is a
 // multiple of 4, every a is a multiple of 8, so the four eighths share the n/8 + 1 angles 8 j
-// phinc: each is computed once here, by the same libm calls on the same double, and placed as
-// make_twiddles places it. Other n take make_twiddles itself.
+// phinc: each is computed once here, by the same libm calls on the same double, and read as
+// make_twiddles places it. Other n keep make_twiddles' own table.
+class KissTwiddles {
+ public:
+  explicit KissTwiddles(int n) : n_(static_cast<std::size_t>(n)) {
+    if (n % 4 != 0) {
+      KissPlan plan;
+      plan.make_twiddles(n, true);
+      table_ = std::move(plan.m_twiddles);
+      return;
+    }
+    const double phinc = 0.25 * static_cast<double>(EIGEN_PI) / n;
+    const std::size_t angles = n_ / 8 + 1;
+    cosine_.resize(angles);
+    sine_.resize(angles);
+    for (std::size_t j = 0; j < angles; ++j) {
+      const double a = static_cast<double>(8 * j) * phinc;
+      cosine_[j] = std::cos(a);
+      sine_[j] = std::sin(a);
+    }
+  }
+
+  // make_twiddles' (1, 0) at 0 and (-1, 0) at n / 2 are the first and fourth eighths' cos 0 and
+  // sin 0, and its twiddle n - i the conjugate of twiddle i.
+  Complex operator()(std::size_t i) const {
+    if (!table_.empty()) return table_[i];
+    const std::size_t n = n_;
+    const bool upper = 2 * i > n;
+    const std::size_t a = upper ? n - i : i;
+    const Complex z = 8 * a < n       ? Complex(cosine_[a], sine_[a])                    // 8 i
+                      : 4 * a < n     ? Complex(sine_[n / 4 - a], cosine_[n / 4 - a])    // 2n - 8i
+                      : 8 * a < 3 * n ? Complex(-sine_[a - n / 4], cosine_[a - n / 4])   // 8i - 2n
+                                      : Complex(-cosine_[n / 2 - a], sine_[n / 2 - a]);  // 4n - 8i
+    return upper ? std::conj(z) : z;
+  }
+
+ private:
+  std::size_t n_;
+  std::vector<double> cosine_, sine_;
+  std::vector<Complex> table_;
+};
+
+// Kiss's plan for n as fft_kernel.cpp runs it: the stages kiss_cpx_fft::factorize chooses (4s
+// first, then 2, then 3, 5, 7, ...; a factor above the square root of what is left is all of it)
+// and each stage's twiddles tw[j k stride]. None if a radix is above 5 (kiss's bfly_generic,
+// which the kernel does not have; NextFastSize's sizes have none).
+std::optional<FftPlan> KissPlanFor(int n) {
+  FftPlan plan;
+  plan.n = static_cast<std::size_t>(n);
+  int left = n, p = 4;
+  std::size_t stride = 1;
+  do {
+    while (left % p != 0) {
+      p = p == 4 ? 2 : p == 2 ? 3 : p + 2;
+      if (p * p > left) p = left;
+    }
+    if (p > 5) return std::nullopt;
+    left /= p;
+    plan.stages.push_back(
+        {.radix = p, .remainder = static_cast<std::size_t>(left), .stride = stride});
+    stride *= static_cast<std::size_t>(p);
+  } while (left > 1);
+  const KissTwiddles twiddle(n);
+  std::size_t size = 0;
+  for (const FftStage& stage : plan.stages) {
+    size += static_cast<std::size_t>(stage.radix - 1) * stage.remainder;
+  }
+  plan.twiddles.resize(size);
+  Complex* next = plan.twiddles.data();
+  for (FftStage& stage : plan.stages) {
+    const std::size_t m = stage.remainder, f = stage.stride;
+    stage.twiddles = static_cast<std::size_t>(next - plan.twiddles.data());
+    for (std::size_t j = 1; j < static_cast<std::size_t>(stage.radix); ++j) {
+      for (std::size_t k = 0; k < m; ++k) *next++ = twiddle(j * k * f);
+    }
+    // f m = n / radix < n, and 2 f m < n from radix 3 on.
+    if (stage.radix >= 3) stage.ya = twiddle(f * m);
+    if (stage.radix == 5) stage.yb = twiddle(2 * f * m);
+  }
+  return plan;
+}
+
+}  // namespace
+
 std::vector<Complex> InverseTwiddles(int n) {
-  if (n % 4 != 0) {
-    KissPlan plan;
-    plan.make_twiddles(n, true);
-    return plan.m_twiddles;
-  }
-  const double phinc = 0.25 * static_cast<double>(EIGEN_PI) / n;
-  const int angles = n / 8 + 1;
-  std::vector<double> cosine(static_cast<std::size_t>(angles)), sine(cosine.size());
-  for (int j = 0; j < angles; ++j) {
-    const double a = static_cast<double>(8 * j) * phinc;
-    cosine[static_cast<std::size_t>(j)] = std::cos(a);
-    sine[static_cast<std::size_t>(j)] = std::sin(a);
-  }
-  auto c = [&](int j) { return cosine[static_cast<std::size_t>(j)]; };
-  auto s = [&](int j) { return sine[static_cast<std::size_t>(j)]; };
+  const KissTwiddles twiddle(n);
   std::vector<Complex> twiddles(static_cast<std::size_t>(n));
-  auto set = [&](int i, double re, double im) {
-    twiddles[static_cast<std::size_t>(i)] = Complex(re, im);
-    twiddles[static_cast<std::size_t>(n - i)] = Complex(re, -im);
-  };
-  twiddles[0] = Complex(1.0, 0.0);
-  twiddles[static_cast<std::size_t>(n / 2)] = Complex(-1.0, 0.0);  // n is even
-  int i = 1;
-  for (; i * 8 < n; ++i) set(i, c(i), s(i));                       // a = 8 i
-  for (; i * 4 < n; ++i) set(i, s(n / 4 - i), c(n / 4 - i));       // a = 2n - 8i
-  for (; i * 8 < 3 * n; ++i) set(i, -s(i - n / 4), c(i - n / 4));  // a = 8i - 2n
-  for (; i * 2 < n; ++i) set(i, -c(n / 2 - i), s(n / 2 - i));      // a = 4n - 8i
+  for (std::size_t i = 0; i < twiddles.size(); ++i) twiddles[i] = twiddle(i);
   return twiddles;
 }
 
-// What Eigen::FFT<double>::inv does (kissfft_impl::inv: the plan's work(0, out, in, 1, 1)), with
-// the plan built from InverseTwiddles.
-void InverseFftUnscaled(const Complex* in, Complex* out, int n) {
+// What Eigen::FFT<double>::inv does (kissfft_impl::inv: the plan's work(0, out, in, 1, 1)): on
+// vectors where the CPU has them (fft_kernel.cpp), else by Eigen's own code.
+void InverseFftOfBand(std::span<const Complex> band, std::size_t first, Complex* out, int n) {
+  if (const std::optional<FftPlan> plan = KissPlanFor(n)) {
+    if (RunFftPlan(*plan, band, first, out)) return;
+  }
+  std::vector<Complex> in(static_cast<std::size_t>(n), Complex(0.0, 0.0));
+  std::copy(band.begin(), band.end(), in.begin() + static_cast<std::ptrdiff_t>(first));
   KissPlan plan;
   plan.m_inverse = true;
   plan.m_twiddles = InverseTwiddles(n);
   plan.factorize(n);
-  plan.work(0, out, in, 1, 1);
+  plan.work(0, out, in.data(), 1, 1);
+}
+
+void InverseFftUnscaled(const Complex* in, Complex* out, int n) {
+  InverseFftOfBand({in, static_cast<std::size_t>(n)}, 0, out, n);
 }
 
 }  // namespace vsopt::model::internal

@@ -98,23 +98,27 @@ double SampleIso8608(const Iso8608Spec& spec, std::vector<double>& heights) {
   Require(k_min <= k_max, "MakeIso8608: no component in [n_min, n_max]: the road is too short");
 
   // Spectrum of h_j = sum_k A_k cos(2 pi k j / N + phi_k): X_k = A_k exp(i phi_k) for k > 0 only,
-  // so that the real part of the unscaled inverse transform is the sum of cosines.
+  // so that the real part of the unscaled inverse transform is the sum of cosines. Only the band
+  // k_min..k_max is nonzero (the dirt road's 10..10 000 of 100 000).
   const double dn = 1.0 / period;
-  std::vector<std::complex<double>> spectrum(n_fft, {0.0, 0.0});
+  std::vector<std::complex<double>> band(k_max - k_min + 1);
   Random random(spec.seed);
   for (std::size_t k = k_min; k <= k_max; ++k) {
     const double n = static_cast<double>(k) * dn;
     const double gd = spec.gd_n0_m3 * std::pow(n / kIso8608N0, -spec.waviness);
     const double amplitude = std::sqrt(2.0 * gd * dn);
     const double phase = 2.0 * kPi * random.Uniform();
-    spectrum[k] = std::polar(amplitude, phase);
+    band[k - k_min] = std::polar(amplitude, phase);
   }
   std::vector<std::complex<double>> samples(n_fft);
-  InverseFftUnscaled(spectrum.data(), samples.data(), static_cast<int>(n_fft));
+  InverseFftOfBand(band, k_min, samples.data(), static_cast<int>(n_fft));
 
   heights.resize(intervals + 1);
   const double h0 = samples[0].real();
-  for (std::size_t j = 0; j <= intervals; ++j) heights[j] = samples[j % n_fft].real() - h0;
+  // j = N, when M = N, is sample 0 again (whole periods).
+  for (std::size_t j = 0; j <= intervals; ++j) {
+    heights[j] = samples[j < n_fft ? j : j - n_fft].real() - h0;
+  }
   return spacing;
 }
 
@@ -127,6 +131,11 @@ RoadProfile WithLeadIn(double lead_in, double spacing, std::vector<double> body,
   double start = lead_in - static_cast<double>(before) * spacing;
   if (start < 1e-9 * spacing) start = 0.0;
   const std::size_t after = run_out > 0.0 ? IntervalsCovering(run_out, spacing) : 0;
+  if (before == 0) {  // no copy of the body (a random road without lead-in: 100 001 heights)
+    const double last = body.back();
+    body.insert(body.end(), after, last);
+    return RoadProfile(start, spacing, std::move(body), std::move(description));
+  }
   std::vector<double> heights;
   heights.reserve(before + body.size() + after);
   heights.assign(before, 0.0);

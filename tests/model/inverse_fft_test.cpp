@@ -1,12 +1,14 @@
-// The roads' inverse FFT (model/inverse_fft.hpp): Eigen's kiss FFT bit for bit, with the twiddles
-// computed once per angle.
+// The roads' inverse FFT (model/inverse_fft.hpp): Eigen's kiss FFT bit for bit on every SIMD target
+// (model/fft_kernel.cpp), with the twiddles computed once per angle.
 #include "model/inverse_fft.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <complex>
 #include <cstdint>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -17,6 +19,7 @@
 #pragma GCC diagnostic pop
 
 #include "model/random.hpp"
+#include "model/simd_dispatch.hpp"
 
 namespace vsopt::model::internal {
 namespace {
@@ -54,15 +57,70 @@ std::vector<Complex> RandomSpectrum(int n, std::uint64_t seed) {
   return x;
 }
 
-TEST(InverseFft, IsEigensUnscaledInverseBitForBit) {
-  for (int n : kSizes) {
-    const std::vector<Complex> in = RandomSpectrum(n, 7);
-    std::vector<Complex> ours(in.size()), eigen(in.size());
-    InverseFftUnscaled(in.data(), ours.data(), n);
-    Eigen::FFT<double> fft;
-    fft.SetFlag(Eigen::FFT<double>::Unscaled);
-    fft.inv(eigen.data(), in.data(), static_cast<Eigen::Index>(n));
-    EXPECT_EQ(Bits(ours), Bits(eigen)) << "n = " << n;
+std::vector<Complex> EigensInverse(const std::vector<Complex>& in) {
+  std::vector<Complex> out(in.size());
+  Eigen::FFT<double> fft;
+  fft.SetFlag(Eigen::FFT<double>::Unscaled);
+  fft.inv(out.data(), in.data(), static_cast<Eigen::Index>(in.size()));
+  return out;
+}
+
+std::vector<Complex> OursOn(SimdTarget target, const std::vector<Complex>& in) {
+  ForceSimdTarget(target);
+  std::vector<Complex> out(in.size());
+  InverseFftUnscaled(in.data(), out.data(), static_cast<int>(in.size()));
+  ForceSimdTarget(std::nullopt);
+  return out;
+}
+
+// Every target this CPU runs, SCALAR (Eigen's own code) included.
+TEST(InverseFft, IsEigensUnscaledInverseBitForBitOnEveryTarget) {
+  for (SimdTarget target : SupportedSimdTargets()) {
+    for (int n : kSizes) {
+      const std::vector<Complex> in = RandomSpectrum(n, 7);
+      EXPECT_EQ(Bits(OursOn(target, in)), Bits(EigensInverse(in)))
+          << SimdTargetName(target) << ", n = " << n;
+    }
+  }
+}
+
+// A road's spectrum: nonzero only in a band (k_min..k_max), zero elsewhere, here with zeros of
+// both signs, so that a butterfly that skipped a product with a zero, or added in another order,
+// would show in the signs of the zeros it leaves.
+TEST(InverseFft, IsEigensOnASpectrumThatIsMostlyZeros) {
+  for (SimdTarget target : SupportedSimdTargets()) {
+    for (int n : {60, 1000, 6750, 100000}) {
+      std::vector<Complex> in = RandomSpectrum(n, 13);
+      for (int k = 0; k < n; ++k) {
+        if (k < n / 100 + 1 || k > n / 10)
+          in[static_cast<std::size_t>(k)] = Complex(k % 3 ? 0.0 : -0.0, k % 2 ? -0.0 : 0.0);
+      }
+      EXPECT_EQ(Bits(OursOn(target, in)), Bits(EigensInverse(in)))
+          << SimdTargetName(target) << ", n = " << n;
+    }
+  }
+}
+
+// The band's transform is that of the whole spectrum, zero outside the band, on every target.
+TEST(InverseFft, OfABandIsEigensOfTheWholeSpectrum) {
+  struct Case {
+    int n;
+    std::size_t first, size;
+  };
+  // The dirt road's band (10..10 000 of 100 000), bands at either end, one point, all points.
+  for (const Case c : {Case{100000, 10, 9991}, Case{6750, 0, 40}, Case{6000, 5990, 10},
+                       Case{1000, 333, 1}, Case{60, 0, 60}, Case{31250, 7, 3000}}) {
+    const std::vector<Complex> values = RandomSpectrum(static_cast<int>(c.size), 17);
+    std::vector<Complex> whole(static_cast<std::size_t>(c.n), Complex(0.0, 0.0));
+    std::copy(values.begin(), values.end(), whole.begin() + static_cast<std::ptrdiff_t>(c.first));
+    for (SimdTarget target : SupportedSimdTargets()) {
+      ForceSimdTarget(target);
+      std::vector<Complex> ours(whole.size());
+      InverseFftOfBand(values, c.first, ours.data(), c.n);
+      ForceSimdTarget(std::nullopt);
+      EXPECT_EQ(Bits(ours), Bits(EigensInverse(whole)))
+          << SimdTargetName(target) << ", n = " << c.n << ", band from " << c.first;
+    }
   }
 }
 
