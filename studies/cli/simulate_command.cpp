@@ -9,6 +9,7 @@
 #include <sstream>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "model/criteria.hpp"
@@ -42,6 +43,7 @@ struct SimulateArgs {
 
 struct RoadCase {
   std::string label;  // "dirt_road @ 40 km/h"
+  std::string road;   // the road's description
   double speed_kmh = 0.0;
   std::size_t samples = 0;
   model::Response response;  // the time histories, with --out only
@@ -118,11 +120,10 @@ VehicleFacts FactsOf(const model::Vehicle& vehicle) {
 
 // The one road case of --json.
 nlohmann::ordered_json SimulationJson(const SimulateArgs& args, const model::Vehicle& vehicle,
-                                      const VehicleFacts& facts, const model::RoadProfile& road,
-                                      const RoadCase& c) {
+                                      const VehicleFacts& facts, const RoadCase& c) {
   nlohmann::ordered_json j;
   j["vehicle"] = vehicle.name;
-  j["road"] = road.description();
+  j["road"] = c.road;
   j["speed_kmh"] = c.speed_kmh;
   j["dt"] = args.dt_s;
   j["samples"] = c.samples;
@@ -146,14 +147,13 @@ nlohmann::ordered_json SimulationJson(const SimulateArgs& args, const model::Veh
 // For people: the vehicle, each case's road, the static loads and the modes, then a table of
 // every criterion with a column per case.
 void PrintSimulations(const SimulateArgs& args, const model::Vehicle& vehicle,
-                      const VehicleFacts& facts, const std::vector<model::RoadProfile>& roads,
-                      const std::vector<RoadCase>& cases) {
+                      const VehicleFacts& facts, const std::vector<RoadCase>& cases) {
   std::cout << "vehicle " << vehicle.name << ": " << vehicle.axles.size() << " axles, sprung mass "
             << FormatNumber(vehicle.body_mass_kg) << " kg; dt " << FormatNumber(args.dt_s * 1e3)
             << " ms\n";
   for (std::size_t i = 0; i < cases.size(); ++i) {
-    std::cout << "  " << cases[i].label << ": " << roads[i].description() << ", "
-              << cases[i].samples << " samples, tyres " << facts.tyre_models << '\n';
+    std::cout << "  " << cases[i].label << ": " << cases[i].road << ", " << cases[i].samples
+              << " samples, tyres " << facts.tyre_models << '\n';
   }
   std::cout << "  static suspension loads:";
   for (std::size_t k = 0; k < vehicle.axles.size(); ++k) {
@@ -195,9 +195,11 @@ int RunSimulate(const SimulateArgs& args) {
     c.speed_kmh = args.speeds_kmh.size() == 1 ? args.speeds_kmh[0] : args.speeds_kmh[i];
     c.label = std::filesystem::path(args.roads[i]).stem().string() + " @ " +
               SpeedLabel(c.speed_kmh) + " km/h";
+    c.road = roads[i].description();
     // With a second thread, the disc envelope is computed beside the run, which follows it (the
-    // same values; bench/README.md, "The envelope beside the run").
-    const model::PreparedRoad prepared(roads[i], vehicle,
+    // same values; bench/README.md, "The envelope beside the run"). The road is moved, not
+    // copied: nothing below reads it but through `prepared`.
+    const model::PreparedRoad prepared(std::move(roads[i]), vehicle,
                                        args.threads > 1 ? model::PreparedRoad::Envelopes::kAlongside
                                                         : model::PreparedRoad::Envelopes::kFirst);
     const double speed = model::KmhToMps(c.speed_kmh);
@@ -215,16 +217,16 @@ int RunSimulate(const SimulateArgs& args) {
     results::SimulationMetadata metadata;
     metadata.vehicle = vehicle.name;
     metadata.vehicle_file = args.vehicle;
-    metadata.road = roads[0].description();
+    metadata.road = cases[0].road;
     metadata.road_file = args.roads[0];
     metadata.file = RunMetadata();
     results::WriteSimulation(args.out, cases[0].response, cases[0].criteria, metadata);
     if (!args.json) std::cerr << "wrote " << args.out << '\n';
   }
   if (args.json) {
-    std::cout << SimulationJson(args, vehicle, facts, roads[0], cases[0]).dump(2) << '\n';
+    std::cout << SimulationJson(args, vehicle, facts, cases[0]).dump(2) << '\n';
   } else {
-    PrintSimulations(args, vehicle, facts, roads, cases);
+    PrintSimulations(args, vehicle, facts, cases);
   }
   return 0;
 }
