@@ -47,18 +47,51 @@ class KissTwiddles {
     }
   }
 
-  // make_twiddles' (1, 0) at 0 and (-1, 0) at n / 2 are the first and fourth eighths' cos 0 and
-  // sin 0, and its twiddle n - i the conjugate of twiddle i.
+  // twiddles[t] = twiddle step * t for t < count (step * (count - 1) < n). Run by run through the
+  // eighths, rather than an eighth found for each twiddle: the twiddles of the plan's stages are
+  // such runs. make_twiddles' (1, 0) at 0 and (-1, 0) at n / 2 are the first and the fourth
+  // eighth's cos 0 and sin 0, and its twiddle n - i the conjugate of twiddle i.
+  void Fill(std::size_t step, std::size_t count, Complex* twiddles) const {
+    if (!table_.empty()) {
+      for (std::size_t t = 0; t < count; ++t) twiddles[t] = table_[step * t];
+      return;
+    }
+    const std::size_t n = n_, quarter = n / 4, half = n / 2;
+    const auto first = [&](std::size_t a) { return Complex(cosine_[a], sine_[a]); };  // 8 i
+    const auto second = [&](std::size_t a) {                                          // 2n - 8i
+      return Complex(sine_[quarter - a], cosine_[quarter - a]);
+    };
+    const auto third = [&](std::size_t a) {  // 8i - 2n
+      return Complex(-sine_[a - quarter], cosine_[a - quarter]);
+    };
+    const auto fourth = [&](std::size_t a) {  // 4n - 8i
+      return Complex(-cosine_[half - a], sine_[half - a]);
+    };
+    std::size_t t = 0;
+    // i = step t up to n / 2, each eighth while i is below its end.
+    const auto below = [&](std::size_t end, const auto& eighth) {
+      for (; t < count && step * t < end; ++t) twiddles[t] = eighth(step * t);
+    };
+    below((n + 7) / 8, first);      // 8i < n
+    below(quarter, second);         // 4i < n
+    below((3 * n + 7) / 8, third);  // 8i < 3n
+    below(half + 1, fourth);        // 2i <= n
+    // Above n / 2: the conjugate of twiddle a = n - i, a falling through the eighths.
+    const auto above = [&](std::size_t lowest, const auto& eighth) {
+      for (; t < count && n - step * t >= lowest; ++t)
+        twiddles[t] = std::conj(eighth(n - step * t));
+    };
+    above((3 * n + 7) / 8, fourth);
+    above(quarter, third);
+    above((n + 7) / 8, second);
+    above(1, first);
+  }
+
+  // Twiddle i: the second of the run 0, i.
   Complex operator()(std::size_t i) const {
-    if (!table_.empty()) return table_[i];
-    const std::size_t n = n_;
-    const bool upper = 2 * i > n;
-    const std::size_t a = upper ? n - i : i;
-    const Complex z = 8 * a < n       ? Complex(cosine_[a], sine_[a])                    // 8 i
-                      : 4 * a < n     ? Complex(sine_[n / 4 - a], cosine_[n / 4 - a])    // 2n - 8i
-                      : 8 * a < 3 * n ? Complex(-sine_[a - n / 4], cosine_[a - n / 4])   // 8i - 2n
-                                      : Complex(-cosine_[n / 2 - a], sine_[n / 2 - a]);  // 4n - 8i
-    return upper ? std::conj(z) : z;
+    Complex run[2];
+    Fill(i, 2, run);
+    return run[1];
   }
 
  private:
@@ -97,8 +130,8 @@ std::optional<FftPlan> KissPlanFor(int n) {
   for (FftStage& stage : plan.stages) {
     const std::size_t m = stage.remainder, f = stage.stride;
     stage.twiddles = static_cast<std::size_t>(next - plan.twiddles.data());
-    for (std::size_t j = 1; j < static_cast<std::size_t>(stage.radix); ++j) {
-      for (std::size_t k = 0; k < m; ++k) *next++ = twiddle(j * k * f);
+    for (std::size_t j = 1; j < static_cast<std::size_t>(stage.radix); ++j, next += m) {
+      twiddle.Fill(j * f, m, next);  // (j f) (m - 1) < n
     }
     // f m = n / radix < n, and 2 f m < n from radix 3 on.
     if (stage.radix >= 3) stage.ya = twiddle(f * m);
@@ -110,9 +143,8 @@ std::optional<FftPlan> KissPlanFor(int n) {
 }  // namespace
 
 std::vector<Complex> InverseTwiddles(int n) {
-  const KissTwiddles twiddle(n);
   std::vector<Complex> twiddles(static_cast<std::size_t>(n));
-  for (std::size_t i = 0; i < twiddles.size(); ++i) twiddles[i] = twiddle(i);
+  KissTwiddles(n).Fill(1, twiddles.size(), twiddles.data());
   return twiddles;
 }
 
