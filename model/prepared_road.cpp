@@ -1,5 +1,7 @@
 // The disc envelope (DiscEnvelope, DiscEnvelopeFill) and PreparedRoad, which computes it once per
 // road and tyre radius, before its runs or beside them (simulation.hpp).
+#include <sched.h>
+
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -210,6 +212,44 @@ void FillEnvelopes(std::span<const std::unique_ptr<internal::PreparedEnvelope>> 
   }
 }
 
+// Where the kAlongside thread starts: on a CPU other than its creator's. Linux placed the new
+// thread on the CPU of the thread that created it, which it took from the run for 1.2 ms while the
+// other CPU idled (`perf sched timehist` of `vsopt simulate`, 2 vCPUs, kernel 6): the run then
+// ended no sooner than with the envelope first. The thread moves itself off that CPU first, then
+// lets itself run anywhere again, so that it can still use the creator's CPU if it comes free
+// while the others are busy. Only where Linux tells the CPUs, and the caller may use another.
+class OffCreatorsCpu {
+ public:
+  OffCreatorsCpu() {
+#if defined(__linux__)
+    CPU_ZERO(&allowed_);
+    if (sched_getaffinity(0, sizeof allowed_, &allowed_) != 0) return;  // over 1024 CPUs
+    const int here = sched_getcpu();
+    if (here < 0 || here >= CPU_SETSIZE || !CPU_ISSET(here, &allowed_)) return;
+    others_ = allowed_;
+    CPU_CLR(here, &others_);
+    move_ = CPU_COUNT(&others_) > 0;
+#endif
+  }
+
+  // In the new thread, before its work.
+  void Move() const {
+#if defined(__linux__)
+    if (!move_) return;
+    // Failures change nothing but where the thread runs.
+    if (sched_setaffinity(0, sizeof others_, &others_) == 0) {
+      sched_setaffinity(0, sizeof allowed_, &allowed_);
+    }
+#endif
+  }
+
+ private:
+#if defined(__linux__)
+  cpu_set_t allowed_, others_;
+  bool move_ = false;
+#endif
+};
+
 }  // namespace
 
 PreparedRoad::PreparedRoad(RoadProfile road, const Vehicle& vehicle, Envelopes when)
@@ -237,7 +277,10 @@ PreparedRoad::PreparedRoad(RoadProfile road, const Vehicle& vehicle, Envelopes w
   // makes it a malloc arena of its own (0.1 ms).
   filling_ = std::jthread(
       [envelopes = std::span<const std::unique_ptr<internal::PreparedEnvelope>>(envelopes_),
-       after = std::move(after_stretch)] { FillEnvelopes(envelopes, after); });
+       after = std::move(after_stretch), where = OffCreatorsCpu()] {
+        where.Move();
+        FillEnvelopes(envelopes, after);
+      });
 }
 
 PreparedRoad::PreparedRoad(PreparedRoad&&) noexcept = default;

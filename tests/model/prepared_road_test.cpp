@@ -1,6 +1,8 @@
 // PreparedRoad's envelopes computed stretch by stretch, before the runs or beside them
 // (model/simulation.hpp, model/envelope_fill.hpp): the same envelopes and the same runs bit for
 // bit.
+#include <sched.h>
+
 #include <bit>
 #include <chrono>
 #include <cstdint>
@@ -158,6 +160,27 @@ TEST(PreparedRoad, MovedWhileItsEnvelopeIsComputedStaysValid) {
   const PreparedRoad moved(std::move(moving));
   EXPECT_EQ(Bits(SimulateCriteria(v, moved, speed).values),
             Bits(SimulateCriteria(v, first, speed).values));
+}
+
+// The thread that computes the envelope starts off its creator's CPU (a start-up placement, not a
+// pin): from its first stretch on it may run on every CPU its creator may, whatever CPUs this
+// machine gives the test.
+TEST(PreparedRoad, TheEnvelopesThreadMayRunWhereverItsCreatorMay) {
+  cpu_set_t creator;
+  CPU_ZERO(&creator);
+  ASSERT_EQ(sched_getaffinity(0, sizeof creator, &creator), 0);
+  std::vector<cpu_set_t> seen;  // the thread's affinity after each stretch (only it writes)
+  {
+    const PreparedRoad road(MakeDirtRoad(Dirt300m()), testing::Shipped("apc6x6"),
+                            PreparedRoad::Envelopes::kAlongside, [&seen] {
+                              cpu_set_t mine;
+                              CPU_ZERO(&mine);
+                              if (sched_getaffinity(0, sizeof mine, &mine) == 0)
+                                seen.push_back(mine);
+                            });
+  }  // joined here
+  ASSERT_FALSE(seen.empty());
+  for (const cpu_set_t& mine : seen) EXPECT_TRUE(CPU_EQUAL(&mine, &creator));
 }
 
 }  // namespace
