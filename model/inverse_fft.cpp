@@ -1,8 +1,12 @@
 #include "model/inverse_fft.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <optional>
+#include <span>
 #include <utility>
+#include <vector>
 
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wshadow"
@@ -103,7 +107,7 @@ class KissTwiddles {
 // Kiss's plan for n as fft_kernel.cpp runs it: the stages kiss_cpx_fft::factorize chooses (4s
 // first, then 2, then 3, 5, 7, ...; a factor above the square root of what is left is all of it)
 // and each stage's twiddles tw[j k stride]. None if a radix is above 5 (kiss's bfly_generic,
-// which the kernel does not have; NextFastSize's sizes have none).
+// which the kernel does not have; NextFastSize's sizes have none), or for n = 1.
 std::optional<FftPlan> KissPlanFor(int n) {
   FftPlan plan;
   plan.n = static_cast<std::size_t>(n);
@@ -114,7 +118,7 @@ std::optional<FftPlan> KissPlanFor(int n) {
       p = p == 4 ? 2 : p == 2 ? 3 : p + 2;
       if (p * p > left) p = left;
     }
-    if (p > 5) return std::nullopt;
+    if (p < 2 || p > 5) return std::nullopt;  // n = 1 gives p = 1
     left /= p;
     plan.stages.push_back(
         {.radix = p, .remainder = static_cast<std::size_t>(left), .stride = stride});

@@ -36,11 +36,12 @@ std::vector<std::uint64_t> Bits(const std::vector<Complex>& v) {
   return bits;
 }
 
-// Sizes: multiples of 4 (the shared angles), of 2 only, odd, tiny, and the 2^a 3^b 5^c sizes of
-// the shipped random roads (1 km dirt road at 1 cm: 100 000).
-const std::vector<int> kSizes = {2,    3,     4,     5,     6,     8,      12,    20,   30,
-                                 60,   64,    100,   250,   1000,  1024,   1536,  6000, 6750,
-                                 8192, 30000, 31250, 50000, 81000, 100000, 196608};
+// Sizes: multiples of 4 (the shared angles), of 2 only, odd, tiny, the 2^a 3^b 5^c sizes of the
+// shipped random roads (1 km dirt road at 1 cm: 100 000), and two with a factor 7 (kiss's
+// generic butterfly, which the vectors leave to Eigen's own code).
+const std::vector<int> kSizes = {2,    3,     4,     5,     6,     8,      12,     20,   30,
+                                 60,   64,    100,   250,   1000,  1024,   1536,   6000, 6750,
+                                 8192, 30000, 31250, 50000, 81000, 100000, 196608, 28,   7000};
 
 TEST(InverseFft, TwiddlesAreEigensBitForBit) {
   for (int n : kSizes) {
