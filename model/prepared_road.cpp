@@ -214,7 +214,7 @@ void FillEnvelopes(std::span<const std::unique_ptr<internal::PreparedEnvelope>> 
 
 // Where the kAlongside thread starts: on a CPU other than its creator's. Linux placed the new
 // thread on the CPU of the thread that created it, which it took from the run for 1.2 ms while the
-// other CPU idled (`perf sched timehist` of `vsopt simulate`, 2 vCPUs, kernel 6): the run then
+// other CPU idled (`perf sched timehist` of `vsopt simulate`, 2 vCPUs, Linux 7.3): the run then
 // ended no sooner than with the envelope first. The thread moves itself off that CPU first, then
 // lets itself run anywhere again, so that it can still use the creator's CPU if it comes free
 // while the others are busy. Only where Linux tells the CPUs, and the caller may use another.
