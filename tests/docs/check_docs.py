@@ -1,12 +1,15 @@
 #!/usr/bin/python3
-"""The repository documents itself: checks its citations and links (CTest docs.citations).
+"""The repository documents itself: checks its citations, its links and the hostile corpus's count
+(CTest docs.citations).
 
 Fails, naming the file and line, when
   1. a tracked file cites the design material outside the repository (a path into a `shared/`
      folder next to the checkout, or INTERFACE.md / MODEL.md / ... by name) instead of docs/;
   2. a `docs/<page>.md` cited anywhere does not exist;
   3. a `docs/interface.md §N` cited is not a section of docs/interface.md;
-  4. a relative link in docs/*.md or README.md points to a missing file or heading.
+  4. a relative link in docs/*.md or README.md points to a missing file or heading;
+  5. a count of the hostile inputs, "`tests/hostile/` (N cases", is not the number of case
+     folders tests/hostile/<class>/<case>/.
 Before checking the repository it checks itself on a small tree with one fault of each kind.
 
 Usage: check_docs.py SOURCE_DIR
@@ -39,6 +42,7 @@ _INTERFACE_SECTIONS = re.compile(
     r"(?<![\w./-])docs/interface\.md((?:\s*(?:,|and|or|to|–)?\s*§\s*\d+)+)")
 _LINK = re.compile(r"!?\[[^\]]*\]\(([^()\s]+)(?:\s+\"[^\"]*\")?\)")
 _HEADING = re.compile(r"^(#{1,6})\s+(.*?)\s*#*\s*$")
+_HOSTILE_COUNT = re.compile(r"`tests/hostile/`\s*\((\d+) cases")
 
 
 def tracked_files(root: Path) -> list[Path]:
@@ -91,10 +95,19 @@ def interface_sections(root: Path) -> set[int]:
     return {int(m.group(1)) for m in re.finditer(r"^## (\d+)\.\s", text, re.MULTILINE)}
 
 
+def hostile_cases(root: Path) -> int:
+    """The case folders of the corpus of hostile inputs, tests/hostile/<class>/<case>/."""
+    corpus = root / "tests" / "hostile"
+    if not corpus.is_dir():
+        return 0
+    return sum(1 for c in corpus.iterdir() if c.is_dir() for case in c.iterdir() if case.is_dir())
+
+
 def check(root: Path) -> list[str]:
     root = root.resolve()
     problems: list[str] = []
     sections = interface_sections(root)
+    cases = hostile_cases(root)
     files = tracked_files(root)
     itself = Path(__file__).resolve()  # its self-test holds faults on purpose
     for path in files:
@@ -117,6 +130,10 @@ def check(root: Path) -> list[str]:
                     if n not in sections:
                         problems.append(f"{where}: cites docs/interface.md §{n}, which is not a "
                                         f"section (sections: {sorted(sections)})")
+            for m in _HOSTILE_COUNT.finditer(line):
+                if int(m.group(1)) != cases:
+                    problems.append(f"{where}: counts {m.group(1)} hostile cases; tests/hostile/ "
+                                    f"has {cases}")
 
     pages = [p for p in files if p.suffix == ".md" and
              (p.parent == root / "docs" or root / "docs" in p.parents or p == root / "README.md")]
@@ -155,7 +172,10 @@ def self_test() -> None:
         (root / "docs" / "model.md").write_text(
             "[ok](interface.md#2-two-x) [bad anchor](interface.md#3-three) [gone](nothing.md)\n"
             "```\n[inside a code block](ignored.md)\n```\n")
-        (root / "README.md").write_text("[ok](docs/model.md) [web](https://example.org/x.md)\n")
+        (root / "README.md").write_text("[ok](docs/model.md) [web](https://example.org/x.md)\n"
+                                        "`tests/hostile/` (2 cases) and `tests/hostile/` (3 cases)\n")
+        for case in ("vehicle/a", "vehicle/b"):
+            (root / "tests" / "hostile" / case).mkdir(parents=True)
         (root / "code.cpp").write_text(
             "// docs/model.md, docs/interface.md §1 and §2: fine\n"
             "// see ../" + _SHARED + "/design/x.md\n"
@@ -170,6 +190,7 @@ def self_test() -> None:
             "code.cpp:5: cites a design document",
             "docs/model.md:1: link to 'interface.md#3-three'",
             "docs/model.md:1: link to 'nothing.md'",
+            "README.md:2: counts 3 hostile cases",
         ]
         missing = [e for e in expected if not any(f.startswith(e) for f in found)]
         extra = [f for f in found if not any(f.startswith(e) for e in expected)]
