@@ -5,7 +5,8 @@
 // recursion over the same stages, and in each butterfly the same operations on the same operands
 // in the same order, so every point is rounded as Eigen rounds it (inverse_fft_test compares them
 // bit for bit on every target). What differs is how they are issued:
-// - complexes are interleaved (re, im) in vectors, two to four butterflies of a stage side by side;
+// - complexes are interleaved (re, im) in vectors, one (SSE4) to four (AVX-512) butterflies of
+//   a stage side by side;
 // - the complex products have no NaN check: std::complex<double>'s operator* computes
 //   (ar tr - ai ti, ar ti + ai tr) and calls __muldc3 only when both parts are NaN, which finite
 //   operands never give (a road's spectrum and the twiddles are finite);

@@ -28,8 +28,9 @@ struct FftPlan {
 
 // out[0, n) = the transform by the plan of the input that is band[k - first] for k in [first,
 // first + band.size()) and (+0, +0) elsewhere, through the same floating-point operations as
-// Eigen's kiss FFT on each point, two or more points per vector. False, and nothing written, on
-// a CPU without 128-bit vectors (Highway's SCALAR target): the caller runs Eigen's.
+// Eigen's kiss FFT on each point, one (SSE4) to four (AVX-512) points per vector. False, and
+// nothing written, on a CPU without SSE4 (Highway's SCALAR target, the build's baseline): the
+// caller runs Eigen's.
 bool RunFftPlan(const FftPlan& plan, std::span<const std::complex<double>> band, std::size_t first,
                 std::complex<double>* out);
 
