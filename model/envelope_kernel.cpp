@@ -1,9 +1,7 @@
 // The row maxima and touch points of the disc envelope (DiscEnvelopeFill, prepared_road.cpp),
 // compiled once per SIMD target (Highway). Maxima are exact, so every target gives the same
 // envelope bit for bit.
-#ifndef HWY_DISABLED_TARGETS
-#define HWY_DISABLED_TARGETS (HWY_SSSE3 | HWY_AVX3_DL)
-#endif
+#include "model/simd_targets.h"  // before foreach_target
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "model/envelope_kernel.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep

@@ -14,9 +14,7 @@
 //   order of its loads, instead of every stride-th entry of one table of n.
 // The sign changes of kiss's butterflies (a product with -1, a - b as a + (-b)) are exact, so a
 // lane's negation gives the same bits.
-#ifndef HWY_DISABLED_TARGETS
-#define HWY_DISABLED_TARGETS (HWY_SSSE3 | HWY_AVX3_DL)
-#endif
+#include "model/simd_targets.h"  // before foreach_target
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "model/fft_kernel.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
@@ -179,7 +177,7 @@ void Work(const FftPlan& plan, std::size_t s, Complex* out) {
 // the inputs of the band, all others (+0, +0). In input order: kiss's order (every n/5-th input of
 // 100 000, one per cache line) waits on a cache miss for nearly every load.
 void Permute(const FftPlan& plan, std::span<const Complex> band, std::size_t first, Complex* out) {
-  std::fill(out, out + plan.n, Complex(0.0, 0.0));
+  std::fill(out, out + plan.size(), Complex(0.0, 0.0));
   const std::size_t stages = plan.stages.size();
   std::size_t digit[64] = {};  // a stage per prime factor of an int: at most 31
   std::size_t at = 0;

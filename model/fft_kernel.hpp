@@ -21,9 +21,12 @@ struct FftStage {
 };
 
 struct FftPlan {
-  std::size_t n = 0;
-  std::vector<FftStage> stages;
+  std::vector<FftStage> stages;                // at least one
   std::vector<std::complex<double>> twiddles;  // each stage's, in the order of its loads
+  // The transform's size, n: the outermost stage's radix times its remainder.
+  std::size_t size() const {
+    return static_cast<std::size_t>(stages.front().radix) * stages.front().remainder;
+  }
 };
 
 // out[0, n) = the transform by the plan of the input that is band[k - first] for k in [first,

@@ -110,7 +110,6 @@ class KissTwiddles {
 // which the kernel does not have; NextFastSize's sizes have none), or for n = 1.
 std::optional<FftPlan> KissPlanFor(int n) {
   FftPlan plan;
-  plan.n = static_cast<std::size_t>(n);
   int left = n, p = 4;
   std::size_t stride = 1;
   do {

@@ -2,9 +2,7 @@
 // with -ffp-contract=off (model/CMakeLists.txt). The right-hand side is Dynamics::Evaluate's, term
 // by term in its order, on vectors of designs; the piecewise-linear look-ups keep each lane's last
 // segment, as SegmentCursor does, and select a new one by comparisons when a lane leaves it.
-#ifndef HWY_DISABLED_TARGETS
-#define HWY_DISABLED_TARGETS (HWY_SSSE3 | HWY_AVX3_DL)
-#endif
+#include "model/simd_targets.h"  // before foreach_target
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "model/lockstep.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep

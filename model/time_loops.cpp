@@ -2,11 +2,7 @@
 // with -ffp-contract=off (model/CMakeLists.txt): no multiply-add is fused, so every target and
 // the scalar Dynamics round identically.
 
-// Targets: AVX-512 (AVX3), AVX2, SSE4 and the portable baseline (EMU128); SSSE3 and AVX3_DL add
-// nothing for double arithmetic.
-#ifndef HWY_DISABLED_TARGETS
-#define HWY_DISABLED_TARGETS (HWY_SSSE3 | HWY_AVX3_DL)
-#endif
+#include "model/simd_targets.h"  // before foreach_target
 #undef HWY_TARGET_INCLUDE
 #define HWY_TARGET_INCLUDE "model/time_loops.cpp"
 #include <hwy/foreach_target.h>  // IWYU pragma: keep
